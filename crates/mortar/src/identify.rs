@@ -44,6 +44,8 @@ impl fmt::Display for IdentifyError {
     }
 }
 
+impl core::error::Error for IdentifyError {}
+
 /// Parameters found by a fit, with the coefficient of determination R².
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Fit<T, const N: usize> {

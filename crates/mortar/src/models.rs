@@ -132,6 +132,8 @@ impl fmt::Display for ModelError {
     }
 }
 
+impl core::error::Error for ModelError {}
+
 pub(crate) fn finite<T: Real>(field: &'static str, x: T) -> Result<T, ModelError> {
     if x.is_finite() {
         Ok(x)

@@ -97,6 +97,8 @@ impl fmt::Display for ProfileError {
     }
 }
 
+impl core::error::Error for ProfileError {}
+
 pub(crate) fn check_finite<T: crate::Real>(field: &'static str, x: T) -> Result<T, ProfileError> {
     if x.is_finite() {
         Ok(x)

@@ -1,0 +1,160 @@
+//! The force-position feedback controller: Table 1 and Eq. (13-22).
+
+use crate::guard::Wish;
+use crate::{
+    Case, Measurement, Output, PressParams, PressState, PressStrategy, Real, Stage, Unreachable,
+};
+use trowel_mortar::MortarModel;
+use trowel_profile::{f_hat_phase, reachability, Phase, PressLimits, Travel};
+
+/// Force-position control (Sec. 2.3): approach at v0; once F_c exceeds the activation force,
+/// every tick estimates the peak force F_hat over the case's remaining profile (Eq. 18) and
+/// regulates the acceleration with the tanh law of Table 1.
+///
+/// Where the paper leaves a gap, this closes it: Case 1 uses A_n = −A_r tanh((F_hat − F_d)/k_f)
+/// (Table 1 prints +A_r, which would speed up when the estimate is already too high; Case 2's
+/// law has the consistent sign), the cruise speed of Case 1 is kept at or above v_min, Case 2
+/// keeps a creep speed so the brick always reaches x_d, and the shared guard clamps v and A
+/// and lands on x_d.
+#[derive(Debug, Clone, Copy)]
+pub struct Feedback<T, M> {
+    params: PressParams<T>,
+    model: M,
+}
+
+impl<T: Real, M: MortarModel<T>> Feedback<T, M> {
+    /// A controller with validated `params` and the identified `model` it estimates with.
+    pub fn new(params: PressParams<T>, model: M) -> Self {
+        Self { params, model }
+    }
+
+    /// The mortar model used for F_hat.
+    pub fn model(&self) -> &M {
+        &self.model
+    }
+
+    /// Activation: place the brick on the model from the force reading and report when F_d is
+    /// outside what is reachable from here.
+    fn activate(&self, state: &mut PressState<T>, m: &Measurement<T>) {
+        let cfg = self.params.config();
+        state.x_act = m.x;
+        state.p_act = self.model.penetration(m.f_c, state.v).unwrap_or(T::zero());
+        state.case1_latch = true;
+        let limits = PressLimits {
+            v0: state.v.max(T::min_positive_value()),
+            ..self.params.limits()
+        };
+        let travel = Travel {
+            p_start: state.p_act,
+            distance: (cfg.x_d - m.x).max(T::zero()),
+            f_start: m.f_c,
+        };
+        state.unreachable = match reachability(&self.model, &limits, &travel) {
+            Ok(reach) if reach.contains(cfg.f_d) => None,
+            Ok(reach) => Some(Unreachable {
+                desired: cfg.f_d,
+                low: reach.low,
+                high: reach.high,
+            }),
+            Err(_) => Some(Unreachable {
+                desired: cfg.f_d,
+                low: T::nan(),
+                high: T::nan(),
+            }),
+        };
+    }
+}
+
+impl<T: Real, M: MortarModel<T>> PressStrategy<T> for Feedback<T, M> {
+    fn initial_state(&self) -> PressState<T> {
+        PressState::approaching(self.params.config().v0)
+    }
+
+    fn params(&self) -> &PressParams<T> {
+        &self.params
+    }
+
+    fn step(&self, state: &mut PressState<T>, m: &Measurement<T>) -> Output<T> {
+        if let Err(out) = self.params.pre_step(state, m) {
+            return out;
+        }
+        let cfg = self.params.config();
+        let mut report = None;
+        if state.stage == Stage::Approach {
+            if !(m.f_c > cfg.f_activation) {
+                let wish = Wish {
+                    stage: Stage::Approach,
+                    v: cfg.v0,
+                    v_floor: T::zero(),
+                    f_hat: None,
+                    x_b: None,
+                };
+                return self.params.finish(state, m, wish);
+            }
+            self.activate(state, m);
+            report = state.unreachable;
+        }
+        let two = T::lit(2.0);
+        let delta_x = cfg.x_d - m.x;
+        // A zero speed would make the cruise time infinite; the smallest positive one keeps the
+        // phase lengths finite and the integrals exact in the limit.
+        let v = state.v.max(T::min_positive_value());
+        let p_c = state.p_act + (m.x - state.x_act);
+        let x_b = v * v / (two * cfg.a_r);
+        let wish = if !(delta_x > T::zero()) {
+            Wish {
+                stage: Stage::Regulating(Case::Case2),
+                v: T::zero(),
+                v_floor: T::zero(),
+                f_hat: Some(m.f_c),
+                x_b: Some(x_b),
+            }
+        } else if x_b <= delta_x && state.case1_latch {
+            // Case 1 (Fig. 3a): cruise at v_c for Δx − x_b, then brake at A_r.
+            let cruise = Phase {
+                p0: p_c,
+                v0: v,
+                accel: T::zero(),
+                duration: (delta_x - x_b) / v,
+            };
+            let brake = Phase {
+                p0: p_c + delta_x - x_b,
+                v0: v,
+                accel: -cfg.a_r,
+                duration: v / cfg.a_r,
+            };
+            let f_hat =
+                m.f_c + f_hat_phase(&self.model, &cruise) + f_hat_phase(&self.model, &brake);
+            let a_n = -cfg.a_r * ((f_hat - cfg.f_d) / cfg.k_f).tanh();
+            Wish {
+                stage: Stage::Regulating(Case::Case1),
+                v: state.v + a_n * m.dt,
+                v_floor: cfg.v_min,
+                f_hat: Some(f_hat),
+                x_b: Some(x_b),
+            }
+        } else {
+            // Case 2 (Fig. 3b): brake at A_0 = −v_c²/(2Δx) (Eq. 21); the latch never returns to Case 1.
+            state.case1_latch = false;
+            let a_0 = -v * v / (two * delta_x);
+            let brake = Phase {
+                p0: p_c,
+                v0: v,
+                accel: a_0,
+                duration: two * delta_x / v,
+            };
+            let f_hat = m.f_c + f_hat_phase(&self.model, &brake);
+            let a_n = a_0 + (-cfg.a_m - a_0) * ((f_hat - cfg.f_d) / cfg.k_f).tanh();
+            Wish {
+                stage: Stage::Regulating(Case::Case2),
+                v: state.v + a_n * m.dt,
+                v_floor: cfg.v_creep,
+                f_hat: Some(f_hat),
+                x_b: Some(x_b),
+            }
+        };
+        let mut out = self.params.finish(state, m, wish);
+        out.unreachable = report;
+        out
+    }
+}

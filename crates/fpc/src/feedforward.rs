@@ -1,0 +1,88 @@
+//! Playback of a solved feedforward profile (Sec. 2.2, Eq. 11-12).
+
+use crate::guard::Wish;
+use crate::{
+    Command, Measurement, Output, ParamError, PressParams, PressState, PressStrategy, Real, Stage,
+};
+use trowel_mortar::MortarModel;
+use trowel_profile::{feedforward, Feedforward, Travel};
+
+/// Approaches at v0 to the nominal contact point x_0 = x_d − (thickness − gap), then plays the
+/// trapezoid solved for F_d. It is open loop in force: when the real mortar is thicker or
+/// thinner than planned the peak force misses F_d, which is the paper's case for feedback.
+#[derive(Debug, Clone, Copy)]
+pub struct FeedforwardPlayback<T> {
+    params: PressParams<T>,
+    plan: Feedforward<T>,
+    x_0: T,
+}
+
+impl<T: Real> FeedforwardPlayback<T> {
+    /// Solves the profile for `params`' F_d over the nominal `thickness` and `gap` (m) with
+    /// `model`; fails with the reachable range when F_d is outside it.
+    pub fn new<M: MortarModel<T>>(
+        params: PressParams<T>,
+        model: &M,
+        thickness: T,
+        gap: T,
+    ) -> Result<Self, ParamError> {
+        let travel = Travel::from_contact(thickness, gap)?;
+        let plan = feedforward(model, &params.limits(), &travel, params.config().f_d)?;
+        Ok(Self {
+            x_0: params.config().x_d - travel.distance,
+            params,
+            plan,
+        })
+    }
+
+    /// The solved plan.
+    pub fn plan(&self) -> &Feedforward<T> {
+        &self.plan
+    }
+
+    /// The nominal contact position x_0 where playback starts, m.
+    pub fn x_0(&self) -> T {
+        self.x_0
+    }
+}
+
+impl<T: Real> PressStrategy<T> for FeedforwardPlayback<T> {
+    fn initial_state(&self) -> PressState<T> {
+        PressState::approaching(self.params.config().v0)
+    }
+
+    fn params(&self) -> &PressParams<T> {
+        &self.params
+    }
+
+    fn step(&self, state: &mut PressState<T>, m: &Measurement<T>) -> Output<T> {
+        if let Err(out) = self.params.pre_step(state, m) {
+            return out;
+        }
+        let cfg = self.params.config();
+        if state.stage == Stage::Approach {
+            if m.x < self.x_0 {
+                let wish = Wish {
+                    stage: Stage::Approach,
+                    v: cfg.v0,
+                    v_floor: T::zero(),
+                    f_hat: None,
+                    x_b: None,
+                };
+                return self.params.finish(state, m, wish);
+            }
+            // The approach runs at v0, the profile's own start speed: join it where x_c is.
+            state.t = (m.x - self.x_0) / cfg.v0;
+        }
+        state.t = state.t + m.dt;
+        let profile = &self.plan.profile;
+        let s = profile.sample(state.t);
+        let command = Command {
+            x_ref: self.x_0 + s.p,
+            v_ref: s.v,
+            a_ref: s.a,
+        };
+        self.params
+            .playback(state, m, command, state.t >= profile.duration())
+    }
+}

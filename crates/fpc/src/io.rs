@@ -1,0 +1,159 @@
+//! What goes into and comes out of a control tick.
+
+use crate::Real;
+use core::fmt;
+
+/// One control tick's input. Positions along the press axis in m (growing toward the wall),
+/// force in N, time in s.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Measurement<T> {
+    /// Current end-effector position x_c on the press axis, m.
+    pub x: T,
+    /// Current contact force F_c = F_e − F_i (Eq. 14), N; positive pressing into the mortar.
+    pub f_c: T,
+    /// Time since the previous tick δt, s.
+    pub dt: T,
+}
+
+/// The reshaped reference for the joint controller (Eq. 15, 16, 22).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Command<T> {
+    /// Position reference x̃ = x_c + v_r δt, m (Eq. 22).
+    pub x_ref: T,
+    /// Velocity reference v_r = v_c + A_n δt, m/s (Eq. 15, 16).
+    pub v_ref: T,
+    /// Acceleration actually commanded (v_r − v_c)/δt after clamping, m/s².
+    pub a_ref: T,
+}
+
+/// The two motion profiles of Fig. 3 / Table 1.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Case {
+    /// Case 1 (x_b <= Δx, latch set): cruise at v_c, then brake at A_r.
+    Case1,
+    /// Case 2: brake at A_0 = −v_c²/(2Δx) (Eq. 21); latched once entered.
+    Case2,
+}
+
+/// Where a press is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stage {
+    /// Moving toward the mortar at v0; force-position control not yet active.
+    Approach,
+    /// Following a planned profile (constant velocity or feedforward).
+    Playback,
+    /// The force-position regulator in one of its cases.
+    Regulating(Case),
+    /// Stopped at the target; the reference holds.
+    Done,
+    /// A fault was detected: braking at A_m to rest, then holding.
+    SafeStop,
+}
+
+/// A fault that stops the press.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Fault {
+    /// A measurement was NaN or infinite: the named field.
+    NonFinite(&'static str),
+    /// δt outside (0, 10·dt]: the value received, s.
+    BadDt(f64),
+    /// The contact force exceeded the abort limit.
+    OverForce {
+        /// Force read, N.
+        force: f64,
+        /// Abort limit, N.
+        limit: f64,
+    },
+}
+
+impl fmt::Display for Fault {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            Self::NonFinite(field) => write!(f, "measurement `{field}` is not finite"),
+            Self::BadDt(dt) => write!(f, "tick period {dt} s is outside (0, 10 dt]"),
+            Self::OverForce { force, limit } => {
+                write!(
+                    f,
+                    "contact force {force:.3} N exceeded the abort limit {limit:.3} N"
+                )
+            }
+        }
+    }
+}
+
+impl core::error::Error for Fault {}
+
+/// F_d lies outside what is reachable for the penetration left at activation (Eq. 7).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Unreachable<T> {
+    /// Desired peak force F_d, N.
+    pub desired: T,
+    /// Lowest reachable peak force from the activation state, N (NaN if the press could not
+    /// even stop within the travel left).
+    pub low: T,
+    /// Highest reachable peak force from the activation state, N (NaN likewise).
+    pub high: T,
+}
+
+/// Everything one tick decided, for the joint controller and for the log.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Output<T> {
+    /// The reference to track.
+    pub command: Command<T>,
+    /// Where the press is after this tick.
+    pub stage: Stage,
+    /// Estimated peak force F_hat (Eq. 18), N, while regulating.
+    pub f_hat: Option<T>,
+    /// Braking distance x_b = v_c²/(2 A_r) (Eq. 20), m, while regulating.
+    pub x_b: Option<T>,
+    /// Distance left Δx = x_d − x_c, m.
+    pub delta_x: T,
+    /// The fault that put the press into [`Stage::SafeStop`], if any.
+    pub fault: Option<Fault>,
+    /// Set on the activation tick when F_d is outside the reachable range.
+    pub unreachable: Option<Unreachable<T>>,
+}
+
+/// The small `Copy` state a strategy advances each tick.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PressState<T> {
+    /// Current stage.
+    pub stage: Stage,
+    /// Last commanded velocity, m/s: the regulator's v_c (equal to the measured velocity under
+    /// perfect tracking, and free of sensor noise).
+    pub v: T,
+    /// Last finite position read, m: where a safe stop starts from.
+    pub x_last: T,
+    /// Time into a playback profile, s.
+    pub t: T,
+    /// Table 1's flag: Case 1 is still allowed.
+    pub case1_latch: bool,
+    /// Position at activation, m.
+    pub x_act: T,
+    /// Penetration estimated at activation from the force reading, m.
+    pub p_act: T,
+    /// The fault that stopped the press, kept for the report.
+    pub fault: Option<Fault>,
+    /// The reachability report made at activation, kept for the report.
+    pub unreachable: Option<Unreachable<T>>,
+    /// The reference held once the press is done, m.
+    pub x_hold: T,
+}
+
+impl<T: Real> PressState<T> {
+    /// Approaching at `v0` from an unknown position.
+    pub fn approaching(v0: T) -> Self {
+        Self {
+            stage: Stage::Approach,
+            v: v0,
+            x_last: T::nan(),
+            t: T::zero(),
+            case1_latch: true,
+            x_act: T::zero(),
+            p_act: T::zero(),
+            fault: None,
+            unreachable: None,
+            x_hold: T::nan(),
+        }
+    }
+}

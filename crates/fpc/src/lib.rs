@@ -1,0 +1,56 @@
+//! Press strategies for robotic bricklaying (Zhou et al. 2025, Sec. 2.3, Eq. 13-22, Table 1).
+//!
+//! Every control tick a strategy reads a [`Measurement`] (position along the press axis, contact
+//! force, elapsed time) and returns an [`Output`]: the reshaped reference x̃, v_r, A_n (Eq. 15,
+//! 16, 22) and everything a logger wants (stage, F_hat, x_b, Δx, faults), so nothing has to be
+//! recomputed to plot a press:
+//!
+//! ```
+//! use trowel_fpc::{Feedback, Measurement, PressConfig, PressParams, PressStrategy};
+//! use trowel_mortar::Identified;
+//!
+//! let params = PressParams::new(PressConfig::<f64>::paper()).unwrap();
+//! let controller = Feedback::new(params, Identified::paper());
+//! let mut state = controller.initial_state();
+//! let out = controller.step(&mut state, &Measurement { x: -1.9e-3, f_c: 0.0, dt: 1e-3 });
+//! assert!(out.command.v_ref > 0.0);
+//! ```
+//!
+//! Three strategies implement [`PressStrategy`]: [`ConstantVelocity`] (the 1 mm/s baseline),
+//! [`FeedforwardPlayback`] of a solved profile (Eq. 11-12), and the force-position [`Feedback`]
+//! controller. They share one guard (`guard.rs`): velocity and acceleration clamps, the landing
+//! on x_d without overshoot, the over-force abort and the safe stop on faults.
+//!
+//! Axis convention: x grows in the pressing direction, so the distance left is Δx = x_d − x_c
+//! (the paper presses downward and writes Δx = x_c − x_d; the sign is the only difference).
+#![no_std]
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+#[cfg(test)]
+extern crate std;
+
+pub mod axis;
+mod constant;
+mod feedback;
+mod feedforward;
+mod guard;
+mod io;
+mod params;
+
+pub use constant::ConstantVelocity;
+pub use feedback::Feedback;
+pub use feedforward::FeedforwardPlayback;
+pub use io::{Case, Command, Fault, Measurement, Output, PressState, Stage, Unreachable};
+pub use params::{ParamError, PressConfig, PressParams};
+pub use trowel_mortar::{MortarModel, Real};
+
+/// A press strategy: immutable validated parameters in `self`, small `Copy` state outside.
+pub trait PressStrategy<T: Real> {
+    /// The state before the first tick: approaching at v0, not in contact.
+    fn initial_state(&self) -> PressState<T>;
+    /// One control tick (O(1), no allocation, no panic): reads `m`, advances `state`.
+    fn step(&self, state: &mut PressState<T>, m: &Measurement<T>) -> Output<T>;
+    /// The validated parameters (target x_d, limits, period) this strategy runs with.
+    fn params(&self) -> &PressParams<T>;
+}
