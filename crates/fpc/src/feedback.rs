@@ -79,7 +79,6 @@ impl<T: Real, M: MortarModel<T>> PressStrategy<T> for Feedback<T, M> {
             return out;
         }
         let cfg = self.params.config();
-        let mut report = None;
         if state.stage == Stage::Approach {
             if !(m.f_c > cfg.f_activation) {
                 let wish = Wish {
@@ -91,8 +90,20 @@ impl<T: Real, M: MortarModel<T>> PressStrategy<T> for Feedback<T, M> {
                 };
                 return self.params.finish(state, m, wish);
             }
+            // The activation tick only places the brick on the model and checks reachability,
+            // holding v_c; regulation starts on the next tick. That costs 1 ms of reaction and
+            // keeps every tick's work within 2x of the others (deterministic timing).
             self.activate(state, m);
-            report = state.unreachable;
+            let hold = Wish {
+                stage: Stage::Regulating(Case::Case1),
+                v: state.v,
+                v_floor: T::zero(),
+                f_hat: None,
+                x_b: None,
+            };
+            let mut out = self.params.finish(state, m, hold);
+            out.unreachable = state.unreachable;
+            return out;
         }
         let two = T::lit(2.0);
         let delta_x = cfg.x_d - m.x;
@@ -100,7 +111,8 @@ impl<T: Real, M: MortarModel<T>> PressStrategy<T> for Feedback<T, M> {
         // phase lengths finite and the integrals exact in the limit.
         let v = state.v.max(T::min_positive_value());
         let p_c = state.p_act + (m.x - state.x_act);
-        let x_b = v * v / (two * cfg.a_r);
+        let (inv_a_r, inv_k_f) = (self.params.inv_a_r, self.params.inv_k_f);
+        let x_b = v * v * inv_a_r * T::lit(0.5);
         let wish = if !(delta_x > T::zero()) {
             Wish {
                 stage: Stage::Regulating(Case::Case2),
@@ -125,7 +137,7 @@ impl<T: Real, M: MortarModel<T>> PressStrategy<T> for Feedback<T, M> {
             };
             let f_hat =
                 m.f_c + f_hat_phase(&self.model, &cruise) + f_hat_phase(&self.model, &brake);
-            let a_n = -cfg.a_r * ((f_hat - cfg.f_d) / cfg.k_f).tanh();
+            let a_n = -cfg.a_r * ((f_hat - cfg.f_d) * inv_k_f).tanh();
             Wish {
                 stage: Stage::Regulating(Case::Case1),
                 v: state.v + a_n * m.dt,
@@ -144,7 +156,7 @@ impl<T: Real, M: MortarModel<T>> PressStrategy<T> for Feedback<T, M> {
                 duration: two * delta_x / v,
             };
             let f_hat = m.f_c + f_hat_phase(&self.model, &brake);
-            let a_n = a_0 + (-cfg.a_m - a_0) * ((f_hat - cfg.f_d) / cfg.k_f).tanh();
+            let a_n = a_0 + (-cfg.a_m - a_0) * ((f_hat - cfg.f_d) * inv_k_f).tanh();
             Wish {
                 stage: Stage::Regulating(Case::Case2),
                 v: state.v + a_n * m.dt,
@@ -153,8 +165,6 @@ impl<T: Real, M: MortarModel<T>> PressStrategy<T> for Feedback<T, M> {
                 x_b: Some(x_b),
             }
         };
-        let mut out = self.params.finish(state, m, wish);
-        out.unreachable = report;
-        out
+        self.params.finish(state, m, wish)
     }
 }

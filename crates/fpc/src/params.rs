@@ -131,6 +131,9 @@ impl From<ProfileError> for ParamError {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PressParams<T> {
     cfg: PressConfig<T>,
+    /// 1/A_r and 1/k_f, derived once so the control step multiplies instead of dividing.
+    pub(crate) inv_a_r: T,
+    pub(crate) inv_k_f: T,
 }
 
 fn positive<T: Real>(field: &'static str, x: T) -> Result<T, ParamError> {
@@ -191,7 +194,7 @@ impl<T: Real> PressParams<T> {
         below("a_r", cfg.a_r, "a_m", cfg.a_m, true)?;
         below("f_activation", cfg.f_activation, "f_d", cfg.f_d, false)?;
         below("f_d", cfg.f_d, "f_abort", cfg.f_abort, false)?;
-        Ok(Self { cfg })
+        Ok(Self { cfg, inv_a_r: T::one() / cfg.a_r, inv_k_f: T::one() / cfg.k_f })
     }
 
     /// The validated configuration.

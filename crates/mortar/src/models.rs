@@ -169,7 +169,7 @@ pub(crate) fn non_negative<T: Real>(field: &'static str, x: T) -> Result<T, Mode
 /// ∫ v² dt over a phase whose velocity runs linearly from `v0` to `v1` in `duration`.
 #[inline(always)]
 fn integral_v_squared<T: Real>(v0: T, v1: T, duration: T) -> T {
-    duration * (v0 * v0 + v0 * v1 + v1 * v1) / T::lit(3.0)
+    duration * (v0 * v0 + v0 * v1 + v1 * v1) * T::lit(1.0 / 3.0)
 }
 
 /// The paper's identified mortar model F = (a v + b) p (Eq. 28).
@@ -228,7 +228,7 @@ impl<T: Real> MortarModel<T> for Identified<T> {
     #[inline]
     fn rate_integral_closed_form(&self, _p0: T, v0: T, accel: T, duration: T) -> Option<T> {
         let v1 = v0 + accel * duration;
-        let dp = duration * (v0 + v1) / T::lit(2.0);
+        let dp = duration * (v0 + v1) * T::lit(0.5);
         Some(self.b * dp + self.a * integral_v_squared(v0, v1, duration))
     }
     #[inline]
@@ -390,7 +390,7 @@ impl<T: Real> MortarModel<T> for KelvinVoigt<T> {
     }
     #[inline]
     fn rate_integral_closed_form(&self, _p0: T, v0: T, accel: T, duration: T) -> Option<T> {
-        Some(self.k * duration * (v0 + v0 + accel * duration) / T::lit(2.0))
+        Some(self.k * duration * (v0 + v0 + accel * duration) * T::lit(0.5))
     }
     #[inline]
     fn penetration(&self, f: T, v: T) -> Option<T> {

@@ -28,8 +28,8 @@ fn tolerance<T: Real>() -> T {
 }
 
 /// Solves Eq. (12) for v_s: the multi-stage trapezoid over `travel` whose peak-force estimate is
-/// `f_d`. h_f(v_s) is non-decreasing, so an Illinois (modified regula falsi) root-find inside
-/// [v_s_low, v_s_high] converges superlinearly and never leaves the bracket; it stops at a
+/// `f_d`. h_f(v_s) is non-decreasing, so a modified regula falsi root-find inside
+/// [v_s_low, v_s_high] (Anderson-Björck variant) converges superlinearly and never leaves the bracket; it stops at a
 /// relative residual of 1e-11 (f64) or after [`FEEDFORWARD_MAX_ITERATIONS`].
 pub fn feedforward<T: Real, M: MortarModel<T>>(
     model: &M,
@@ -88,19 +88,23 @@ pub fn feedforward<T: Real, M: MortarModel<T>>(
                 iterations: i,
             });
         }
+        // Anderson-Björck: the end that stays is scaled by 1 − f_c/f_new (or ½), which keeps
+        // the superlinear rate of the secant where Illinois' fixed ½ would slow it.
         if (fc > T::zero()) == (fb > T::zero()) {
+            if side == -1 {
+                let m = T::one() - fc / fb;
+                fa = fa * if m > T::zero() { m } else { T::lit(0.5) };
+            }
             b = c;
             fb = fc;
-            if side == -1 {
-                fa = fa / T::lit(2.0);
-            }
             side = -1;
         } else {
+            if side == 1 {
+                let m = T::one() - fc / fa;
+                fb = fb * if m > T::zero() { m } else { T::lit(0.5) };
+            }
             a = c;
             fa = fc;
-            if side == 1 {
-                fb = fb / T::lit(2.0);
-            }
             side = 1;
         }
     }

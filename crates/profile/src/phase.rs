@@ -36,14 +36,14 @@ impl<T: Real> Phase<T> {
     /// Distance covered, exact for a linear velocity ramp.
     #[inline]
     pub fn distance(&self) -> T {
-        self.duration * (self.v0 + self.v_end()) / T::lit(2.0)
+        self.duration * (self.v0 + self.v_end()) * T::lit(0.5)
     }
 
     /// State at time `t` into the phase (0 <= t <= duration).
     #[inline]
     pub fn sample(&self, t: T) -> Sample<T> {
         Sample {
-            p: self.p0 + self.v0 * t + self.accel * t * t / T::lit(2.0),
+            p: self.p0 + self.v0 * t + self.accel * t * t * T::lit(0.5),
             v: self.v0 + self.accel * t,
             a: self.accel,
         }

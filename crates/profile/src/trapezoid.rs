@@ -45,8 +45,10 @@ impl<T: Real> TrapezoidProfile<T> {
         p_start: T,
         distance: T,
     ) -> Result<Self, ProfileError> {
-        let two = T::lit(2.0);
-        let braking = v0 * v0 / (two * a_m);
+        // One division for the whole profile: the root-find calls this in its inner loop.
+        let inv_a = T::one() / a_m;
+        let half_inv_a = inv_a * T::lit(0.5);
+        let braking = v0 * v0 * half_inv_a;
         // A relative slack of a few ulps so a profile planned to stop exactly is not refused.
         if braking > distance * (T::one() + T::epsilon() * T::lit(8.0)) {
             return Err(ProfileError::CannotStop {
@@ -54,25 +56,21 @@ impl<T: Real> TrapezoidProfile<T> {
                 distance: distance.to_f64_lossless(),
             });
         }
-        let ramp = |from: T, to: T| {
-            let accel = if to >= from { a_m } else { -a_m };
-            (accel, (to - from).abs() / a_m)
-        };
-        let d1 = (v_s * v_s - v0 * v0).abs() / (two * a_m);
-        let d3 = v_s * v_s / (two * a_m);
+        let d1 = (v_s * v_s - v0 * v0).abs() * half_inv_a;
+        let d3 = v_s * v_s * half_inv_a;
         let (v_top, cruise, shape) = if d1 + d3 <= distance {
             (v_s, (distance - d1 - d3) / v_s, Shape::Trapezoid)
         } else {
             // Only reachable when v_s > v0: the peak where the up- and down-ramps meet.
-            let v_peak = ((two * a_m * distance + v0 * v0) / two).sqrt().max(v0);
+            let v_peak = ((a_m * distance + v0 * v0 * T::lit(0.5)).sqrt()).max(v0);
             (v_peak, T::zero(), Shape::Triangle)
         };
-        let (acc1, t1) = ramp(v0, v_top);
+        let acc1 = if v_top >= v0 { a_m } else { -a_m };
         let first = Phase {
             p0: p_start,
             v0,
             accel: acc1,
-            duration: t1,
+            duration: (v_top - v0).abs() * inv_a,
         };
         let second = Phase {
             p0: p_start + first.distance(),
@@ -84,7 +82,7 @@ impl<T: Real> TrapezoidProfile<T> {
             p0: second.p0 + second.distance(),
             v0: v_top,
             accel: -a_m,
-            duration: v_top / a_m,
+            duration: v_top * inv_a,
         };
         Ok(Self {
             phases: [first, second, third],
