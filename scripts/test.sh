@@ -20,8 +20,11 @@ step "cargo fmt --check"
 cargo fmt --all -- --check
 (cd embedded && cargo fmt -- --check)
 
-step "cargo clippy (all targets, warnings are errors)"
+step "cargo clippy (all targets and feature combinations, warnings are errors)"
 cargo clippy --workspace --all-targets --locked -- -D warnings
+cargo clippy --workspace --all-targets --all-features --locked -- -D warnings
+# Without the benches in the selection, the core crates build without their `std` feature.
+cargo clippy -p trowel-mortar -p trowel-profile -p trowel-fpc --all-targets --locked -- -D warnings
 
 step "cargo test --workspace"
 cargo test --workspace --locked

@@ -86,3 +86,29 @@ impl<T: Real> PressStrategy<T> for FeedforwardPlayback<T> {
             .playback(state, m, command, state.t >= profile.duration())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::PressConfig;
+    use trowel_mortar::Identified;
+    use trowel_profile::ProfileError;
+
+    #[test]
+    fn a_negative_gap_or_an_unreachable_force_is_refused_at_construction() {
+        let params = PressParams::new(PressConfig::<f64>::paper()).unwrap();
+        let m = Identified::paper();
+        assert_eq!(
+            FeedforwardPlayback::new(params, &m, 2.3e-3, -0.1e-3).unwrap_err(),
+            ParamError::Profile(ProfileError::Negative {
+                field: "gap",
+                value: -0.1e-3
+            })
+        );
+        let too_high = params.with_f_d(10.0).unwrap();
+        assert!(matches!(
+            FeedforwardPlayback::new(too_high, &m, 2.3e-3, 0.5e-3),
+            Err(ParamError::Profile(ProfileError::Unreachable { desired, .. })) if desired == 10.0
+        ));
+    }
+}

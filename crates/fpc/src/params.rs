@@ -194,7 +194,11 @@ impl<T: Real> PressParams<T> {
         below("a_r", cfg.a_r, "a_m", cfg.a_m, true)?;
         below("f_activation", cfg.f_activation, "f_d", cfg.f_d, false)?;
         below("f_d", cfg.f_d, "f_abort", cfg.f_abort, false)?;
-        Ok(Self { cfg, inv_a_r: T::one() / cfg.a_r, inv_k_f: T::one() / cfg.k_f })
+        Ok(Self {
+            cfg,
+            inv_a_r: T::one() / cfg.a_r,
+            inv_k_f: T::one() / cfg.k_f,
+        })
     }
 
     /// The validated configuration.

@@ -338,8 +338,8 @@ mod tests {
             ls.push_model(&template, p, v, f);
         });
         let (m, r2) = ls.solve_model(&template).unwrap();
-        assert!((m.a / 3.05e5 - 1.0).abs() < 0.01, "a = {}", m.a);
-        assert!((m.b / 3.25e3 - 1.0).abs() < 0.01, "b = {}", m.b);
+        assert!((m.a() / 3.05e5 - 1.0).abs() < 0.01, "a = {}", m.a());
+        assert!((m.b() / 3.25e3 - 1.0).abs() < 0.01, "b = {}", m.b());
         assert!(r2 > 0.99 && r2 <= 1.0, "R² = {r2}");
     }
 

@@ -172,13 +172,12 @@ fn integral_v_squared<T: Real>(v0: T, v1: T, duration: T) -> T {
     duration * (v0 * v0 + v0 * v1 + v1 * v1) * T::lit(1.0 / 3.0)
 }
 
-/// The paper's identified mortar model F = (a v + b) p (Eq. 28).
+/// The paper's identified mortar model F = (a v + b) p (Eq. 28); fields are private so every
+/// instance went through [`Identified::new`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Identified<T> {
-    /// Viscous coefficient a in N·s/m² (paper: 0.305 N·s/mm² = 3.05e5 N·s/m²).
-    pub a: T,
-    /// Stiffness coefficient b in N/m (paper: 3.25 N/mm = 3.25e3 N/m).
-    pub b: T,
+    a: T,
+    b: T,
 }
 
 impl Identified<f64> {
@@ -204,6 +203,16 @@ impl<T: Real> Identified<T> {
             a: T::lit(Identified::PAPER.a),
             b: T::lit(Identified::PAPER.b),
         }
+    }
+
+    /// Viscous coefficient a in N·s/m² (paper: 0.305 N·s/mm² = 3.05e5 N·s/m²).
+    pub fn a(&self) -> T {
+        self.a
+    }
+
+    /// Stiffness coefficient b in N/m (paper: 3.25 N/mm = 3.25e3 N/m).
+    pub fn b(&self) -> T {
+        self.b
     }
 }
 
@@ -257,12 +266,9 @@ impl<T: Real> LinearInParams<T, 2> for Identified<T> {
 /// A Hunt-Crossley-type nonlinear model F = (k + c v) pⁿ, for robustness studies.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HuntCrossley<T> {
-    /// Stiffness k in N/mⁿ.
-    pub k: T,
-    /// Damping c in N·s/mⁿ⁺¹.
-    pub c: T,
-    /// Exponent n, at least 1 (1 gives the identified model).
-    pub n: T,
+    k: T,
+    c: T,
+    n: T,
 }
 
 impl<T: Real> HuntCrossley<T> {
@@ -290,6 +296,21 @@ impl<T: Real> HuntCrossley<T> {
         let p_ref = positive("p_ref", p_ref)?;
         let scale = p_ref.powf(T::one() - n);
         Self::new(model.b * scale, model.a * scale, n)
+    }
+
+    /// Stiffness k in N/mⁿ.
+    pub fn k(&self) -> T {
+        self.k
+    }
+
+    /// Damping c in N·s/mⁿ⁺¹.
+    pub fn c(&self) -> T {
+        self.c
+    }
+
+    /// Exponent n, at least 1 (1 gives the identified model).
+    pub fn n(&self) -> T {
+        self.n
     }
 }
 
@@ -351,10 +372,8 @@ impl<T: Real> LinearInParams<T, 2> for HuntCrossley<T> {
 /// A Kelvin-Voigt spring-damper F = k p + c v in contact (never pulling), for robustness studies.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct KelvinVoigt<T> {
-    /// Stiffness k in N/m.
-    pub k: T,
-    /// Damping c in N·s/m.
-    pub c: T,
+    k: T,
+    c: T,
 }
 
 impl<T: Real> KelvinVoigt<T> {
@@ -364,6 +383,16 @@ impl<T: Real> KelvinVoigt<T> {
             k: positive("k", k)?,
             c: non_negative("c", c)?,
         })
+    }
+
+    /// Stiffness k in N/m.
+    pub fn k(&self) -> T {
+        self.k
+    }
+
+    /// Damping c in N·s/m.
+    pub fn c(&self) -> T {
+        self.c
     }
 }
 
