@@ -1,0 +1,66 @@
+//! The shipped 6-DOF arm of the paper's robot class (see `assets/arm6.urdf` for what it is
+//! modelled after) and the brick payload of Sec. 3.3.
+
+use crate::spatial::{Inertia, Se3};
+use crate::{FrameId, Model, RobotError};
+use nalgebra::{Matrix3, Vector3};
+
+/// The arm's URDF text.
+pub const URDF: &str = include_str!("../assets/arm6.urdf");
+
+/// A 1:6-scale acrylic brick (Sec. 3.3) of a 240 × 115 × 53 mm Chinese standard brick.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Brick {
+    /// Edge lengths (x, y, z), m.
+    pub size: Vector3<f64>,
+    /// Mass, kg.
+    pub mass: f64,
+}
+
+impl Brick {
+    /// 40 × 19.2 × 8.8 mm of acrylic (1190 kg/m³).
+    pub fn paper() -> Self {
+        let size = Vector3::new(0.240 / 6.0, 0.115 / 6.0, 0.053 / 6.0);
+        Self {
+            size,
+            mass: 1190.0 * size.x * size.y * size.z,
+        }
+    }
+
+    /// Its inertia about its centre (a solid box).
+    pub fn inertia(&self) -> Inertia {
+        let (x, y, z) = (self.size.x, self.size.y, self.size.z);
+        let k = self.mass / 12.0;
+        Inertia::from_com(
+            self.mass,
+            Vector3::zeros(),
+            Matrix3::from_diagonal(&Vector3::new(
+                k * (y * y + z * z),
+                k * (x * x + z * z),
+                k * (x * x + y * y),
+            )),
+        )
+    }
+}
+
+/// The arm with its tool frames: `load_cell`, `gripper_tip` (from the URDF) and `brick_centre`
+/// (half a brick below the tip, along the tool z axis that is also the press axis).
+pub fn model() -> Result<Model, RobotError> {
+    let mut m = Model::from_urdf_str(URDF)?;
+    let tip = m.frame_id("gripper_tip")?;
+    let half = Brick::paper().size.z / 2.0;
+    m.add_frame(
+        "brick_centre",
+        tip,
+        Se3::new(Matrix3::identity(), Vector3::new(0.0, 0.0, half)),
+    )?;
+    Ok(m)
+}
+
+/// The arm holding a paper brick: its mass and inertia join the last body.
+pub fn model_with_brick() -> Result<(Model, FrameId), RobotError> {
+    let mut m = model()?;
+    let brick = m.frame_id("brick_centre")?;
+    m.attach_payload(brick, &Brick::paper().inertia())?;
+    Ok((m, brick))
+}
