@@ -22,7 +22,7 @@ pub fn aba<'a>(
     let w = &mut data.aba;
     // Pass 1: twists, velocity-product accelerations, rigid inertias and bias forces.
     for (i, joint) in model.joints.iter().enumerate() {
-        let li = joint.placement.compose(&joint.transform(q[i]));
+        let li = joint.placement_at(q[i]);
         kin.li_m_i[i] = li;
         let s = joint.subspace();
         let vj = Motion {

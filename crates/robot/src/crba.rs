@@ -14,7 +14,7 @@ pub fn crba<'a>(
     let kin = &mut data.kinematics;
     let dynamics = &mut data.dynamics;
     for (i, joint) in model.joints.iter().enumerate() {
-        kin.li_m_i[i] = joint.placement.compose(&joint.transform(q[i]));
+        kin.li_m_i[i] = joint.placement_at(q[i]);
         dynamics.composite[i] = model.inertias[i];
     }
     for i in (0..model.nv()).rev() {

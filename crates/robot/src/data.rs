@@ -65,7 +65,7 @@ pub struct AbaData {
 pub struct RegressorData {
     /// nv × (10 nbodies + 2 nv): 10 inertial parameters per body, then (f_c, f_v) per joint.
     pub matrix: DMatrix<f64>,
-    /// Per-body regressor blocks A_i (6 × 10), body frames.
+    /// Per-body regressor blocks A_i (6 × 10), expressed in the base frame.
     pub body: Vec<nalgebra::SMatrix<f64, 6, 10>>,
 }
 

@@ -21,7 +21,7 @@ pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Result<(
     check::dofs(model, data, "q", q)?;
     let kin = &mut data.kinematics;
     for (i, joint) in model.joints.iter().enumerate() {
-        let li = joint.placement.compose(&joint.transform(q[i]));
+        let li = joint.placement_at(q[i]);
         kin.o_m_i[i] = match joint.parent {
             Some(p) => kin.o_m_i[p].compose(&li),
             None => li,

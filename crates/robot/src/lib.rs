@@ -25,6 +25,7 @@ mod crba;
 mod data;
 mod error;
 mod friction;
+pub mod identification;
 mod kinematics;
 mod model;
 mod regressor;

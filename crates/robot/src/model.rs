@@ -77,6 +77,45 @@ impl Joint {
         }
     }
 
+    /// liMi = placement ∘ X_J(q). For a revolute joint about ±x, ±y or ±z (every joint of most
+    /// arms) only two rotation columns mix, which is a third of a general 3×3 product.
+    #[inline(always)]
+    pub fn placement_at(&self, q: f64) -> Se3 {
+        if self.kind != JointKind::Prismatic {
+            if let Some((k, sign)) = self.aligned_axis() {
+                let (s, c) = q.sin_cos();
+                let s = s * sign;
+                let r = &self.placement.rotation;
+                let (i, j) = match k {
+                    0 => (1, 2),
+                    1 => (2, 0),
+                    _ => (0, 1),
+                };
+                let (ci, cj) = (r.column(i).into_owned(), r.column(j).into_owned());
+                let mut out = self.placement;
+                out.rotation.set_column(i, &(ci * c + cj * s));
+                out.rotation.set_column(j, &(cj * c - ci * s));
+                return out;
+            }
+        }
+        self.placement.compose(&self.transform(q))
+    }
+
+    /// Which base axis (0, 1, 2) the joint axis is, with its sign, if it is one exactly.
+    #[inline(always)]
+    fn aligned_axis(&self) -> Option<(usize, f64)> {
+        let a = &self.axis;
+        if a.x == 0.0 && a.y == 0.0 {
+            Some((2, a.z.signum()))
+        } else if a.x == 0.0 && a.z == 0.0 {
+            Some((1, a.y.signum()))
+        } else if a.y == 0.0 && a.z == 0.0 {
+            Some((0, a.x.signum()))
+        } else {
+            None
+        }
+    }
+
     /// The joint's own motion X_J(q): rotation about or translation along the axis.
     #[inline(always)]
     pub fn transform(&self, q: f64) -> Se3 {
@@ -213,5 +252,47 @@ impl Model {
             self.joints.iter().map(|j| j.limits.lower).collect(),
             self.joints.iter().map(|j| j.limits.upper).collect(),
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn aligned_shortcut_equals_the_general_product() {
+        let placement = Se3::from_rpy_xyz([0.3, -0.2, 0.9], [0.1, 0.2, 0.3]);
+        for axis in [
+            Vector3::x(),
+            Vector3::y(),
+            Vector3::z(),
+            -Vector3::x(),
+            -Vector3::z(),
+            Vector3::new(0.0, 0.6, 0.8),
+        ] {
+            let j = Joint {
+                name: "j".into(),
+                kind: JointKind::Revolute,
+                axis,
+                parent: None,
+                placement,
+                limits: JointLimits {
+                    lower: -1.0,
+                    upper: 1.0,
+                    velocity: 1.0,
+                    effort: 1.0,
+                },
+                friction: Friction::default(),
+                link: "l".into(),
+            };
+            for q in [-2.0, 0.0, 0.7, 3.0] {
+                let fast = j.placement_at(q);
+                let slow = placement.compose(&j.transform(q));
+                assert!(
+                    (fast.rotation - slow.rotation).amax() < 1e-15
+                        && (fast.translation - slow.translation).amax() < 1e-15
+                );
+            }
+        }
     }
 }

@@ -22,7 +22,8 @@ fn inertia_rows(w: &Vector3<f64>) -> SMatrix<f64, 3, 6> {
 }
 
 /// W(q, q̇, q̈) (nv × (10 nbodies + 2 nv)) into `data.regressor.matrix`: the body force of body i
-/// is A_i(v_i, a_i) π_i, and joint j sees Sⱼᵀ of every body force in its subtree.
+/// is A_i(v_i, a_i) π_i, and joint j sees Sⱼᵀ of every body force in its subtree. Also writes
+/// oMi; `data.regressor.body` holds the blocks A_i expressed in the base frame.
 pub fn joint_torque_regressor<'a>(
     model: &Model,
     data: &'a mut Data,
@@ -35,16 +36,22 @@ pub fn joint_torque_regressor<'a>(
     check::dofs(model, data, "a", a)?;
     forward_pass(model, data, q, Some(v), Some(a), true);
     let n = model.nv();
+    let kin = &mut data.kinematics;
     let reg = &mut data.regressor;
     reg.matrix.fill(0.0);
+    // Every body block and every joint axis is taken to the base frame once; each torque entry
+    // is then a dot product, instead of carrying columns up each chain.
     for i in 0..n {
+        kin.o_m_i[i] = match model.joints[i].parent {
+            Some(p) => kin.o_m_i[p].compose(&kin.li_m_i[i]),
+            None => kin.li_m_i[i],
+        };
         let (vi, ai) = (&data.dynamics.v[i], &data.dynamics.a[i]);
         let w = &vi.angular;
         // Linear acceleration of the origin's material point, a + ω × v.
         let acc = ai.linear + w.cross(&vi.linear);
         let sw = skew(w);
-        let block = &mut reg.body[i];
-        block.fill(0.0);
+        let mut block = SMatrix::<f64, 6, 10>::zeros();
         block.fixed_view_mut::<3, 1>(0, 0).copy_from(&acc);
         block
             .fixed_view_mut::<3, 3>(0, 1)
@@ -53,35 +60,36 @@ pub fn joint_torque_regressor<'a>(
         block
             .fixed_view_mut::<3, 6>(3, 4)
             .copy_from(&(inertia_rows(&ai.angular) + sw * inertia_rows(w)));
-        // Carry each parameter's force column toward the base.
-        let mut cols = *block;
-        let mut j = i;
-        loop {
-            let s = model.joints[j].subspace();
-            for c in 0..PARAMS_PER_BODY {
-                let col = cols.column(c);
-                reg.matrix[(j, PARAMS_PER_BODY * i + c)] = s.linear.x * col[0]
-                    + s.linear.y * col[1]
-                    + s.linear.z * col[2]
-                    + s.angular.x * col[3]
-                    + s.angular.y * col[4]
-                    + s.angular.z * col[5];
-            }
-            let Some(p) = model.joints[j].parent else {
-                break;
+        let x = &kin.o_m_i[i];
+        for c in 0..PARAMS_PER_BODY {
+            let col = block.column(c);
+            let f = Force {
+                linear: Vector3::new(col[0], col[1], col[2]),
+                angular: Vector3::new(col[3], col[4], col[5]),
             };
-            let x = &data.kinematics.li_m_i[j];
-            for c in 0..PARAMS_PER_BODY {
-                let col = cols.column(c);
-                let f = Force {
-                    linear: Vector3::new(col[0], col[1], col[2]),
-                    angular: Vector3::new(col[3], col[4], col[5]),
-                };
-                let g = x.act_force(&f);
-                cols.fixed_view_mut::<3, 1>(0, c).copy_from(&g.linear);
-                cols.fixed_view_mut::<3, 1>(3, c).copy_from(&g.angular);
+            let g = x.act_force(&f);
+            block.fixed_view_mut::<3, 1>(0, c).copy_from(&g.linear);
+            block.fixed_view_mut::<3, 1>(3, c).copy_from(&g.angular);
+        }
+        reg.body[i] = block;
+    }
+    for j in 0..n {
+        let s = kin.o_m_i[j].act_motion(&model.joints[j].subspace());
+        let s = SMatrix::<f64, 1, 6>::new(
+            s.linear.x,
+            s.linear.y,
+            s.linear.z,
+            s.angular.x,
+            s.angular.y,
+            s.angular.z,
+        );
+        for i in j..n {
+            if model.supports(j, i) {
+                let row = s * reg.body[i];
+                reg.matrix
+                    .view_mut((j, PARAMS_PER_BODY * i), (1, PARAMS_PER_BODY))
+                    .copy_from(&row);
             }
-            j = p;
         }
     }
     let f0 = PARAMS_PER_BODY * model.nbodies();

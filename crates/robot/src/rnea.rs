@@ -27,7 +27,7 @@ pub(crate) fn forward_pass(
         angular: Vector3::zeros(),
     };
     for (i, joint) in model.joints.iter().enumerate() {
-        let li = joint.placement.compose(&joint.transform(q[i]));
+        let li = joint.placement_at(q[i]);
         kin.li_m_i[i] = li;
         let s = joint.subspace();
         let qd = v.map_or(0.0, |v| v[i]);

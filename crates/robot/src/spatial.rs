@@ -10,6 +10,12 @@ pub fn skew(x: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::new(0.0, -x.z, x.y, x.z, 0.0, -x.x, -x.y, x.x, 0.0)
 }
 
+/// [a]×[b]× = b aᵀ − (a·b) 1, without forming either skew matrix.
+#[inline(always)]
+pub fn skew_product(a: &Vector3<f64>, b: &Vector3<f64>) -> Matrix3<f64> {
+    b * a.transpose() - Matrix3::identity() * a.dot(b)
+}
+
 /// A rigid placement aMb: x_a = R x_b + p.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Se3 {
@@ -279,8 +285,7 @@ impl Inertia {
     /// Rotational inertia about the centre of mass.
     pub fn i_com(&self) -> Matrix3<f64> {
         let c = self.com();
-        let s = skew(&c);
-        self.i_o + s * s * self.mass
+        self.i_o + skew_product(&c, &c) * self.mass
     }
 
     /// I · m: the momentum of a body moving with `m`.
@@ -308,12 +313,14 @@ impl Inertia {
         let r = &a_m_b.rotation;
         let p = &a_m_b.translation;
         let hr = r * self.h;
-        let sp = skew(p);
-        let sh = skew(&hr);
+        // I' = R I Rᵀ − m [p]×² − [p]×[Rh]× − [Rh]×[p]×, with the skew products in closed form.
+        let ph = p.dot(&hr);
+        let cross_terms =
+            p * hr.transpose() + hr * p.transpose() - Matrix3::identity() * (2.0 * ph);
         Inertia {
             mass: self.mass,
             h: hr + p * self.mass,
-            i_o: r * self.i_o * r.transpose() - sp * sp * self.mass - sp * sh - sh * sp,
+            i_o: r * self.i_o * r.transpose() - skew_product(p, p) * self.mass - cross_terms,
         }
     }
 

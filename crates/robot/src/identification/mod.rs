@@ -1,0 +1,20 @@
+//! Dynamic identification (Sec. 3.2, Eq. 24-26): base parameters by pivoted QR, Fourier
+//! excitation optimised for the condition number, simulated measurements with filtering, and
+//! least-squares or physically consistent estimation.
+
+mod base;
+mod excitation;
+mod fit;
+mod measure;
+mod qr;
+mod rng;
+#[cfg(feature = "sdp")]
+mod sdp;
+
+pub use base::{base_parameters, BaseParameters};
+pub use excitation::{optimize_excitation, ExcitationConfig, FourierTrajectory};
+pub use fit::{least_squares, rmse_per_joint, BaseFit};
+pub use measure::{filtfilt_butterworth2, simulate_measurements, MeasurementNoise, Samples};
+pub use rng::SeededRng;
+#[cfg(feature = "sdp")]
+pub use sdp::{physically_consistent, ConsistentFit};
