@@ -15,6 +15,16 @@ if command -v rustup >/dev/null; then
   rustup target list --installed | grep -q '^thumbv7em-none-eabihf$' || rustup target add thumbv7em-none-eabihf
 fi
 cargo --version
+# The physically consistent identification (feature `sdp`) links the system OpenBLAS.
+if ! ldconfig -p 2>/dev/null | grep -q 'libopenblas\.so '; then
+  if command -v apt-get >/dev/null && [ "$(id -u)" = 0 ]; then
+    echo "installing libopenblas-dev for the sdp feature"
+    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq libopenblas-dev >/dev/null
+  else
+    echo "libopenblas-dev is missing and cannot be installed here: install it (e.g. sudo apt-get install libopenblas-dev)" >&2
+    exit 1
+  fi
+fi
 
 step "cargo fmt --check"
 cargo fmt --all -- --check
@@ -28,6 +38,9 @@ cargo clippy -p trowel-mortar -p trowel-profile -p trowel-fpc --all-targets --lo
 
 step "cargo test --workspace"
 cargo test --workspace --locked
+
+step "robot with the sdp feature (physically consistent identification, clarabel + OpenBLAS)"
+cargo test --locked -p trowel-robot --features sdp --test identification
 
 step "property tests: 100000 hostile-input cases per property (release)"
 PROPTEST_CASES="${PROPTEST_CASES:-100000}" cargo test --release --locked -p trowel-fpc --test hostile

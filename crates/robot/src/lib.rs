@@ -21,11 +21,13 @@
 mod aba;
 pub mod arm;
 mod check;
+pub mod control;
 mod crba;
 mod data;
 mod error;
 mod friction;
 pub mod identification;
+pub mod ik;
 mod kinematics;
 mod model;
 mod regressor;
