@@ -55,6 +55,7 @@ pub struct JointController {
     feedforward: Option<(Model, Data)>,
     tau: Vec<f64>,
     effort: Vec<f64>,
+    friction_smoothing: f64,
 }
 
 impl JointController {
@@ -93,7 +94,15 @@ impl JointController {
             }),
             tau: vec![0.0; n],
             effort: model.joints.iter().map(|j| j.limits.effort).collect(),
+            friction_smoothing: 1e-3,
         })
+    }
+
+    /// The velocity (rad/s) below which the feedforward's Coulomb term is smoothed as
+    /// tanh(q̇/ε) (default 1e-3): match it to the friction model that was identified.
+    pub fn with_friction_smoothing(mut self, epsilon: f64) -> Self {
+        self.friction_smoothing = epsilon.max(0.0);
+        self
     }
 
     /// Clears the integrators.
@@ -136,7 +145,7 @@ impl JointController {
                 None => crate::rnea(model, data, r.q, r.v, r.a)?,
             };
             self.tau.copy_from_slice(tau.as_slice());
-            let fr = friction(model, data, r.v, 1e-3)?;
+            let fr = friction(model, data, r.v, self.friction_smoothing)?;
             for i in 0..n {
                 self.tau[i] += fr[i];
             }

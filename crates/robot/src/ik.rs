@@ -29,6 +29,23 @@ impl Default for IkSettings {
     }
 }
 
+/// J Jᵀ + λ² 1 into a fixed 6×6, without the dynamic transpose a product would allocate.
+fn damped_jjt(
+    j: &nalgebra::OMatrix<f64, nalgebra::U6, nalgebra::Dyn>,
+    lambda2: f64,
+) -> Matrix6<f64> {
+    let mut m = Matrix6::identity() * lambda2;
+    for k in 0..j.ncols() {
+        let c = j.column(k);
+        for r in 0..6 {
+            for s in 0..6 {
+                m[(r, s)] += c[r] * c[s];
+            }
+        }
+    }
+    m
+}
+
 /// The rotation vector of R (log map), rad.
 fn log3(r: &Matrix3<f64>) -> Vector3<f64> {
     let cos = ((r.trace() - 1.0) / 2.0).clamp(-1.0, 1.0);
@@ -81,7 +98,7 @@ pub fn inverse_kinematics(
             return Ok(it);
         }
         let j = frame_jacobian(model, data, q, frame, JacobianFrame::World)?;
-        let jjt: Matrix6<f64> = j * j.transpose() + Matrix6::identity() * settings.damping.powi(2);
+        let jjt = damped_jjt(j, settings.damping.powi(2));
         let y = jjt
             .cholesky()
             .ok_or_else(|| RobotError::Numerical("IK: singular J Jᵀ".into()))?
@@ -191,7 +208,7 @@ impl PressLine {
                      rhs: &Vector6<f64>,
                      out: &mut [f64]|
          -> Result<(), RobotError> {
-            let jjt: Matrix6<f64> = j * j.transpose() + Matrix6::identity() * 1e-10;
+            let jjt = damped_jjt(j, 1e-10);
             let y = jjt
                 .cholesky()
                 .ok_or_else(|| RobotError::Numerical("press line: singular Jacobian".into()))?

@@ -1,0 +1,260 @@
+//! PNG plots with plotters: force (measured, true, estimated, desired) and velocity over time for
+//! presses and sweeps (Fig. 9), and peak-force distributions per method for campaigns (Fig. 13).
+//! Text uses the bundled DejaVu Sans, so no system font library is needed.
+
+use crate::campaign::CampaignPress;
+use crate::press::{Method, TraceRow};
+use crate::SimError;
+use plotters::prelude::*;
+use plotters::style::FontStyle;
+use std::path::Path;
+use std::sync::Once;
+
+static FONT: Once = Once::new();
+
+fn fonts() {
+    FONT.call_once(|| {
+        // The font is valid TrueType bundled with the crate; registration cannot fail at run time.
+        let _ = plotters::style::register_font(
+            "sans-serif",
+            FontStyle::Normal,
+            include_bytes!("../assets/DejaVuSans.ttf"),
+        );
+    });
+}
+
+fn err(path: &Path, e: impl std::fmt::Display) -> SimError {
+    SimError::Output {
+        path: path.display().to_string(),
+        reason: e.to_string(),
+    }
+}
+
+/// One labelled press for [`plot_presses`].
+pub struct Series<'a> {
+    /// Legend label.
+    pub label: String,
+    /// The press's ticks.
+    pub trace: &'a [TraceRow],
+    /// Its desired peak force, N.
+    pub f_d: f64,
+}
+
+const COLORS: [RGBColor; 6] = [
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+];
+
+/// Force over time (true and measured; the estimate F_hat and F_d when one press is plotted)
+/// above velocity over time, one colour per press. Written to `path.partial` and renamed.
+pub fn plot_presses(path: &Path, title: &str, series: &[Series<'_>]) -> Result<(), SimError> {
+    fonts();
+    let tmp = path.with_extension("partial.png");
+    {
+        let root = BitMapBackend::new(&tmp, (1200, 900)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| err(path, e))?;
+        let (top, bottom) = root.split_vertically(470);
+        let t_max = series
+            .iter()
+            .filter_map(|s| s.trace.last().map(|r| r.t))
+            .fold(0.1, f64::max);
+        let f_max = series
+            .iter()
+            .flat_map(|s| s.trace.iter().map(|r| r.f_true.max(r.f_measured.min(1e3))))
+            .fold(1.0f64, f64::max)
+            .max(series.iter().map(|s| s.f_d).fold(0.0, f64::max))
+            * 1.1;
+        let v_max = series
+            .iter()
+            .flat_map(|s| s.trace.iter().map(|r| r.v * 1e3))
+            .fold(0.5f64, f64::max)
+            * 1.1;
+        let mut fc = ChartBuilder::on(&top)
+            .caption(title, ("sans-serif", 24))
+            .margin(12)
+            .x_label_area_size(36)
+            .y_label_area_size(60)
+            .build_cartesian_2d(0.0..t_max, 0.0..f_max)
+            .map_err(|e| err(path, e))?;
+        fc.configure_mesh()
+            .x_desc("time [s]")
+            .y_desc("contact force [N]")
+            .draw()
+            .map_err(|e| err(path, e))?;
+        let single = series.len() == 1;
+        for (k, s) in series.iter().enumerate() {
+            let c = COLORS[k % COLORS.len()];
+            fc.draw_series(LineSeries::new(
+                s.trace.iter().map(|r| (r.t, r.f_true)),
+                c.stroke_width(2),
+            ))
+            .map_err(|e| err(path, e))?
+            .label(if single {
+                "true force".to_string()
+            } else {
+                s.label.clone()
+            })
+            .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], c.stroke_width(2)));
+            if single {
+                let m = COLORS[1];
+                fc.draw_series(LineSeries::new(
+                    s.trace
+                        .iter()
+                        .filter(|r| r.f_measured.is_finite())
+                        .map(|r| (r.t, r.f_measured)),
+                    m.mix(0.6),
+                ))
+                .map_err(|e| err(path, e))?
+                .label("measured (compensated)")
+                .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], m));
+                let e = COLORS[2];
+                fc.draw_series(LineSeries::new(
+                    s.trace
+                        .iter()
+                        .filter_map(|r| r.f_hat.map(|f| (r.t, f.min(f_max)))),
+                    e.stroke_width(2),
+                ))
+                .map_err(|e| err(path, e))?
+                .label("estimated peak F_hat")
+                .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], e));
+            }
+            let d = if single { COLORS[3] } else { c };
+            fc.draw_series(DashedLineSeries::new(
+                [(0.0, s.f_d), (t_max, s.f_d)],
+                6,
+                4,
+                d.into(),
+            ))
+            .map_err(|e| err(path, e))?;
+        }
+        fc.configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .position(SeriesLabelPosition::UpperLeft)
+            .draw()
+            .map_err(|e| err(path, e))?;
+        let mut vc = ChartBuilder::on(&bottom)
+            .margin(12)
+            .x_label_area_size(36)
+            .y_label_area_size(60)
+            .build_cartesian_2d(0.0..t_max, 0.0..v_max)
+            .map_err(|e| err(path, e))?;
+        vc.configure_mesh()
+            .x_desc("time [s]")
+            .y_desc("velocity [mm/s]")
+            .draw()
+            .map_err(|e| err(path, e))?;
+        for (k, s) in series.iter().enumerate() {
+            let c = COLORS[k % COLORS.len()];
+            vc.draw_series(LineSeries::new(
+                s.trace.iter().map(|r| (r.t, r.v * 1e3)),
+                c.stroke_width(2),
+            ))
+            .map_err(|e| err(path, e))?;
+        }
+        root.present().map_err(|e| err(path, e))?;
+    }
+    std::fs::rename(&tmp, path).map_err(|e| err(path, e))
+}
+
+/// Peak-force distributions per method (reachable, fault-free presses), one panel per desired
+/// force: the spread the paper's Fig. 13 and Table 3 compare.
+pub fn plot_campaign(
+    path: &Path,
+    presses: &[CampaignPress],
+    methods: &[Method],
+    forces: &[f64],
+) -> Result<(), SimError> {
+    fonts();
+    let tmp = path.with_extension("partial.png");
+    {
+        let root =
+            BitMapBackend::new(&tmp, (1400, 360 * forces.len().max(1) as u32)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| err(path, e))?;
+        let panels = root.split_evenly((forces.len().max(1), 1));
+        for (panel, &f_d) in panels.iter().zip(forces) {
+            let vals = |m: Method| -> Vec<f64> {
+                presses
+                    .iter()
+                    .filter(|p| {
+                        p.reachable
+                            && p.summary.faults.is_empty()
+                            && p.summary.method == m
+                            && p.summary.f_d_n == f_d
+                    })
+                    .map(|p| p.summary.f_max_n)
+                    .collect()
+            };
+            let all: Vec<f64> = methods.iter().flat_map(|&m| vals(m)).collect();
+            let lo = all.iter().cloned().fold(f_d, f64::min) - 0.2;
+            let hi = all.iter().cloned().fold(f_d, f64::max) + 0.2;
+            let bins = 60usize;
+            let width = (hi - lo) / bins as f64;
+            let counts = |v: &[f64]| -> Vec<u32> {
+                let mut c = vec![0u32; bins];
+                for x in v {
+                    c[(((x - lo) / width) as usize).min(bins - 1)] += 1;
+                }
+                c
+            };
+            let peak = methods
+                .iter()
+                .map(|&m| counts(&vals(m)).into_iter().max().unwrap_or(0))
+                .max()
+                .unwrap_or(1)
+                .max(1);
+            let mut chart = ChartBuilder::on(panel)
+                .caption(format!("peak force, F_d = {f_d} N"), ("sans-serif", 20))
+                .margin(10)
+                .x_label_area_size(34)
+                .y_label_area_size(50)
+                .build_cartesian_2d(lo..hi, 0u32..peak + 1)
+                .map_err(|e| err(path, e))?;
+            chart
+                .configure_mesh()
+                .x_desc("peak contact force [N]")
+                .y_desc("bricks")
+                .draw()
+                .map_err(|e| err(path, e))?;
+            for (k, &m) in methods.iter().enumerate() {
+                let c = COLORS[k % COLORS.len()];
+                let cs = counts(&vals(m));
+                chart
+                    .draw_series(
+                        cs.iter()
+                            .enumerate()
+                            .filter(|(_, &n)| n > 0)
+                            .map(|(i, &n)| {
+                                let x0 = lo + i as f64 * width;
+                                Rectangle::new([(x0, 0), (x0 + width, n)], c.mix(0.5).filled())
+                            }),
+                    )
+                    .map_err(|e| err(path, e))?
+                    .label(m.name())
+                    .legend(move |(x, y)| {
+                        Rectangle::new([(x, y - 5), (x + 15, y + 5)], c.mix(0.5).filled())
+                    });
+            }
+            chart
+                .draw_series(DashedLineSeries::new(
+                    [(f_d, 0), (f_d, peak + 1)],
+                    6,
+                    4,
+                    BLACK.into(),
+                ))
+                .map_err(|e| err(path, e))?;
+            chart
+                .configure_series_labels()
+                .background_style(WHITE.mix(0.8))
+                .border_style(BLACK)
+                .draw()
+                .map_err(|e| err(path, e))?;
+        }
+        root.present().map_err(|e| err(path, e))?;
+    }
+    std::fs::rename(&tmp, path).map_err(|e| err(path, e))
+}

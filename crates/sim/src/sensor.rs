@@ -1,0 +1,215 @@
+//! The wrist load cell along the press axis (Sec. 3.1): 0.08 N resolution, noise, bias, an
+//! optional 100 Hz rate, injectable faults, zero calibration before contact, payload gravity
+//! calibration from static poses, and inertial compensation F_c = F_e − F_i (Eq. 14).
+
+use crate::scenario::{FaultKind, Scenario};
+use trowel_robot::identification::SeededRng;
+
+/// The load cell and its driver (watchdog, zero offset).
+#[derive(Debug, Clone)]
+pub struct LoadCell {
+    resolution: f64,
+    noise: f64,
+    bias: f64,
+    period: f64,
+    faults: Vec<crate::scenario::FaultSpec>,
+    rng: SeededRng,
+    held: f64,
+    last_sample_t: f64,
+    zero: f64,
+    zero_sum: f64,
+    zero_count: u32,
+}
+
+impl LoadCell {
+    /// A cell with the scenario's resolution, noise, bias, rate and faults.
+    pub fn new(s: &Scenario, seed: u64) -> Self {
+        Self {
+            resolution: s.sensor_resolution_n,
+            noise: s.sensor_noise_n,
+            bias: s.sensor_bias_n,
+            period: 1.0 / s.sensor_rate_hz,
+            faults: s.faults.clone(),
+            rng: SeededRng::new(seed),
+            held: f64::NAN,
+            last_sample_t: f64::NEG_INFINITY,
+            zero: 0.0,
+            zero_sum: 0.0,
+            zero_count: 0,
+        }
+    }
+
+    /// The raw reading at time `t` of the force `f` (N, compression positive) on the cell:
+    /// sampled at the cell's rate and held in between, quantised, with noise, bias and faults.
+    /// A dropout stops new samples; the driver's watchdog turns a reading older than three
+    /// periods into NaN, which the controller treats as a fault.
+    pub fn read(&mut self, t: f64, f: f64) -> f64 {
+        let mut drift = 0.0;
+        let mut dropped = false;
+        for fault in &self.faults {
+            let active = t >= fault.at_s && t < fault.at_s + fault.duration_s.max(1e-9);
+            match fault.kind {
+                FaultKind::Dropout if active => dropped = true,
+                FaultKind::Drift if t >= fault.at_s => {
+                    drift += fault.magnitude_n * (t - fault.at_s).min(fault.duration_s.max(0.0))
+                }
+                _ => {}
+            }
+        }
+        if !dropped && t - self.last_sample_t >= self.period - 1e-12 {
+            let raw = f + self.bias + drift + self.noise * self.rng.gauss();
+            self.held = if self.resolution > 0.0 {
+                (raw / self.resolution).round() * self.resolution
+            } else {
+                raw
+            };
+            self.last_sample_t = t;
+        }
+        if t - self.last_sample_t > 3.0 * self.period + 1e-12 {
+            return f64::NAN;
+        }
+        let mut out = self.held;
+        for fault in &self.faults {
+            let this_tick = t >= fault.at_s && t < fault.at_s + 1e-3 + 1e-12;
+            match fault.kind {
+                FaultKind::Spike if this_tick => out = fault.magnitude_n,
+                FaultKind::Nan if this_tick => out = f64::NAN,
+                _ => {}
+            }
+        }
+        out
+    }
+
+    /// Adds one no-contact reading to the zero calibration.
+    pub fn calibrate_zero(&mut self, reading: f64) {
+        if reading.is_finite() {
+            self.zero_sum += reading;
+            self.zero_count += 1;
+            self.zero = self.zero_sum / self.zero_count as f64;
+        }
+    }
+
+    /// The compensated contact force F_c = reading − zero − m a (Eq. 14), with `payload_mass`
+    /// (kg) below the cell accelerating at `accel` (m/s²) along the press axis.
+    pub fn contact_force(&self, reading: f64, payload_mass: f64, accel: f64) -> f64 {
+        reading - self.zero - payload_mass * accel
+    }
+}
+
+/// Payload calibration from static poses, as integrators do for wrist sensors: readings
+/// r_i = −m g_i + c at poses where gravity has component g_i (m/s²) along the cell axis; returns
+/// (m, c) by least squares. Needs two poses with different g_i.
+pub fn calibrate_payload(poses: &[(f64, f64)]) -> Option<(f64, f64)> {
+    let n = poses.len() as f64;
+    if poses.len() < 2 {
+        return None;
+    }
+    let (sg, sr) = poses
+        .iter()
+        .fold((0.0, 0.0), |(a, b), (g, r)| (a + g, b + r));
+    let (mg, mr) = (sg / n, sr / n);
+    let (sgg, sgr) = poses.iter().fold((0.0, 0.0), |(a, b), (g, r)| {
+        (a + (g - mg).powi(2), b + (g - mg) * (r - mr))
+    });
+    if sgg <= 1e-12 {
+        return None;
+    }
+    let slope = sgr / sgg;
+    Some((-slope, mr - slope * mg))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::{FaultSpec, Scenario};
+
+    fn quiet(s: Scenario) -> LoadCell {
+        LoadCell::new(
+            &Scenario {
+                sensor_noise_n: 0.0,
+                sensor_bias_n: 0.0,
+                ..s
+            },
+            1,
+        )
+    }
+
+    #[test]
+    fn readings_are_quantised_to_the_resolution() {
+        let mut cell = quiet(Scenario::default());
+        assert_eq!(cell.read(0.0, 1.23), 0.08 * 15.0);
+        assert!((cell.read(0.001, 8.0) - 8.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_100_hz_cell_holds_between_samples_and_the_watchdog_catches_a_dropout() {
+        let mut cell = quiet(Scenario {
+            sensor_rate_hz: 100.0,
+            sensor_resolution_n: 0.0,
+            ..Scenario::default()
+        });
+        assert_eq!(cell.read(0.0, 1.0), 1.0);
+        assert_eq!(
+            cell.read(0.005, 2.0),
+            1.0,
+            "held until the next 10 ms sample"
+        );
+        assert_eq!(cell.read(0.010, 3.0), 3.0);
+        let dropout = FaultSpec {
+            kind: crate::scenario::FaultKind::Dropout,
+            at_s: 0.1,
+            duration_s: 0.1,
+            magnitude_n: 0.0,
+        };
+        let mut cell = quiet(Scenario {
+            faults: vec![dropout],
+            sensor_resolution_n: 0.0,
+            ..Scenario::default()
+        });
+        assert_eq!(cell.read(0.099, 1.0), 1.0);
+        assert!(
+            cell.read(0.102, 1.0).is_finite(),
+            "stale but within three periods"
+        );
+        assert!(
+            cell.read(0.104, 1.0).is_nan(),
+            "older than three periods: the watchdog reports it"
+        );
+    }
+
+    #[test]
+    fn zero_calibration_and_inertial_compensation_recover_the_contact_force() {
+        let mut cell = LoadCell::new(
+            &Scenario {
+                sensor_noise_n: 0.0,
+                sensor_resolution_n: 0.0,
+                sensor_bias_n: 0.7,
+                ..Scenario::default()
+            },
+            2,
+        );
+        let m = 0.56;
+        for k in 0..10 {
+            let r = cell.read(k as f64 * 1e-3, -m * 9.81);
+            cell.calibrate_zero(r);
+        }
+        // In contact, accelerating at 0.05 m/s²: F_cell = F + m (a − g) (Eq. 14).
+        let r = cell.read(0.02, 5.0 + m * (0.05 - 9.81));
+        assert!((cell.contact_force(r, m, 0.05) - 5.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn payload_calibration_recovers_mass_and_bias() {
+        let (m, c) = (0.5634, 0.21);
+        let poses: Vec<(f64, f64)> = [-9.81, -7.0, 0.0, 4.0, 9.81]
+            .iter()
+            .map(|&g| (g, -m * g + c))
+            .collect();
+        let (mf, cf) = calibrate_payload(&poses).unwrap();
+        assert!((mf - m).abs() < 1e-12 && (cf - c).abs() < 1e-12);
+        assert!(
+            calibrate_payload(&[(9.81, 1.0), (9.81, 1.1)]).is_none(),
+            "one orientation cannot separate mass from bias"
+        );
+    }
+}

@@ -1,0 +1,149 @@
+//! The `trowel` binary at the process boundary: paper numbers out, one clear error line and a
+//! non-zero exit on bad input, and no half-written output file.
+
+use std::process::{Command, Output};
+
+fn trowel(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_trowel"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn json(out: &Output) -> serde_json::Value {
+    assert!(
+        out.status.success(),
+        "stderr: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("one JSON object")
+}
+
+fn fails_with(args: &[&str], needle: &str) {
+    let out = trowel(args);
+    assert_eq!(out.status.code(), Some(2), "{args:?} should fail");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains(needle),
+        "{args:?}: stderr {err:?} lacks {needle:?}"
+    );
+    assert!(
+        out.stdout.is_empty(),
+        "{args:?} printed output despite failing"
+    );
+}
+
+#[test]
+fn reach_prints_the_papers_range() {
+    let v = json(&trowel(&["reach", "--json"]));
+    assert_eq!(
+        format!(
+            "{:.2} {:.2}",
+            v["f_low_n"].as_f64().unwrap(),
+            v["f_high_n"].as_f64().unwrap()
+        ),
+        "5.96 9.73"
+    );
+    // A thicker layer: by hand F_low = 3.25·2.2 + 0.305·(0.2·(2.2 − 0.0048 − 0.0002) + 0.992/300 + 0.008/300).
+    let v = json(&trowel(&["reach", "--json", "--thickness-mm", "2.7"]));
+    let low = 3.25 * 2.2 + 0.305 * (0.2 * (2.2 - 0.005) + 1.0 / 300.0);
+    assert!((v["f_low_n"].as_f64().unwrap() - low).abs() < 1e-9);
+}
+
+#[test]
+fn feedforward_solves_or_names_the_range() {
+    let v = json(&trowel(&["feedforward", "--force-n", "8", "--json"]));
+    assert!((v["f_hat_n"].as_f64().unwrap() - 8.0).abs() < 1e-9);
+    let v_s = v["v_s_mm_s"].as_f64().unwrap();
+    assert!(v_s > 1.0 && v_s < 8.0);
+    fails_with(
+        &["feedforward", "--force-n", "10"],
+        "outside the reachable range [5.9605, 9.7327] N",
+    );
+}
+
+#[test]
+fn press_reports_what_the_issue_names() {
+    let v = json(&trowel(&[
+        "press",
+        "--method",
+        "feedback",
+        "--force-n",
+        "8",
+        "--brick-thickness-mm",
+        "2.6",
+        "--json",
+    ]));
+    for key in [
+        "f_max_n",
+        "position_error_mm",
+        "final_velocity_mm_s",
+        "duration_s",
+        "faults",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    assert!((v["f_max_n"].as_f64().unwrap() - 8.0).abs() < 0.08);
+}
+
+#[test]
+fn bad_input_is_one_line_and_a_non_zero_exit() {
+    fails_with(
+        &["reach", "--thickness-mm", "-1"],
+        "invalid thickness_mm = -1",
+    );
+    fails_with(&["reach", "--gap-mm", "3"], "invalid gap_mm = 3");
+    fails_with(&["reach", "--vmin-mm-s", "9"], "v_min");
+    let out = trowel(&["press", "--method", "sideways"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("invalid value 'sideways'"));
+    fails_with(&["urdf", "/nonexistent/arm.urdf"], "cannot read URDF file");
+    let dir = std::env::temp_dir().join(format!("trowel-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let bad = dir.join("bad.urdf");
+    std::fs::write(&bad, r#"<robot name="r"><link name="a"/><joint name="j" type="floating"><parent link="a"/><child link="b"/></joint><link name="b"/></robot>"#).unwrap();
+    fails_with(
+        &["urdf", bad.to_str().unwrap()],
+        "joint `j` has unsupported type `floating`",
+    );
+    fails_with(
+        &["press", "--mcap", "/nonexistent/dir/run.mcap"],
+        "cannot write /nonexistent/dir/run.mcap",
+    );
+    fails_with(&["campaign", "--runs", "0"], "invalid runs = 0");
+}
+
+#[test]
+fn urdf_lists_the_shipped_arm() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../robot/assets/arm6.urdf");
+    let v = json(&trowel(&["urdf", path, "--json"]));
+    assert_eq!(v["dof"], 6);
+    assert!((v["total_mass_kg"].as_f64().unwrap() - 9.55).abs() < 1e-9);
+    assert_eq!(v["joints"][2]["effort"], 60.0);
+}
+
+#[test]
+fn outputs_appear_only_when_complete() {
+    let dir = std::env::temp_dir().join(format!("trowel-out-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mcap = dir.join("press.mcap");
+    let png = dir.join("press.png");
+    let out = trowel(&[
+        "press",
+        "--plant",
+        "axis",
+        "--mcap",
+        mcap.to_str().unwrap(),
+        "--plot",
+        png.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(mcap.exists() && png.exists());
+    assert!(!dir.join("press.mcap.partial").exists());
+    let bytes = std::fs::read(&png).unwrap();
+    assert_eq!(&bytes[1..4], b"PNG");
+}

@@ -1,0 +1,189 @@
+//! The results the issue names, on reduced runs: Fig. 9 on the axis plant, and on the arm plant
+//! with sensor noise the Table 3 comparison (feedback within 1 % and 0.1 N std, the other two
+//! several times more spread, all within 0.02 mm of x_d).
+
+use trowel_sim::campaign::{run_campaign, CampaignSpec};
+use trowel_sim::press::{run_press, BrickSpec, Method};
+use trowel_sim::scenario::{PlantKind, Scenario, ThicknessDistribution};
+
+fn brick(s: &Scenario, mm: f64) -> BrickSpec {
+    BrickSpec {
+        index: 0,
+        thickness: mm * 1e-3,
+        mortar: s.mortar().unwrap(),
+        seed: 3,
+    }
+}
+
+#[test]
+fn fig9_on_the_axis_plant_with_the_load_cell() {
+    let s = Scenario {
+        plant: PlantKind::Axis,
+        ..Scenario::default()
+    };
+    for (f_d, l) in [
+        (8.0, 2.3),
+        (8.0, 2.5),
+        (8.0, 2.7),
+        (6.0, 2.3),
+        (7.0, 2.3),
+        (9.0, 2.3),
+    ] {
+        let (r, _) = run_press(&s, Method::Feedback, f_d, &brick(&s, l), false).unwrap();
+        assert!(
+            (r.f_max_n - f_d).abs() <= 0.01 * f_d,
+            "F_d {f_d} at {l} mm: {}",
+            r.f_max_n
+        );
+        assert!(r.position_error_mm.abs() <= 1e-3 && r.final_velocity_mm_s == 0.0 && r.completed);
+    }
+}
+
+#[test]
+fn arm_campaign_reproduces_table_3() {
+    let s = Scenario {
+        plant: PlantKind::Arm,
+        ..Scenario::default()
+    };
+    let spec = CampaignSpec {
+        methods: vec![Method::Constant, Method::Feedforward, Method::Feedback],
+        forces_n: vec![7.5, 9.0],
+        runs: 8,
+    };
+    let (cells, _) = run_campaign(&s, &spec, false, &|| {}).unwrap();
+    let get = |m: Method, f: f64| {
+        cells
+            .iter()
+            .find(|c| c.method == m && c.f_d_n == f)
+            .unwrap()
+    };
+    for f in [7.5, 9.0] {
+        let fb = get(Method::Feedback, f);
+        assert_eq!(fb.unreachable + fb.faults, 0);
+        assert!(
+            fb.rel_error_mean_pct < 1.0,
+            "feedback {f} N: {} %",
+            fb.rel_error_mean_pct
+        );
+        assert!(
+            fb.f_max_std_n < 0.1,
+            "feedback {f} N: std {}",
+            fb.f_max_std_n
+        );
+        for m in [Method::Constant, Method::Feedforward] {
+            let other = get(m, f);
+            assert!(
+                other.f_max_std_n > 3.0 * fb.f_max_std_n,
+                "{m:?} std {} vs feedback {}",
+                other.f_max_std_n,
+                fb.f_max_std_n
+            );
+        }
+        for m in [Method::Constant, Method::Feedforward, Method::Feedback] {
+            assert!(
+                get(m, f).position_error_max_mm < 0.02,
+                "{m:?} position error {}",
+                get(m, f).position_error_max_mm
+            );
+        }
+    }
+}
+
+#[test]
+fn a_brick_outside_its_own_reach_is_counted_not_averaged() {
+    // 2.7 mm of mortar: even the slowest press gives about 7.2 N, so F_d = 7 N is unreachable.
+    let s = Scenario {
+        plant: PlantKind::Axis,
+        thickness_distribution: ThicknessDistribution::Fixed,
+        thickness_mm: 2.7,
+        thickness_max_mm: 2.7,
+        ..Scenario::default()
+    };
+    let spec = CampaignSpec {
+        methods: vec![Method::Feedback],
+        forces_n: vec![7.0, 8.0],
+        runs: 3,
+    };
+    let (cells, presses) = run_campaign(&s, &spec, false, &|| {}).unwrap();
+    assert_eq!(cells[0].unreachable, 3);
+    assert!(cells[0].f_max_mean_n.is_nan());
+    assert_eq!(cells[1].unreachable, 0);
+    assert!(presses
+        .iter()
+        .filter(|p| p.summary.f_d_n == 7.0)
+        .all(|p| p.summary.unreachable.is_some()));
+}
+
+#[test]
+fn campaigns_are_bit_identical_whatever_the_thread_count() {
+    let s = Scenario {
+        plant: PlantKind::Axis,
+        sensor_noise_n: 0.05,
+        mortar_mismatch: 0.1,
+        ..Scenario::default()
+    };
+    let spec = CampaignSpec {
+        methods: vec![Method::Feedback, Method::Feedforward],
+        forces_n: vec![8.0],
+        runs: 12,
+    };
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        let (cells, _) = pool
+            .install(|| run_campaign(&s, &spec, false, &|| {}))
+            .unwrap();
+        serde_json::to_string(&cells).unwrap()
+    };
+    assert_eq!(run(1), run(2));
+    let other_seed = Scenario {
+        seed: 2,
+        ..s.clone()
+    };
+    let (cells, _) = run_campaign(&other_seed, &spec, false, &|| {}).unwrap();
+    assert_ne!(
+        serde_json::to_string(&cells).unwrap(),
+        run(1),
+        "the seed must matter"
+    );
+}
+
+#[test]
+fn sensor_faults_end_in_a_reported_safe_stop() {
+    use trowel_sim::scenario::{FaultKind, FaultSpec};
+    for (kind, magnitude) in [
+        (FaultKind::Nan, 0.0),
+        (FaultKind::Dropout, 0.0),
+        (FaultKind::Spike, 50.0),
+    ] {
+        let fault = FaultSpec {
+            kind,
+            at_s: 0.6,
+            duration_s: 0.05,
+            magnitude_n: magnitude,
+        };
+        let s = Scenario {
+            plant: PlantKind::Axis,
+            faults: vec![fault],
+            ..Scenario::default()
+        };
+        let (r, _) = run_press(&s, Method::Feedback, 8.0, &brick(&s, 2.5), false).unwrap();
+        assert!(!r.completed, "{kind:?}");
+        assert_eq!(r.faults.len(), 1, "{kind:?}: {:?}", r.faults);
+        assert_eq!(r.final_velocity_mm_s, 0.0);
+        assert!(r.position_error_mm < 0.0, "stopped short of the target");
+    }
+}
+
+#[test]
+fn the_papers_100_hz_load_cell_still_reaches_the_force() {
+    let s = Scenario {
+        plant: PlantKind::Axis,
+        sensor_rate_hz: 100.0,
+        ..Scenario::default()
+    };
+    let (r, _) = run_press(&s, Method::Feedback, 8.0, &brick(&s, 2.5), false).unwrap();
+    assert!((r.f_max_n - 8.0).abs() < 0.02 * 8.0, "{}", r.f_max_n);
+}
