@@ -53,7 +53,9 @@ cargo build --release --locked --target thumbv7em-none-eabihf -p trowel-mortar -
 step "benchmarks compile (they are run by hand: see docs/BENCHMARKS.md)"
 cargo bench --workspace --locked --no-run
 
-step "main job smoke run"
-cargo run --release --locked -q -p trowel-fpc --example fig9
+step "main job smoke run (a reduced campaign on the arm plant, with its MCAP log and plot)"
+cargo run --release --locked -q -p trowel-fpc --example fig9 >/dev/null
+cargo run --release --locked -q -p trowel-sim -- campaign --runs 3 --mcap target/smoke-campaign.mcap --plot target/smoke-campaign.png
+test -s target/smoke-campaign.mcap && test -s target/smoke-campaign.png
 
 printf '\nall checks passed\n'

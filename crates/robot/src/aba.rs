@@ -1,9 +1,36 @@
 //! The articulated-body algorithm: forward dynamics q̈ = M⁻¹ (τ − C q̇ − g) in O(n).
 
 use crate::check;
-use crate::spatial::Motion;
+use crate::spatial::{skew, Force, Motion, Se3};
 use crate::{Data, Model, RobotError};
-use nalgebra::{DVector, Vector3, Vector6};
+use nalgebra::{DVector, Matrix3, Matrix6, Vector3, Vector6};
+
+/// Xᵀ I X for the motion transform X = [[Rᵀ, −Rᵀ[p]×], [0, Rᵀ]] of `li_m_i`: the articulated
+/// inertia carried to the parent frame, by 3×3 blocks (a third of the work of two 6×6 products).
+#[inline(always)]
+fn to_parent(li_m_i: &Se3, ia: &Matrix6<f64>) -> Matrix6<f64> {
+    let r = &li_m_i.rotation;
+    let rt = r.transpose();
+    let s = skew(&li_m_i.translation);
+    let a: Matrix3<f64> = ia.fixed_view::<3, 3>(0, 0).into_owned();
+    let b: Matrix3<f64> = ia.fixed_view::<3, 3>(0, 3).into_owned();
+    let bt: Matrix3<f64> = ia.fixed_view::<3, 3>(3, 0).into_owned();
+    let c: Matrix3<f64> = ia.fixed_view::<3, 3>(3, 3).into_owned();
+    // Y = I X, then Xᵀ Y = [[R Y11, R Y12], [S R Y11 + R Y21, S R Y12 + R Y22]].
+    let y11 = a * rt;
+    let y21 = bt * rt;
+    let y12 = b * rt - y11 * s;
+    let y22 = c * rt - y21 * s;
+    let (ry11, ry12) = (r * y11, r * y12);
+    let mut out = Matrix6::zeros();
+    out.fixed_view_mut::<3, 3>(0, 0).copy_from(&ry11);
+    out.fixed_view_mut::<3, 3>(0, 3).copy_from(&ry12);
+    out.fixed_view_mut::<3, 3>(3, 0)
+        .copy_from(&(s * ry11 + r * y21));
+    out.fixed_view_mut::<3, 3>(3, 3)
+        .copy_from(&(s * ry12 + r * y22));
+    out
+}
 
 /// Forward dynamics q̈ = ABA(q, q̇, τ) (each length nv) into `data.aba.ddq`.
 pub fn aba<'a>(
@@ -52,10 +79,10 @@ pub fn aba<'a>(
         if let Some(p) = joint.parent {
             let ia = w.ia[i] - u_vec * (u_vec.transpose() / d);
             let pa = w.pa[i] + ia * w.c[i].to_vector() + u_vec * (u / d);
-            let x = kin.li_m_i[i].act_inv_motion_matrix();
-            let xt = x.transpose();
-            w.ia[p] += xt * ia * x;
-            w.pa[p] += xt * pa;
+            let contribution = to_parent(&kin.li_m_i[i], &ia);
+            w.ia[p] += contribution;
+            let f = kin.li_m_i[i].act_force(&Force::from_vector(&pa));
+            w.pa[p] += f.to_vector();
         }
     }
     // Pass 3: accelerations, base to leaves (the base accelerates at −g).

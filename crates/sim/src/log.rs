@@ -142,21 +142,34 @@ impl McapLog {
             .map_err(|e| out_err(&self.path, e))
     }
 
-    /// Writes a press: force and state every tick, joints, /tf and /scene every `decimate` ticks,
-    /// events and the summary, on the timeline after the previous press.
+    /// Writes a press on the timeline after the previous one: force and state every
+    /// `every.0` ticks, joints, /tf and /scene every `every.1` ticks, stage events, faults and
+    /// the summary. A single press logs (1, 10); a campaign (10, 50) keeps files small.
     pub fn write_press(
         &mut self,
         brick: u64,
         trace: &[TraceRow],
         summary: &PressSummary,
         model: Option<&Model>,
-        decimate: usize,
+        every: (usize, usize),
     ) -> Result<(), SimError> {
+        let (every_force, decimate) = (every.0.max(1), every.1.max(1));
         let t0 = self.timeline_s;
         let mut data = model.map(Data::new);
         let mut last_stage = "";
         for (k, row) in trace.iter().enumerate() {
             let t = t0 + row.t;
+            if row.stage != last_stage {
+                self.write(
+                    "/events",
+                    t,
+                    &json!({"brick": brick, "kind": "stage", "detail": row.stage}),
+                )?;
+                last_stage = row.stage;
+            }
+            if k % every_force != 0 {
+                continue;
+            }
             self.write("/press/force", t, &json!({"brick": brick, "measured_n": finite(row.f_measured), "true_n": row.f_true, "estimated_n": row.f_hat, "desired_n": summary.f_d_n}))?;
             self.write("/press/state", t, &json!({"brick": brick, "x_mm": row.x * 1e3, "v_mm_s": row.v * 1e3, "x_ref_mm": row.x_ref * 1e3, "v_ref_mm_s": row.v_ref * 1e3, "a_ref_mm_s2": row.a_ref * 1e3, "stage": row.stage}))?;
             if row.stage != last_stage {

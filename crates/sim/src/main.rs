@@ -297,7 +297,7 @@ fn press_cmd(a: &PressArgs) -> Result<(), SimError> {
             PlantKind::Arm => Some(trowel_robot::arm::model_with_brick()?.0),
             PlantKind::Axis => None,
         };
-        log.write_press(0, &trace, &summary, model.as_ref(), 10)?;
+        log.write_press(0, &trace, &summary, model.as_ref(), (1, 10))?;
     }
     if let Some(log) = log {
         log.finish()?;
@@ -416,7 +416,7 @@ fn campaign_cmd(a: &CampaignArgs) -> Result<(), SimError> {
             PlantKind::Axis => None,
         };
         for p in &presses {
-            log.write_press(p.brick, &p.trace, &p.summary, model.as_ref(), 10)?;
+            log.write_press(p.brick, &p.trace, &p.summary, model.as_ref(), (10, 50))?;
         }
     }
     if let Some(log) = log {
@@ -489,7 +489,7 @@ fn sweep_cmd(a: &SweepArgs) -> Result<(), SimError> {
         };
         let (summary, trace) = run_press(&s, Method::Feedback, f_d, &brick, true)?;
         if let Some(log) = log.as_mut() {
-            log.write_press(k as u64, &trace, &summary, None, 10)?;
+            log.write_press(k as u64, &trace, &summary, None, (1, 10))?;
         }
         runs.push((f_d, l, summary, trace));
     }

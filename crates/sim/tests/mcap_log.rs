@@ -29,7 +29,7 @@ fn a_campaign_log_reads_back_complete() {
     let mut log = McapLog::create(&path).unwrap();
     let model = trowel_robot::arm::model_with_brick().unwrap().0;
     for p in &presses {
-        log.write_press(p.brick, &p.trace, &p.summary, Some(&model), 10)
+        log.write_press(p.brick, &p.trace, &p.summary, Some(&model), (1, 10))
             .unwrap();
     }
     log.finish().unwrap();
