@@ -58,4 +58,15 @@ cargo run --release --locked -q -p trowel-fpc --example fig9 >/dev/null
 cargo run --release --locked -q -p trowel-sim -- campaign --runs 3 --mcap target/smoke-campaign.mcap --plot target/smoke-campaign.png
 test -s target/smoke-campaign.mcap && test -s target/smoke-campaign.png
 
+step "python: pip install ./bindings/python into a virtual environment, then pytest"
+PY="${PYTHON:-python3}"
+VENV="$PWD/target/venv"
+[ -x "$VENV/bin/python" ] || "$PY" -m venv "$VENV"
+"$VENV/bin/python" -m pip install -q --upgrade pip
+"$VENV/bin/python" -m pip install -q maturin pytest hypothesis numpy matplotlib
+# The wheel builds with cargo; sharing the workspace target directory reuses the release build.
+CARGO_TARGET_DIR="$PWD/target" "$VENV/bin/python" -m pip install -q --force-reinstall --no-deps ./bindings/python
+(cd bindings/python && TROWEL_BIN="$PWD/../../target/release/trowel" "$VENV/bin/python" -m pytest -q tests)
+"$VENV/bin/python" -m pytest -q --doctest-modules --pyargs trowel
+
 printf '\nall checks passed\n'

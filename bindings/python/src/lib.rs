@@ -1,0 +1,29 @@
+//! The `trowel._trowel` extension: one-line delegations to the Rust crates, numpy in and out.
+//! Errors map onto `trowel.TrowelError` (a `ValueError`) in `errors.rs`.
+#![forbid(unsafe_code)]
+#![allow(missing_docs)] // Python-facing: documented in python/trowel/_trowel.pyi.
+
+mod errors;
+mod mortar;
+mod press;
+mod robot;
+
+use pyo3::prelude::*;
+
+#[pymodule]
+fn _trowel(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("TrowelError", m.py().get_type::<errors::TrowelError>())?;
+    m.add_class::<mortar::IdentifiedMortar>()?;
+    m.add_class::<mortar::HuntCrossleyMortar>()?;
+    m.add_class::<mortar::MortarRls>()?;
+    m.add_function(wrap_pyfunction!(mortar::fit_mortar_arrays, m)?)?;
+    m.add_class::<press::Profile>()?;
+    m.add_function(wrap_pyfunction!(press::reachability, m)?)?;
+    m.add_function(wrap_pyfunction!(press::feedforward, m)?)?;
+    m.add_class::<press::PressController>()?;
+    m.add_function(wrap_pyfunction!(press::simulate_press, m)?)?;
+    m.add_function(wrap_pyfunction!(press::campaign, m)?)?;
+    m.add_class::<robot::Robot>()?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}

@@ -1,0 +1,209 @@
+//! Mortar models, least-squares fit and RLS (trowel-mortar).
+
+use crate::errors::{bad, to_py};
+use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
+use pyo3::prelude::*;
+use trowel_mortar::identify::{RecursiveLeastSquares, StreamingLeastSquares};
+use trowel_mortar::{Identified, LinearInParams, MortarModel};
+
+fn pair<'a>(
+    p: &'a PyReadonlyArray1<'_, f64>,
+    v: &'a PyReadonlyArray1<'_, f64>,
+) -> PyResult<(&'a [f64], &'a [f64])> {
+    let (p, v) = (p.as_slice().map_err(to_py)?, v.as_slice().map_err(to_py)?);
+    if p.len() != v.len() {
+        return Err(bad(format!(
+            "p and v must have the same length, got {} and {}",
+            p.len(),
+            v.len()
+        )));
+    }
+    Ok((p, v))
+}
+
+/// The identified model F = (a v + b) p (Eq. 28), SI units.
+#[pyclass(module = "trowel._trowel", frozen)]
+#[derive(Clone)]
+pub struct IdentifiedMortar {
+    pub(crate) model: Identified<f64>,
+}
+
+#[pymethods]
+impl IdentifiedMortar {
+    #[new]
+    fn new(a: f64, b: f64) -> PyResult<Self> {
+        Ok(Self {
+            model: Identified::new(a, b).map_err(to_py)?,
+        })
+    }
+    #[staticmethod]
+    fn paper() -> Self {
+        Self {
+            model: Identified::paper(),
+        }
+    }
+    #[getter]
+    fn a(&self) -> f64 {
+        self.model.a()
+    }
+    #[getter]
+    fn b(&self) -> f64 {
+        self.model.b()
+    }
+    fn force<'py>(
+        &self,
+        py: Python<'py>,
+        p: PyReadonlyArray1<'py, f64>,
+        v: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let (p, v) = pair(&p, &v)?;
+        Ok(p.iter()
+            .zip(v)
+            .map(|(&p, &v)| self.model.force(p, v))
+            .collect::<Vec<_>>()
+            .into_pyarray(py))
+    }
+    fn dfdp<'py>(
+        &self,
+        py: Python<'py>,
+        p: PyReadonlyArray1<'py, f64>,
+        v: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let (p, v) = pair(&p, &v)?;
+        Ok(p.iter()
+            .zip(v)
+            .map(|(&p, &v)| self.model.dfdp(p, v))
+            .collect::<Vec<_>>()
+            .into_pyarray(py))
+    }
+    fn dfdv<'py>(
+        &self,
+        py: Python<'py>,
+        p: PyReadonlyArray1<'py, f64>,
+        v: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let (p, v) = pair(&p, &v)?;
+        Ok(p.iter()
+            .zip(v)
+            .map(|(&p, &v)| self.model.dfdv(p, v))
+            .collect::<Vec<_>>()
+            .into_pyarray(py))
+    }
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> (Bound<'py, PyAny>, (f64, f64)) {
+        let m = slf.get().model;
+        (slf.get_type().into_any(), (m.a(), m.b()))
+    }
+    fn __repr__(&self) -> String {
+        format!(
+            "IdentifiedMortar(a={}, b={})",
+            self.model.a(),
+            self.model.b()
+        )
+    }
+}
+
+/// The Hunt-Crossley-type model F = (k + c v) pⁿ.
+#[pyclass(module = "trowel._trowel", frozen)]
+#[derive(Clone)]
+pub struct HuntCrossleyMortar {
+    model: trowel_mortar::HuntCrossley<f64>,
+}
+
+#[pymethods]
+impl HuntCrossleyMortar {
+    #[new]
+    fn new(k: f64, c: f64, n: f64) -> PyResult<Self> {
+        Ok(Self {
+            model: trowel_mortar::HuntCrossley::new(k, c, n).map_err(to_py)?,
+        })
+    }
+    fn force<'py>(
+        &self,
+        py: Python<'py>,
+        p: PyReadonlyArray1<'py, f64>,
+        v: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let (p, v) = pair(&p, &v)?;
+        Ok(p.iter()
+            .zip(v)
+            .map(|(&p, &v)| self.model.force(p, v))
+            .collect::<Vec<_>>()
+            .into_pyarray(py))
+    }
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> (Bound<'py, PyAny>, (f64, f64, f64)) {
+        let m = slf.get().model;
+        (slf.get_type().into_any(), (m.k(), m.c(), m.n()))
+    }
+}
+
+/// A least-squares fit of the identified model (Sec. 3.3): a, b (SI) and R².
+#[pyfunction]
+pub fn fit_mortar_arrays(
+    p: PyReadonlyArray1<'_, f64>,
+    v: PyReadonlyArray1<'_, f64>,
+    f: PyReadonlyArray1<'_, f64>,
+) -> PyResult<(f64, f64, f64)> {
+    let (p, v) = pair(&p, &v)?;
+    let f = f.as_slice().map_err(to_py)?;
+    if f.len() != p.len() {
+        return Err(bad(format!(
+            "f must have the length of p ({}), got {}",
+            p.len(),
+            f.len()
+        )));
+    }
+    let template = Identified::<f64>::paper();
+    let mut ls = StreamingLeastSquares::<f64, 2>::new();
+    for i in 0..p.len() {
+        if !ls.push_model(&template, p[i], v[i], f[i]) {
+            return Err(bad(format!(
+                "sample {i} is not finite (p={}, v={}, f={})",
+                p[i], v[i], f[i]
+            )));
+        }
+    }
+    let (m, r2) = ls.solve_model(&template).map_err(to_py)?;
+    Ok((m.a(), m.b(), r2))
+}
+
+/// Recursive least squares with forgetting for the identified model's (a, b).
+#[pyclass(module = "trowel._trowel")]
+#[derive(Clone)]
+pub struct MortarRls {
+    rls: RecursiveLeastSquares<f64, 2>,
+    init: ([f64; 2], [f64; 2], f64),
+}
+
+#[pymethods]
+impl MortarRls {
+    #[new]
+    #[pyo3(signature = (a0, b0, variance_a, variance_b, forgetting=0.995))]
+    fn new(a0: f64, b0: f64, variance_a: f64, variance_b: f64, forgetting: f64) -> PyResult<Self> {
+        let init = ([a0, b0], [variance_a, variance_b], forgetting);
+        Ok(Self {
+            rls: RecursiveLeastSquares::new(init.0, init.1, init.2).map_err(to_py)?,
+            init,
+        })
+    }
+    fn update(&mut self, p: f64, v: f64, f: f64) -> PyResult<f64> {
+        self.rls
+            .update(Identified::<f64>::paper().regressor(p, v), f)
+            .ok_or_else(|| bad("p, v and f must be finite"))
+    }
+    #[getter]
+    fn a(&self) -> f64 {
+        self.rls.theta()[0]
+    }
+    #[getter]
+    fn b(&self) -> f64 {
+        self.rls.theta()[1]
+    }
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> (Bound<'py, PyAny>, (f64, f64, f64, f64, f64)) {
+        // Pickles the starting point: an estimator is re-created, not its history.
+        let i = slf.borrow().init;
+        (
+            slf.get_type().into_any(),
+            (i.0[0], i.0[1], i.1[0], i.1[1], i.2),
+        )
+    }
+}

@@ -1,0 +1,16 @@
+import os
+import pathlib
+import subprocess
+
+import pytest
+
+ROOT = pathlib.Path(__file__).resolve().parents[3]
+
+
+@pytest.fixture(scope="session")
+def trowel_cli():
+    """The Rust CLI, built by scripts/test.sh (or cargo build --release -p trowel-sim)."""
+    path = pathlib.Path(os.environ.get("TROWEL_BIN", ROOT / "target" / "release" / "trowel"))
+    if not path.exists():
+        subprocess.run(["cargo", "build", "--release", "-q", "-p", "trowel-sim"], cwd=ROOT, check=True)
+    return str(path)

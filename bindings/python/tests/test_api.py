@@ -1,0 +1,168 @@
+"""The Python API against the paper, the Rust CLI, and its own promises (pickling, errors)."""
+
+import json
+import pickle
+import subprocess
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from hypothesis.extra.numpy import arrays
+
+import trowel
+
+PAPER_A, PAPER_B = 3.05e5, 3.25e3
+
+
+def cli(trowel_cli, *args):
+    out = subprocess.run([trowel_cli, *args, "--json"], capture_output=True, text=True, check=True)
+    return json.loads(out.stdout)
+
+
+def test_reachability_is_the_papers_and_the_clis(trowel_cli):
+    low, high = trowel.reachability()
+    assert (round(low, 2), round(high, 2)) == (5.96, 9.73)
+    ref = cli(trowel_cli, "reach", "--thickness-mm", "2.5")
+    low, high = trowel.reachability(thickness=2.5e-3)
+    assert low == ref["f_low_n"] and high == ref["f_high_n"]
+
+
+def test_feedforward_equals_the_cli(trowel_cli):
+    ref = cli(trowel_cli, "feedforward", "--force-n", "7.5")
+    p = trowel.feedforward(7.5)
+    assert p.v_s * 1e3 == pytest.approx(ref["v_s_mm_s"], rel=1e-12)
+    assert p.duration == pytest.approx(ref["duration_s"], rel=1e-12)
+    assert p.f_hat == pytest.approx(7.5, rel=1e-9)
+    pos, vel, _ = trowel.sample_profile(p, [0.0, p.duration])
+    assert pos[-1] == pytest.approx(1.8e-3, abs=1e-12) and vel[-1] == 0.0
+
+
+def test_simulated_press_equals_the_cli(trowel_cli):
+    ref = cli(trowel_cli, "press", "--method", "feedforward", "--force-n", "8", "--brick-thickness-mm", "2.6", "--plant", "axis")
+    res = trowel.simulate_press("feedforward", 8.0, 2.6e-3, plant="axis")
+    # Same inputs up to the last ulp of the mm -> m conversion: numbers equal to 1e-12.
+    assert res["summary"].keys() == ref.keys()
+    for k, x in ref.items():
+        if isinstance(x, float):
+            assert res["summary"][k] == pytest.approx(x, rel=1e-12, abs=1e-12), k
+        else:
+            assert res["summary"][k] == x, k
+    assert res["t"].shape == res["f_true"].shape and res["f_true"].max() == pytest.approx(ref["f_max_n"])
+
+
+def test_force_is_eq_28_and_broadcasts():
+    m = trowel.IdentifiedMortar.paper()
+    assert (m.a, m.b) == (PAPER_A, PAPER_B)
+    p = np.linspace(0, 2e-3, 5)[:, None]
+    v = np.array([1e-3, 4e-3])[None, :]
+    f = trowel.force(m, p, v)
+    assert f.shape == (5, 2)
+    np.testing.assert_allclose(f, (PAPER_A * v + PAPER_B) * p, rtol=1e-15)
+    assert isinstance(trowel.force(m, 1e-3, 1e-3), float)
+
+
+@settings(max_examples=200, deadline=None)
+@given(arrays(np.float64, st.integers(1, 50), elements=st.floats(0, 5e-3)), arrays(np.float64, st.integers(1, 1), elements=st.floats(0, 1e-2)))
+def test_vectorised_force_matches_the_formula(p, v):
+    m = trowel.IdentifiedMortar(2.0e5, 4.0e3)
+    np.testing.assert_allclose(trowel.force(m, p, v), np.where(p > 0, (2.0e5 * v + 4.0e3) * p, 0.0), rtol=1e-14)
+
+
+def test_fit_mortar_recovers_known_parameters():
+    rng = np.random.default_rng(3)
+    p, v = [], []
+    for vel in np.arange(1, 6) * 1e-3:
+        pp = np.linspace(1e-5, 1.8e-3, 400)
+        p.append(pp)
+        v.append(np.full_like(pp, vel))
+    p, v = np.concatenate(p), np.concatenate(v)
+    f = (PAPER_A * v + PAPER_B) * p + rng.normal(0, 0.05, p.size)
+    fit = trowel.fit_mortar(p, v, f)
+    assert fit.a == pytest.approx(PAPER_A, rel=0.01) and fit.b == pytest.approx(PAPER_B, rel=0.01)
+    assert 0.99 < fit.r2 <= 1.0
+    assert isinstance(fit.model(), trowel.IdentifiedMortar)
+
+
+def test_rls_tracks_the_model():
+    rls = trowel.MortarRls(0.0, 0.0, 1e12, 1e8, 1.0)
+    m = trowel.IdentifiedMortar.paper()
+    for k in range(2000):
+        vel, pen = (1 + k % 5) * 1e-3, (k % 97) * 2e-5
+        rls.update(pen, vel, trowel.force(m, pen, vel))
+    assert rls.a == pytest.approx(PAPER_A, rel=1e-3) and rls.b == pytest.approx(PAPER_B, rel=1e-3)
+
+
+def test_controller_steps_like_the_fig9_press():
+    # A rate-form axis plant in Python (dF = (a v + b) dp, Eq. 30) around the Rust controller.
+    c = trowel.PressController("feedback", 8.0)
+    x_contact, x, f, peak = -1.8e-3, -2.0e-3, 0.0, 0.0
+    for _ in range(5000):
+        out = c.step(x, f, 1e-3)
+        x_new = out["x_ref"]
+        if x_new > x_contact:
+            f += (PAPER_A * out["v_ref"] + PAPER_B) * (x_new - max(x, x_contact))
+        x = x_new
+        peak = max(peak, f)
+        if out["stage"] == "done":
+            break
+    assert out["stage"] == "done" and abs(x) < 1e-9
+    assert peak == pytest.approx(8.0, rel=0.01)
+
+
+def test_everything_pickles():
+    objs = [trowel.IdentifiedMortar(1e5, 2e3), trowel.HuntCrossleyMortar(3e3, 300.0, 1.5), trowel.feedforward(8.0), trowel.Robot.arm(), trowel.PressController("feedforward", 7.0), trowel.MortarRls(1.0, 2.0, 1.0, 1.0)]
+    for o in objs:
+        back = pickle.loads(pickle.dumps(o))
+        assert type(back) is type(o)
+    assert pickle.loads(pickle.dumps(objs[0])).a == 1e5
+    assert pickle.loads(pickle.dumps(objs[2])).v_s == objs[2].v_s
+    r = pickle.loads(pickle.dumps(objs[3]))
+    np.testing.assert_array_equal(r.rnea(np.zeros(6), np.zeros(6), np.zeros(6)), objs[3].rnea(np.zeros(6), np.zeros(6), np.zeros(6)))
+
+
+@pytest.mark.parametrize(
+    "call, message",
+    [
+        (lambda: trowel.feedforward(10.0), "outside the reachable range"),
+        (lambda: trowel.reachability(thickness=-1e-3), "thickness"),
+        (lambda: trowel.reachability(gap=3e-3), "thickness - gap"),
+        (lambda: trowel.IdentifiedMortar(-1.0, 3.0), "`a` must be >= 0"),
+        (lambda: trowel.Robot.arm().rnea(np.zeros(5), np.zeros(6), np.zeros(6)), "length 5, expected 6"),
+        (lambda: trowel.Robot.arm().rnea([np.nan] * 6, np.zeros(6), np.zeros(6)), "NaN"),
+        (lambda: trowel.fit_mortar([1e-3, 2e-3], [1e-3], [1.0, 2.0]), "same length"),
+        (lambda: trowel.fit_mortar([1e-3, np.nan], [1e-3, 2e-3], [1.0, 2.0]), "not finite"),
+        (lambda: trowel.simulate_press("sideways"), "unknown method"),
+        (lambda: trowel.simulate_press("feedback", 8.0, 2.5e-3, thickness_mm=-1), "thickness_mm"),
+        (lambda: trowel.simulate_press("feedback", 8.0, 2.5e-3, colour=3), "unknown scenario key"),
+        (lambda: trowel.Robot.from_urdf("/nonexistent.urdf"), "cannot read URDF"),
+    ],
+)
+def test_bad_input_raises_value_error_with_the_reason(call, message):
+    with pytest.raises(ValueError, match=message):
+        call()
+    assert issubclass(trowel.TrowelError, ValueError)
+
+
+def test_robot_dynamics_agree_with_each_other():
+    r = trowel.Robot.arm()
+    rng = np.random.default_rng(1)
+    q, v, a = rng.uniform(-1, 1, (3, 6))
+    tau = r.rnea(q, v, a)
+    np.testing.assert_allclose(r.aba(q, v, tau), a, atol=1e-8)
+    m = r.crba(q)
+    np.testing.assert_allclose(m, m.T, atol=1e-12)
+    w = r.joint_torque_regressor(q, v, a)
+    assert w.shape == (6, 72)
+    assert r.frame_jacobian(q, "brick_centre").shape == (6, 6)
+    h = r.forward_kinematics(np.zeros(6), "gripper_tip")
+    assert h[2, 3] == pytest.approx(0.947) and h[3, 3] == 1.0
+
+
+def test_campaign_returns_the_table_and_reports_progress():
+    seen = []
+    res = trowel.campaign(["feedback", "constant"], [8.0], runs=4, progress=lambda d, t: seen.append((d, t)), plant="axis")
+    cells = {c["method"]: c for c in res["cells"]}
+    assert cells["feedback"]["rel_error_mean_pct"] < 1.0
+    assert cells["constant"]["f_max_std_n"] > 3 * cells["feedback"]["f_max_std_n"]
+    assert seen[-1] == (8, 8) and len(res["presses"]) == 8
