@@ -82,6 +82,13 @@ pub fn reachability(
     Ok((r.low, r.high))
 }
 
+/// Three numpy arrays (p, v, a).
+type Arrays3<'py> = (
+    Bound<'py, PyArray1<f64>>,
+    Bound<'py, PyArray1<f64>>,
+    Bound<'py, PyArray1<f64>>,
+);
+
 /// A multi-stage trapezoidal press profile (Eq. 8).
 #[pyclass(module = "trowel._trowel", frozen)]
 #[derive(Clone)]
@@ -123,11 +130,7 @@ impl Profile {
         &self,
         py: Python<'py>,
         t: PyReadonlyArray1<'py, f64>,
-    ) -> PyResult<(
-        Bound<'py, PyArray1<f64>>,
-        Bound<'py, PyArray1<f64>>,
-        Bound<'py, PyArray1<f64>>,
-    )> {
+    ) -> PyResult<Arrays3<'py>> {
         let t = t.as_slice().map_err(to_py)?;
         let s: Vec<_> = t.iter().map(|&t| self.profile.sample(t)).collect();
         Ok((

@@ -63,6 +63,9 @@ fn samples(
     Ok(s)
 }
 
+/// What `__reduce__` returns: a constructor and its arguments (URDF path or the shipped arm).
+type Reduce<'py> = (Bound<'py, PyAny>, (Option<String>, bool));
+
 /// A robot model with its workspace.
 #[pyclass(module = "trowel._trowel")]
 pub struct Robot {
@@ -388,9 +391,7 @@ impl Robot {
         }
         matrix(py, &out)
     }
-    fn __reduce__<'py>(
-        slf: &Bound<'py, Self>,
-    ) -> PyResult<(Bound<'py, PyAny>, (Option<String>, bool))> {
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Reduce<'py>> {
         let s = slf.borrow().source.clone();
         Ok((slf.get_type().getattr("_rebuild")?, s))
     }
