@@ -68,6 +68,26 @@ fn kernels(c: &mut Criterion) {
         })
     });
     g.finish();
+    // Time-optimal parameterisation of a 10-waypoint 6-DOF spline on 100 and 1000 grid points.
+    let pts: Vec<Vec<f64>> = (0..10)
+        .map(|k| {
+            (0..6)
+                .map(|j| ((k * 7 + j * 3) % 11) as f64 * 0.15 - 0.7)
+                .collect()
+        })
+        .collect();
+    let spline = trowel_robot::planning::CubicSpline::through(&pts).expect("distinct waypoints");
+    let (v, a) = ([1.5; 6], [3.0; 6]);
+    let mut g = c.benchmark_group("planning");
+    for grid in [100usize, 1000] {
+        g.bench_function(format!("topp_10_waypoints_grid_{grid}"), |b| {
+            b.iter(|| {
+                trowel_robot::planning::parameterize(black_box(&spline), &v, &a, grid)
+                    .map(|p| p.duration())
+            })
+        });
+    }
+    g.finish();
 }
 
 criterion_group! {

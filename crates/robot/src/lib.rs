@@ -30,6 +30,7 @@ pub mod identification;
 pub mod ik;
 mod kinematics;
 mod model;
+pub mod planning;
 mod regressor;
 mod rnea;
 pub mod spatial;

@@ -12,5 +12,6 @@ pub mod plot;
 pub mod press;
 pub mod scenario;
 pub mod sensor;
+pub mod wall;
 
 pub use error::SimError;

@@ -279,3 +279,54 @@ fn transforms(model: &Model, data: &mut Data, q: &[f64; 6], t: f64) -> Result<Va
     }
     Ok(json!({"transforms": list}))
 }
+
+impl McapLog {
+    /// Logs a whole wall build on one timeline: /tf of the arm along every planned move (20 Hz),
+    /// each press with its time series, and /scene with every brick laid so far (the wall grows).
+    pub fn write_wall(
+        &mut self,
+        model: &Model,
+        moves: &[crate::wall::Move],
+        results: &[crate::wall::BrickResult],
+        traces: &[Vec<TraceRow>],
+        size: [f64; 3],
+    ) -> Result<(), SimError> {
+        let mut data = Data::new(model);
+        let n = model.nv();
+        let (mut q, mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        for (i, r) in results.iter().enumerate() {
+            for m in moves.iter().skip(3 * i).take(3) {
+                let t0 = self.timeline_s;
+                let steps = (m.path.duration() * 20.0).ceil() as usize;
+                for k in 0..=steps {
+                    let t = (k as f64 / 20.0).min(m.path.duration());
+                    m.path.sample(t, &mut q, &mut qd, &mut qdd);
+                    let mut arr = [0.0; 6];
+                    arr.copy_from_slice(&q[..6]);
+                    self.write("/tf", t0 + t, &transforms(model, &mut data, &arr, t0 + t)?)?;
+                }
+                self.timeline_s = t0 + m.path.duration();
+            }
+            self.write_press(r.index as u64, &traces[i], &r.press, Some(model), (10, 50))?;
+            let t = self.timeline_s;
+            let entities: Vec<Value> = results[..=i]
+                .iter()
+                .map(|b| {
+                    let mut e = cube(
+                        &format!("wall/{}", b.index),
+                        t,
+                        b.actual,
+                        size,
+                        [0.85, 0.35, 0.25, 0.95],
+                    );
+                    let (s, c) = (0.5 * b.design.yaw).sin_cos();
+                    e["cubes"][0]["pose"]["orientation"] =
+                        json!({"x": 0.0, "y": 0.0, "z": s, "w": c});
+                    e
+                })
+                .collect();
+            self.write("/scene", t, &json!({"deletions": [], "entities": entities}))?;
+        }
+        Ok(())
+    }
+}

@@ -50,6 +50,9 @@ enum Command {
     /// The Fig. 9 families: feedback presses over thicknesses (a) or forces (b).
     #[command(allow_negative_numbers = true)]
     Sweep(SweepArgs),
+    /// Build a wall (Sec. 3.6): pick, dip, plan, press, release for every brick of a layout.
+    #[command(allow_negative_numbers = true)]
+    Wall(WallArgs),
     /// What a URDF model holds.
     Urdf {
         /// The URDF file.
@@ -175,6 +178,89 @@ struct SweepArgs {
     /// Plant.
     #[arg(long, value_enum, default_value = "axis")]
     plant: PlantKind,
+}
+
+#[derive(Args)]
+struct WallArgs {
+    #[command(flatten)]
+    common: Common,
+    #[command(flatten)]
+    out: Outputs,
+    /// `corner` (the paper's corner wall, layouts/corner.toml) or a layout TOML file.
+    #[arg(long, default_value = "corner")]
+    layout: String,
+    /// Methods to build with (one wall each).
+    #[arg(
+        long,
+        value_enum,
+        value_delimiter = ',',
+        default_value = "constant,feedforward,feedback"
+    )]
+    method: Vec<Method>,
+    /// Desired peak force, N (the paper builds at 9 N).
+    #[arg(long, default_value_t = 9.0)]
+    force_n: f64,
+}
+
+fn wall_cmd(a: &WallArgs) -> Result<(), SimError> {
+    use trowel_sim::wall::{build_wall, Layout};
+    let mut s = scenario(&a.common)?;
+    s.plant = PlantKind::Arm;
+    let layout = Layout::load(&a.layout, s.gap_mm * 1e-3)?;
+    let mut log = open_outputs(&a.out)?;
+    let size = [layout.size.x, layout.size.y, layout.size.z];
+    let mut walls = Vec::new();
+    let mut summaries = Vec::new();
+    let model = trowel_robot::arm::model_with_brick()?.0;
+    for &m in &a.method {
+        let trowel_sim::wall::WallBuild {
+            results,
+            summary,
+            moves,
+            traces,
+        } = build_wall(&s, &layout, m, a.force_n)?;
+        if let Some(log) = log.as_mut() {
+            log.write_wall(&model, &moves, &results, &traces, size)?;
+        }
+        walls.push((m.name().to_string(), results));
+        summaries.push(summary);
+    }
+    if let Some(log) = log {
+        log.finish()?;
+    }
+    if let Some(p) = &a.out.plot {
+        trowel_sim::plot::plot_wall_forces(p, &walls, size)?;
+    }
+    if a.common.json {
+        println!(
+            "{}",
+            json!({"layout": layout.name, "bricks": layout.bricks.len(), "walls": summaries})
+        );
+    } else {
+        println!(
+            "{:<12} {:>7} {:>22} {:>14} {:>14} {:>13} {:>10}",
+            "method",
+            "bricks",
+            "shape_max_dev_mm",
+            "shape_rmse_mm",
+            "F_max_mean_N",
+            "F_max_std_N",
+            "travel_s"
+        );
+        for w in &summaries {
+            println!(
+                "{:<12} {:>7} {:>22.4} {:>14.4} {:>14.4} {:>13.4} {:>10.2}",
+                w.method.name(),
+                w.bricks,
+                w.shape_max_deviation_mm,
+                w.shape_rmse_mm,
+                w.f_max_mean_n,
+                w.f_max_std_n,
+                w.travel_s
+            );
+        }
+    }
+    Ok(())
 }
 
 fn scenario(c: &Common) -> Result<Scenario, SimError> {
@@ -592,6 +678,7 @@ fn main() -> ExitCode {
         Command::Press(a) => press_cmd(a),
         Command::Campaign(a) => campaign_cmd(a),
         Command::Sweep(a) => sweep_cmd(a),
+        Command::Wall(a) => wall_cmd(a),
         Command::Urdf { file, json } => urdf_cmd(file, *json),
     };
     match result {

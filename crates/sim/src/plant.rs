@@ -104,7 +104,7 @@ pub struct ArmPlant {
 }
 
 /// Where the brick is placed: 0.42 m in front of the base, 0.12 m up, tool axis down.
-fn target_pose() -> Se3 {
+pub fn target_pose() -> Se3 {
     Se3::new(
         *nalgebra::Rotation3::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI).matrix(),
         Vector3::new(0.42, 0.027, 0.12),
@@ -123,6 +123,18 @@ impl ArmPlant {
         thickness: f64,
         seed: u64,
     ) -> Result<Self, SimError> {
+        Self::new_at(s, mortar, thickness, seed, target_pose())
+    }
+
+    /// As [`ArmPlant::new`], pressing onto the brick placement `target` (brick centre at the end
+    /// of the press, tool axis along the press direction).
+    pub fn new_at(
+        s: &Scenario,
+        mortar: Identified<f64>,
+        thickness: f64,
+        seed: u64,
+        target: Se3,
+    ) -> Result<Self, SimError> {
         let (truth, brick) = arm::model_with_brick()?;
         let mut rng = SeededRng::new(seed);
         let pi = model_parameters(&truth);
@@ -137,7 +149,6 @@ impl ArmPlant {
             perturbed[k] = pi[k] * (1.0 + s.model_error * rng.range(-1.0, 1.0));
         }
         let identified = with_parameters(&truth, perturbed.as_slice())?;
-        let target = target_pose();
         let axis = target.rotation * Vector3::z();
         let line = PressLine::new(&truth, brick, target, axis, &Q_GUESS)?;
         let mut data = Data::new(&truth);
@@ -193,6 +204,14 @@ impl ArmPlant {
             f_contact: 0.0,
         };
         Ok(plant)
+    }
+
+    /// The joint configuration at the end of the press (the press line's target).
+    pub fn target_joints(&self) -> Result<Vec<f64>, SimError> {
+        let mut l = self.line.clone();
+        let (mut q, mut qd, mut qdd) = (vec![0.0; 6], vec![0.0; 6], vec![0.0; 6]);
+        l.reference(&self.truth, (0.0, 0.0, 0.0), (&mut q, &mut qd, &mut qdd))?;
+        Ok(q)
     }
 
     /// Joint positions and velocities.

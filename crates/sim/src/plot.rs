@@ -258,3 +258,102 @@ pub fn plot_campaign(
     }
     std::fs::rename(&tmp, path).map_err(|e| err(path, e))
 }
+
+/// Per-brick peak force of a built wall (Fig. 18): each leg unfolded into an elevation, one
+/// rectangle per brick coloured from blue (low) to red (high) on the range shared by all panels.
+pub fn plot_wall_forces(
+    path: &Path,
+    walls: &[(String, Vec<crate::wall::BrickResult>)],
+    size: [f64; 3],
+) -> Result<(), SimError> {
+    fonts();
+    let tmp = path.with_extension("partial.png");
+    let all: Vec<f64> = walls
+        .iter()
+        .flat_map(|(_, r)| r.iter().map(|b| b.press.f_max_n))
+        .collect();
+    let (lo, hi) = (
+        all.iter().cloned().fold(f64::INFINITY, f64::min),
+        all.iter().cloned().fold(f64::NEG_INFINITY, f64::max),
+    );
+    let color = |f: f64| {
+        let t = if hi > lo { (f - lo) / (hi - lo) } else { 0.5 };
+        RGBColor(
+            (40.0 + 215.0 * t) as u8,
+            (60.0 + 60.0 * (1.0 - (2.0 * t - 1.0).abs())) as u8,
+            (255.0 - 215.0 * t) as u8,
+        )
+    };
+    {
+        let root =
+            BitMapBackend::new(&tmp, (1400, 320 * walls.len().max(1) as u32)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| err(path, e))?;
+        for (panel, (name, bricks)) in root.split_evenly((walls.len().max(1), 1)).iter().zip(walls)
+        {
+            // Unfold: leg A (yaw 0) by x, leg B (yaw 90°) by y, placed after leg A.
+            let x0 = bricks
+                .iter()
+                .map(|b| b.design.center[0])
+                .fold(f64::INFINITY, f64::min);
+            let y0 = bricks
+                .iter()
+                .map(|b| b.design.center[1])
+                .fold(f64::INFINITY, f64::min);
+            let leg_a = bricks
+                .iter()
+                .map(|b| b.design.center[0])
+                .fold(f64::NEG_INFINITY, f64::max)
+                - x0
+                + size[0];
+            let place = |b: &crate::wall::BrickResult| -> (f64, f64) {
+                if b.design.yaw.abs() < 0.1 {
+                    (b.design.center[0] - x0, b.design.center[2])
+                } else {
+                    (leg_a + 0.01 + b.design.center[1] - y0, b.design.center[2])
+                }
+            };
+            let xs: Vec<f64> = bricks.iter().map(|b| place(b).0).collect();
+            let zs: Vec<f64> = bricks.iter().map(|b| b.design.center[2]).collect();
+            let (xmin, xmax) = (
+                xs.iter().cloned().fold(f64::INFINITY, f64::min) - size[0],
+                xs.iter().cloned().fold(f64::NEG_INFINITY, f64::max) + size[0],
+            );
+            let (zmin, zmax) = (
+                zs.iter().cloned().fold(f64::INFINITY, f64::min) - size[2],
+                zs.iter().cloned().fold(f64::NEG_INFINITY, f64::max) + size[2],
+            );
+            let mut chart = ChartBuilder::on(panel)
+                .caption(format!("{name}: peak force per brick [{lo:.2}, {hi:.2}] N (blue to red); legs unfolded"), ("sans-serif", 20))
+                .margin(10)
+                .x_label_area_size(30)
+                .y_label_area_size(50)
+                .build_cartesian_2d(xmin * 1e3..xmax * 1e3, zmin * 1e3..zmax * 1e3)
+                .map_err(|e| err(path, e))?;
+            chart
+                .configure_mesh()
+                .x_desc("along the wall [mm]")
+                .y_desc("height [mm]")
+                .draw()
+                .map_err(|e| err(path, e))?;
+            for b in bricks {
+                let (x, z) = place(b);
+                let (hx, hz) = (size[0] / 2.0 * 1e3, size[2] / 2.0 * 1e3);
+                chart
+                    .draw_series([Rectangle::new(
+                        [(x * 1e3 - hx, z * 1e3 - hz), (x * 1e3 + hx, z * 1e3 + hz)],
+                        color(b.press.f_max_n).filled(),
+                    )])
+                    .map_err(|e| err(path, e))?;
+                chart
+                    .draw_series([Text::new(
+                        format!("{:.2}", b.press.f_max_n),
+                        (x * 1e3 - hx + 2.0, z * 1e3 + 1.5),
+                        ("sans-serif", 13),
+                    )])
+                    .map_err(|e| err(path, e))?;
+            }
+        }
+        root.present().map_err(|e| err(path, e))?;
+    }
+    std::fs::rename(&tmp, path).map_err(|e| err(path, e))
+}

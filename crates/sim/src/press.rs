@@ -167,6 +167,19 @@ pub fn run_press(
     brick: &BrickSpec,
     record: bool,
 ) -> Result<(PressSummary, Vec<TraceRow>), SimError> {
+    run_press_at(s, method, f_d, brick, record, None)
+}
+
+/// As [`run_press`], with the arm pressing onto `target` (brick centre at the end of the press,
+/// tool axis along the press) instead of the default placement.
+pub fn run_press_at(
+    s: &Scenario,
+    method: Method,
+    f_d: f64,
+    brick: &BrickSpec,
+    record: bool,
+    target: Option<trowel_robot::spatial::Se3>,
+) -> Result<(PressSummary, Vec<TraceRow>), SimError> {
     s.validate()?;
     let strategy = Strategy::build(s, method, f_d)?;
     let dt = 1.0 / s.control_hz;
@@ -177,12 +190,10 @@ pub fn run_press(
             s.gap_mm * 1e-3,
             s.clearance_mm * 1e-3,
         )),
-        PlantKind::Arm => Plant::Arm(Box::new(ArmPlant::new(
-            s,
-            brick.mortar,
-            brick.thickness,
-            brick.seed,
-        )?)),
+        PlantKind::Arm => Plant::Arm(Box::new(match target {
+            Some(t) => ArmPlant::new_at(s, brick.mortar, brick.thickness, brick.seed, t)?,
+            None => ArmPlant::new(s, brick.mortar, brick.thickness, brick.seed)?,
+        })),
     };
     // Mass below the cell: gripper + brick; on the arm, as its static-pose calibration found it.
     let payload = match &plant {
