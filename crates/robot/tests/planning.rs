@@ -169,6 +169,21 @@ fn rrt_and_rrt_connect_find_collision_free_paths() {
                 );
             }
         }
+        // The smoothed spline through the shortcut path is free too, at a fine resolution.
+        let spline = smooth(&model, &mut cm, &scene, &path, 50).unwrap();
+        let (mut q, mut d1, mut d2) = ([0.0; 6], [0.0; 6], [0.0; 6]);
+        for k in 0..=2000 {
+            spline.eval(
+                spline.length() * k as f64 / 2000.0,
+                &mut q,
+                &mut d1,
+                &mut d2,
+            );
+            assert!(
+                cm.clearance(&model, &scene, &q).unwrap() > -1e-3,
+                "{planner:?}: spline collides at {q:?}"
+            );
+        }
         // Seeded: the same settings give the same path.
         assert_eq!(
             plan(&model, &mut cm, &scene, &start, &goal, &settings)

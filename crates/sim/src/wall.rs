@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 use trowel_robot::identification::SeededRng;
 use trowel_robot::ik::{inverse_kinematics, IkSettings};
 use trowel_robot::planning::{
-    parameterize, plan, shortcut, BoxObstacle, CollisionModel, CubicSpline, PlannerSettings, Scene,
+    parameterize, plan, shortcut, smooth, BoxObstacle, CollisionModel, PlannerSettings, Scene,
     TimedPath,
 };
 use trowel_robot::spatial::Se3;
@@ -183,7 +183,8 @@ impl Layout {
     }
 }
 
-/// The work cell: brick basket, mortar tray with scraper, wall base, as boxes.
+/// The work cell: brick basket, mortar tray with scraper, wall base, as boxes; returns the scene
+/// and the poses above the basket and above the tray.
 pub fn work_cell() -> (Scene, Vector3<f64>, Vector3<f64>) {
     let basket = Vector3::new(0.05, -0.38, 0.05);
     let tray = Vector3::new(-0.25, -0.30, 0.03);
@@ -379,7 +380,12 @@ pub fn build_wall(
             };
             let raw = plan(&model, &mut cm, &scene, &q, goal, &settings)?;
             let short = shortcut(&model, &mut cm, &scene, &raw, 50, settings.resolution, seed)?;
-            let path = parameterize(&CubicSpline::through(&short)?, &v_max, &a_max, 100)?;
+            let path = parameterize(
+                &smooth(&model, &mut cm, &scene, &short, 40)?,
+                &v_max,
+                &a_max,
+                100,
+            )?;
             travel += path.duration();
             moves.push(Move { path });
             q = goal.clone();

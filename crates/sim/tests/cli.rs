@@ -154,14 +154,30 @@ fn wall_builds_the_corner_and_refuses_bad_layouts() {
     std::fs::create_dir_all(&dir).unwrap();
     let png = dir.join("wall.png");
     let mcap = dir.join("wall.mcap");
-    let v = json(&trowel(&["wall", "--method", "feedback", "--json", "--plot", png.to_str().unwrap(), "--mcap", mcap.to_str().unwrap()]));
+    let v = json(&trowel(&[
+        "wall",
+        "--method",
+        "feedback",
+        "--json",
+        "--plot",
+        png.to_str().unwrap(),
+        "--mcap",
+        mcap.to_str().unwrap(),
+    ]));
     assert_eq!(v["bricks"], 24);
     let w = &v["walls"][0];
     assert!((w["f_max_mean_n"].as_f64().unwrap() - 9.0).abs() < 0.1);
     assert!(w["f_max_std_n"].as_f64().unwrap() < 0.1);
     assert!(png.exists() && mcap.exists());
     let bad = dir.join("overlap.toml");
-    std::fs::write(&bad, "name = \"bad\"\nbricks = [[350.0, 0.0, 100.0, 0.0], [355.0, 0.0, 100.0, 0.0]]\n").unwrap();
+    std::fs::write(
+        &bad,
+        "name = \"bad\"\nbricks = [[350.0, 0.0, 100.0, 0.0], [355.0, 0.0, 100.0, 0.0]]\n",
+    )
+    .unwrap();
     fails_with(&["wall", "--layout", bad.to_str().unwrap()], "overlap");
-    fails_with(&["wall", "--layout", "/nonexistent/layout.toml"], "scenario file /nonexistent/layout.toml");
+    fails_with(
+        &["wall", "--layout", "/nonexistent/layout.toml"],
+        "scenario file /nonexistent/layout.toml",
+    );
 }

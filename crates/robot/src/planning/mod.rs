@@ -9,6 +9,6 @@ mod spline;
 mod topp;
 
 pub use collision::{BoxObstacle, CollisionModel, Scene};
-pub use rrt::{plan, shortcut, Planner, PlannerSettings};
+pub use rrt::{plan, shortcut, smooth, Planner, PlannerSettings};
 pub use spline::CubicSpline;
 pub use topp::{parameterize, TimedPath};

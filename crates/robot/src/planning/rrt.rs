@@ -242,3 +242,48 @@ pub fn shortcut(
     }
     Ok(p)
 }
+
+/// A cubic spline through `path` that is itself collision-free at `samples` points per
+/// segment: where the smooth curve cuts a corner into an obstacle, the waypoints are densified
+/// (midpoints inserted) so the spline hugs the checked polyline, up to 6 times.
+pub fn smooth(
+    model: &Model,
+    cm: &mut CollisionModel,
+    scene: &Scene,
+    path: &[Vec<f64>],
+    samples: usize,
+) -> Result<super::CubicSpline, RobotError> {
+    let mut pts = path.to_vec();
+    for _ in 0..6 {
+        let spline = super::CubicSpline::through(&pts)?;
+        let n = pts[0].len();
+        let (mut q, mut d1, mut d2) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        let total = samples.max(2) * (pts.len() - 1);
+        let mut free = true;
+        for k in 0..=total {
+            spline.eval(
+                spline.length() * k as f64 / total as f64,
+                &mut q,
+                &mut d1,
+                &mut d2,
+            );
+            if !cm.is_free(model, scene, &q)? {
+                free = false;
+                break;
+            }
+        }
+        if free {
+            return Ok(spline);
+        }
+        let mut dense = Vec::with_capacity(2 * pts.len());
+        for w in pts.windows(2) {
+            dense.push(w[0].clone());
+            dense.push(w[0].iter().zip(&w[1]).map(|(a, b)| 0.5 * (a + b)).collect());
+        }
+        dense.push(pts[pts.len() - 1].clone());
+        pts = dense;
+    }
+    Err(RobotError::Numerical(
+        "could not smooth the path without touching an obstacle".into(),
+    ))
+}
