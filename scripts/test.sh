@@ -43,7 +43,7 @@ step "robot with the sdp feature (physically consistent identification, clarabel
 cargo test --locked -p trowel-robot --features sdp --test identification
 
 step "property tests: 100000 hostile-input cases per property (release)"
-PROPTEST_CASES="${PROPTEST_CASES:-100000}" cargo test --release --locked -p trowel-fpc --test hostile
+PROPTEST_CASES="${PROPTEST_CASES:-100000}" cargo test --profile ci --locked -p trowel-fpc --test hostile
 
 step "no_std core for thumbv7em-none-eabihf"
 cargo build --release --locked --target thumbv7em-none-eabihf -p trowel-mortar -p trowel-profile -p trowel-fpc
@@ -51,11 +51,11 @@ cargo build --release --locked --target thumbv7em-none-eabihf -p trowel-mortar -
 (cd embedded && cargo clippy --release --locked --target thumbv7em-none-eabihf -- -D warnings)
 
 step "benchmarks compile (they are run by hand: see docs/BENCHMARKS.md)"
-cargo bench --workspace --locked --no-run
+cargo bench --workspace --locked --no-run --profile ci
 
 step "main job smoke run (a reduced campaign on the arm plant, with its MCAP log and plot)"
-cargo run --release --locked -q -p trowel-fpc --example fig9 >/dev/null
-cargo run --release --locked -q -p trowel-sim -- campaign --runs 3 --mcap target/smoke-campaign.mcap --plot target/smoke-campaign.png
+cargo run --profile ci --locked -q -p trowel-fpc --example fig9 >/dev/null
+cargo run --profile ci --locked -q -p trowel-sim -- campaign --runs 3 --mcap target/smoke-campaign.mcap --plot target/smoke-campaign.png
 test -s target/smoke-campaign.mcap && test -s target/smoke-campaign.png
 
 step "python: pip install ./bindings/python into a virtual environment, then pytest"
@@ -65,8 +65,8 @@ VENV="$PWD/target/venv"
 "$VENV/bin/python" -m pip install -q --upgrade pip
 "$VENV/bin/python" -m pip install -q maturin pytest hypothesis numpy matplotlib
 # The wheel builds with cargo; sharing the workspace target directory reuses the release build.
-CARGO_TARGET_DIR="$PWD/target" "$VENV/bin/python" -m pip install -q --force-reinstall --no-deps ./bindings/python
-(cd bindings/python && TROWEL_BIN="$PWD/../../target/release/trowel" "$VENV/bin/python" -m pytest -q tests)
+CARGO_TARGET_DIR="$PWD/target" MATURIN_PEP517_ARGS="--profile ci" "$VENV/bin/python" -m pip install -q --force-reinstall --no-deps ./bindings/python
+(cd bindings/python && TROWEL_BIN="$PWD/../../target/ci/trowel" "$VENV/bin/python" -m pytest -q tests)
 "$VENV/bin/python" -m pytest -q --doctest-modules --pyargs trowel
 
 printf '\nall checks passed\n'

@@ -10,7 +10,8 @@ ROOT = pathlib.Path(__file__).resolve().parents[3]
 @pytest.fixture(scope="session")
 def trowel_cli():
     """The Rust CLI, built by scripts/test.sh (or cargo build --release -p trowel-sim)."""
-    path = pathlib.Path(os.environ.get("TROWEL_BIN", ROOT / "target" / "release" / "trowel"))
+    default = next((p for p in (ROOT / "target" / d / "trowel" for d in ("ci", "release")) if p.exists()), ROOT / "target" / "release" / "trowel")
+    path = pathlib.Path(os.environ.get("TROWEL_BIN", default))
     if not path.exists():
         subprocess.run(["cargo", "build", "--release", "-q", "-p", "trowel-sim"], cwd=ROOT, check=True)
     return str(path)
