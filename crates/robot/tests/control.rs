@@ -14,7 +14,7 @@ const HOME: [f64; 6] = [0.0, -0.6, 1.6, 0.0, 0.6, 0.0];
 fn ik_reaches_reachable_poses_and_refuses_unreachable_ones() {
     let (model, brick) = arm::model_with_brick().unwrap();
     let mut data = Data::new(&model);
-    let mut rng = Rng(31);
+    let mut rng = Rng::new(31);
     for _ in 0..20 {
         let q_true: Vec<f64> = HOME.iter().map(|h| h + rng.range(-0.4, 0.4)).collect();
         forward_kinematics(&model, &mut data, &q_true).unwrap();
@@ -149,7 +149,7 @@ fn track(model: &Model, controller: &mut JointController) -> f64 {
 fn feedforward_cuts_the_tracking_error_several_times() {
     let (truth, _) = arm::model_with_brick().unwrap();
     // The feedforward model is an identified one: every body and friction coefficient 10 % off.
-    let mut rng = Rng(41);
+    let mut rng = Rng::new(41);
     let pi = model_parameters(&truth);
     let mut scaled = pi.clone();
     for b in 0..truth.nbodies() {

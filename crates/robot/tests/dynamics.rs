@@ -19,7 +19,7 @@ fn aba_inverts_rnea() {
     for (name, model) in models() {
         let n = model.nv();
         let mut data = Data::new(&model);
-        let mut rng = Rng(11);
+        let mut rng = Rng::new(11);
         for _ in 0..50 {
             let (q, v, a) = (rng.vec(n, 2.0), rng.vec(n, 2.0), rng.vec(n, 5.0));
             let tau = rnea(&model, &mut data, &q, &v, &a).unwrap().clone();
@@ -35,7 +35,7 @@ fn crba_is_spd_and_matches_rnea_columns() {
     for (name, model) in models() {
         let n = model.nv();
         let mut data = Data::new(&model);
-        let mut rng = Rng(12);
+        let mut rng = Rng::new(12);
         for _ in 0..20 {
             let q = rng.vec(n, 2.0);
             let m = crba(&model, &mut data, &q).unwrap().clone();
@@ -68,7 +68,7 @@ fn frame_jacobian_matches_finite_differences() {
     for (name, model) in models() {
         let n = model.nv();
         let mut data = Data::new(&model);
-        let mut rng = Rng(13);
+        let mut rng = Rng::new(13);
         for frame in 0..model.frames.len() {
             let q = rng.vec(n, 1.5);
             let jw = frame_jacobian(&model, &mut data, &q, frame, JacobianFrame::World)
@@ -115,7 +115,7 @@ fn kinetic_energy_rate_equals_power_in_free_motion() {
         model.gravity = Vector3::zeros();
         let n = model.nv();
         let mut data = Data::new(&model);
-        let mut rng = Rng(14);
+        let mut rng = Rng::new(14);
         for _ in 0..10 {
             let (q, v, tau) = (rng.vec(n, 1.5), rng.vec(n, 1.0), rng.vec(n, 3.0));
             let a = aba(&model, &mut data, &q, &v, &tau).unwrap().clone();
@@ -155,7 +155,7 @@ fn two_link_planar_arm_matches_its_closed_form() {
     let g = 9.81;
     model.gravity = Vector3::new(0.0, -g, 0.0);
     let mut data = Data::new(&model);
-    let mut rng = Rng(15);
+    let mut rng = Rng::new(15);
     for _ in 0..20 {
         let (q, v, a) = (rng.vec(2, 3.0), rng.vec(2, 2.0), rng.vec(2, 4.0));
         let (c2, s2) = (q[1].cos(), q[1].sin());
@@ -187,7 +187,7 @@ fn regressor_times_parameters_is_rnea_plus_friction() {
         let n = model.nv();
         let mut data = Data::new(&model);
         let pi = model_parameters(&model);
-        let mut rng = Rng(16);
+        let mut rng = Rng::new(16);
         for _ in 0..30 {
             let (q, v, a) = (rng.vec(n, 2.0), rng.vec(n, 2.0), rng.vec(n, 5.0));
             let w = joint_torque_regressor(&model, &mut data, &q, &v, &a)

@@ -59,7 +59,7 @@ fn base_parameters_reproduce_the_full_regressor() {
         base.rank
     );
     // W π = W_b β at states the QR never saw, for a parameter vector it never saw.
-    let mut rng = Rng(5);
+    let mut rng = Rng::new(5);
     let pi = DVector::from_iterator(p, (0..p).map(|_| rng.range(-1.0, 1.0)));
     let beta = base.project(&pi);
     let mut data = Data::new(&model);
@@ -187,7 +187,7 @@ fn physically_consistent_fit_is_realisable_and_no_worse_held_out() {
     let (ls_pred, truth) = ls.predict(&s.model, &s.base, &s.held_out).unwrap();
     let ls_rmse = rmse_per_joint(6, &ls_pred, &truth);
     // A CAD-like prior: every true parameter off by up to ±30 %.
-    let mut rng = Rng(21);
+    let mut rng = Rng::new(21);
     let truth_pi = model_parameters(&s.model);
     let prior = DVector::from_iterator(
         truth_pi.len(),

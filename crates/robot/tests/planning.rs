@@ -54,7 +54,7 @@ fn straight_line_duration_is_the_bang_bang_time() {
 
 #[test]
 fn a_curved_path_respects_every_limit_and_ends_at_rest() {
-    let mut rng = Rng(61);
+    let mut rng = Rng::new(61);
     let pts: Vec<Vec<f64>> = (0..10).map(|_| rng.vec(6, 1.5)).collect();
     let path = CubicSpline::through(&pts).unwrap();
     let v = [1.5, 1.5, 2.0, 3.0, 3.0, 3.0];
@@ -90,7 +90,7 @@ fn a_curved_path_respects_every_limit_and_ends_at_rest() {
 
 #[test]
 fn splines_pass_through_their_waypoints_smoothly() {
-    let mut rng = Rng(62);
+    let mut rng = Rng::new(62);
     let pts: Vec<Vec<f64>> = (0..6).map(|_| rng.vec(3, 1.0)).collect();
     let sp = CubicSpline::through(&pts).unwrap();
     let (mut q, mut d1, mut d2) = ([0.0; 3], [0.0; 3], [0.0; 3]);

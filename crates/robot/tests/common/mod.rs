@@ -1,21 +1,18 @@
-//! Seeded random states for the dynamics oracles (SplitMix64: no dependency, reproducible).
+//! Seeded random states for the dynamics oracles, and a tree URDF in another style.
 #![allow(dead_code)]
 
-pub struct Rng(pub u64);
+/// Seeded random states: the crate's own generator plus a vector helper.
+pub struct Rng(trowel_robot::identification::SeededRng);
 
 impl Rng {
-    pub fn uniform(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    pub fn new(seed: u64) -> Rng {
+        Rng(trowel_robot::identification::SeededRng::new(seed))
     }
     pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.uniform()
+        self.0.range(lo, hi)
     }
     pub fn vec(&mut self, n: usize, scale: f64) -> Vec<f64> {
-        (0..n).map(|_| self.range(-scale, scale)).collect()
+        (0..n).map(|_| self.0.range(-scale, scale)).collect()
     }
 }
 
