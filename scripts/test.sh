@@ -68,5 +68,8 @@ VENV="$PWD/target/venv"
 CARGO_TARGET_DIR="$PWD/target" MATURIN_PEP517_ARGS="--profile ci" "$VENV/bin/python" -m pip install -q --force-reinstall --no-deps ./bindings/python
 (cd bindings/python && TROWEL_BIN="$PWD/../../target/ci/trowel" "$VENV/bin/python" -m pytest -q tests)
 "$VENV/bin/python" -m pytest -q --doctest-modules --pyargs trowel
+# The opt-in sdp build of the wheel: physically consistent identification through OpenBLAS.
+CARGO_TARGET_DIR="$PWD/target" MATURIN_PEP517_ARGS="--profile ci --features sdp" "$VENV/bin/python" -m pip install -q --force-reinstall --no-deps ./bindings/python
+(cd bindings/python && "$VENV/bin/python" -m pytest -q tests/test_api.py -k "identification or stub or pickles")
 
 printf '\nall checks passed\n'

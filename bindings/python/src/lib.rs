@@ -25,5 +25,6 @@ fn _trowel(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(press::campaign, m)?)?;
     m.add_class::<robot::Robot>()?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add("HAS_SDP", cfg!(feature = "sdp"))?;
     Ok(())
 }

@@ -311,10 +311,12 @@ impl Robot {
         d.set_item("b_coeffs", PyArray2::from_vec2(py, &traj.b).map_err(to_py)?)?;
         Ok(d)
     }
-    /// Identifies the dynamics from samples (rows per instant): `method` "least_squares" gives
-    /// base parameters β (dict `beta`, `independent`); "physically_consistent" (needs the `sdp`
-    /// build) gives full parameters π with every body realisable.
-    #[pyo3(signature = (q, v, a, tau, method="least_squares", seed=1))]
+    /// Identifies the dynamics from samples (rows per instant). "least_squares": base
+    /// parameters β (`beta` on columns `independent`) and the fit's `rmse`.
+    /// "physically_consistent" (builds with the `sdp` feature): full parameters `pi` with every
+    /// body realisable, pulled toward `prior` (default: the model's own) with relative `weight`;
+    /// also its base projection `beta` and `rmse`.
+    #[pyo3(signature = (q, v, a, tau, method="least_squares", seed=1, prior=None, weight=1e-4))]
     #[allow(clippy::too_many_arguments)]
     fn identify<'py>(
         &self,
@@ -325,22 +327,35 @@ impl Robot {
         tau: PyReadonlyArray2<'py, f64>,
         method: &str,
         seed: u64,
+        prior: Option<PyReadonlyArray1<'py, f64>>,
+        weight: f64,
     ) -> PyResult<Bound<'py, PyDict>> {
         let s = samples(&q, &v, &a, &tau, self.model.nv())?;
+        let base: BaseParameters = py
+            .detach(|| id::base_parameters(&self.model, 40, seed))
+            .map_err(to_py)?;
         let d = PyDict::new(py);
+        d.set_item("independent", base.independent.clone())?;
         match method {
             "least_squares" => {
-                let (base, fit): (BaseParameters, id::BaseFit) = py.detach(|| -> Result<_, trowel_robot::RobotError> {
-                    let base = id::base_parameters(&self.model, 40, seed)?;
-                    let fit = id::least_squares(&self.model, &base, &s)?;
-                    Ok((base, fit))
-                }).map_err(to_py)?;
+                let fit: id::BaseFit = py
+                    .detach(|| id::least_squares(&self.model, &base, &s))
+                    .map_err(to_py)?;
                 d.set_item("beta", fit.beta.as_slice().to_vec().into_pyarray(py))?;
-                d.set_item("independent", base.independent)?;
                 d.set_item("rmse", fit.rmse)?;
             }
-            "physically_consistent" => return Err(bad("this build of trowel has no `sdp` feature: physically consistent identification needs it")),
-            other => return Err(bad(format!("unknown method `{other}` (least_squares, physically_consistent)"))),
+            "physically_consistent" => {
+                let prior = match prior {
+                    Some(p) => nalgebra::DVector::from_column_slice(p.as_slice().map_err(to_py)?),
+                    None => trowel_robot::model_parameters(&self.model),
+                };
+                self.consistent(py, &d, &base, &s, &prior, weight)?;
+            }
+            other => {
+                return Err(bad(format!(
+                    "unknown method `{other}` (least_squares, physically_consistent)"
+                )))
+            }
         }
         Ok(d)
     }
@@ -401,5 +416,42 @@ impl Robot {
             Some(p) => Self::from_urdf(&p),
             None => Self::arm(with_brick),
         }
+    }
+}
+
+impl Robot {
+    #[cfg(feature = "sdp")]
+    fn consistent(
+        &self,
+        py: Python<'_>,
+        d: &Bound<'_, PyDict>,
+        base: &BaseParameters,
+        s: &Samples,
+        prior: &nalgebra::DVector<f64>,
+        weight: f64,
+    ) -> PyResult<()> {
+        let fit = py
+            .detach(|| id::physically_consistent(&self.model, s, prior, weight))
+            .map_err(to_py)?;
+        d.set_item("pi", fit.pi.as_slice().to_vec().into_pyarray(py))?;
+        d.set_item(
+            "beta",
+            base.project(&fit.pi).as_slice().to_vec().into_pyarray(py),
+        )?;
+        d.set_item("rmse", fit.rmse)?;
+        Ok(())
+    }
+
+    #[cfg(not(feature = "sdp"))]
+    fn consistent(
+        &self,
+        _py: Python<'_>,
+        _d: &Bound<'_, PyDict>,
+        _base: &BaseParameters,
+        _s: &Samples,
+        _prior: &nalgebra::DVector<f64>,
+        _weight: f64,
+    ) -> PyResult<()> {
+        Err(bad("this wheel was built without the `sdp` feature that physically consistent identification needs: reinstall with MATURIN_PEP517_ARGS=\"--features sdp\" pip install ./bindings/python (needs libopenblas-dev)"))
     }
 }

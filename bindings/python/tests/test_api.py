@@ -166,3 +166,28 @@ def test_campaign_returns_the_table_and_reports_progress():
     assert cells["feedback"]["rel_error_mean_pct"] < 1.0
     assert cells["constant"]["f_max_std_n"] > 3 * cells["feedback"]["f_max_std_n"]
     assert seen[-1] == (8, 8) and len(res["presses"]) == 8
+
+
+def test_identification_both_ways():
+    robot = trowel.Robot.arm()
+    traj = robot.excitation_trajectory(iterations=5, rate_hz=50.0)
+    pi = robot.parameters()
+    tau = np.array([robot.joint_torque_regressor(q, v, a) @ pi for q, v, a in zip(traj["q"], traj["v"], traj["a"])])
+    ls = robot.identify(traj["q"], traj["v"], traj["a"], tau)
+    # Noise-free torques: the base parameters reproduce them exactly.
+    np.testing.assert_allclose(robot.predict(traj["q"], traj["v"], traj["a"], ls), tau, atol=1e-8)
+    if not trowel.HAS_SDP:
+        with pytest.raises(ValueError, match="sdp"):
+            robot.identify(traj["q"], traj["v"], traj["a"], tau, method="physically_consistent")
+        return
+    pc = robot.identify(traj["q"], traj["v"], traj["a"], tau, method="physically_consistent", prior=pi * 1.2)
+    for i in range(robot.nv):
+        p = pc["pi"][10 * i: 10 * i + 10]
+        m, h = p[0], p[1:4]
+        i_o = np.array([[p[4], p[5], p[7]], [p[5], p[6], p[8]], [p[7], p[8], p[9]]])
+        j = np.zeros((4, 4))
+        j[:3, :3] = 0.5 * np.trace(i_o) * np.eye(3) - i_o
+        j[:3, 3] = j[3, :3] = h
+        j[3, 3] = m
+        assert m > 0 and np.linalg.eigvalsh(j).min() >= -1e-7 * np.abs(np.linalg.eigvalsh(j)).max()
+    np.testing.assert_allclose(robot.predict(traj["q"], traj["v"], traj["a"], pc), tau, atol=0.05)

@@ -10,7 +10,7 @@ STUB = pathlib.Path(trowel.__file__).with_name("_trowel.pyi").read_text()
 
 
 def test_stub_names_match_the_module():
-    stubbed = set(re.findall(r"^(?:class|def) (\w+)", STUB, flags=re.M))
+    stubbed = set(re.findall(r"^(?:class|def) (\w+)", STUB, flags=re.M)) | set(re.findall(r"^([A-Za-z]\w*): ", STUB, flags=re.M))
     exported = {n for n in dir(_trowel) if not n.startswith("_")}
     assert stubbed == exported
     assert pathlib.Path(trowel.__file__).with_name("py.typed").exists()

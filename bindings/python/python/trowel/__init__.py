@@ -28,6 +28,8 @@ from ._trowel import (
 from ._trowel import Robot as _RustRobot
 
 __version__ = _trowel.__version__
+#: Whether this wheel includes physically consistent identification (the ``sdp`` feature).
+HAS_SDP: bool = _trowel.HAS_SDP
 __all__ = [
     "Fit", "HuntCrossleyMortar", "IdentifiedMortar", "MortarRls", "PressController", "Profile",
     "Robot", "TrowelError", "campaign", "feedforward", "fit_mortar", "force", "reachability",
@@ -220,10 +222,14 @@ class Robot:
         within the joint limits, sampled over one period: ``t``, ``q``, ``v``, ``a``, ``condition``."""
         return self._r.excitation_trajectory(harmonics, fundamental_hz, iterations, seed, rate_hz)
 
-    def identify(self, q, v, a, tau, method: str = "least_squares", seed: int = 1) -> dict:
-        """Identifies the dynamics from samples (rows per instant): ``beta`` on the base
-        parameters ``independent``, and the fit's per-joint ``rmse`` (N·m)."""
-        return self._r.identify(_rows(q), _rows(v), _rows(a), _rows(tau), method, seed)
+    def identify(self, q, v, a, tau, method: str = "least_squares", seed: int = 1, prior=None, weight: float = 1e-4) -> dict:
+        """Identifies the dynamics from samples (rows per instant). ``method="least_squares"``
+        gives ``beta`` on the base parameters ``independent`` and the per-joint ``rmse`` (N·m);
+        ``"physically_consistent"`` (wheel built with the ``sdp`` feature, see ``HAS_SDP``) also
+        gives the full parameters ``pi`` with every body realisable, pulled toward ``prior``
+        (default: the model's own parameters) with relative ``weight``."""
+        p = None if prior is None else _vec(prior)
+        return self._r.identify(_rows(q), _rows(v), _rows(a), _rows(tau), method, seed, p, weight)
 
     def predict(self, q, v, a, fit: dict) -> np.ndarray:
         """Torques predicted by an `identify` result at samples (rows per instant), N·m."""
