@@ -31,8 +31,9 @@ cargo fmt --all -- --check
 (cd embedded && cargo fmt -- --check)
 
 step "cargo clippy (all targets and feature combinations, warnings are errors)"
-cargo clippy --workspace --all-targets --locked -- -D warnings
 cargo clippy --workspace --all-targets --all-features --locked -- -D warnings
+# The code compiled only without the sdp feature (robot and the Python bindings).
+cargo clippy -p trowel-robot -p trowel-python --all-targets --locked -- -D warnings
 # Without the benches in the selection, the core crates build without their `std` feature.
 cargo clippy -p trowel-mortar -p trowel-profile -p trowel-fpc --all-targets --locked -- -D warnings
 
