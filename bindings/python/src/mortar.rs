@@ -21,6 +21,21 @@ fn pair<'a>(
     Ok((p, v))
 }
 
+/// Evaluates `f(p_i, v_i)` over paired samples into a new numpy array.
+fn map_pairs<'py>(
+    py: Python<'py>,
+    p: PyReadonlyArray1<'py, f64>,
+    v: PyReadonlyArray1<'py, f64>,
+    f: impl Fn(f64, f64) -> f64,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let (p, v) = pair(&p, &v)?;
+    Ok(p.iter()
+        .zip(v)
+        .map(|(&p, &v)| f(p, v))
+        .collect::<Vec<_>>()
+        .into_pyarray(py))
+}
+
 /// The identified model F = (a v + b) p (Eq. 28), SI units.
 #[pyclass(module = "trowel._trowel", frozen)]
 #[derive(Clone)]
@@ -56,12 +71,7 @@ impl IdentifiedMortar {
         p: PyReadonlyArray1<'py, f64>,
         v: PyReadonlyArray1<'py, f64>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let (p, v) = pair(&p, &v)?;
-        Ok(p.iter()
-            .zip(v)
-            .map(|(&p, &v)| self.model.force(p, v))
-            .collect::<Vec<_>>()
-            .into_pyarray(py))
+        map_pairs(py, p, v, |p, v| self.model.force(p, v))
     }
     fn dfdp<'py>(
         &self,
@@ -69,12 +79,7 @@ impl IdentifiedMortar {
         p: PyReadonlyArray1<'py, f64>,
         v: PyReadonlyArray1<'py, f64>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let (p, v) = pair(&p, &v)?;
-        Ok(p.iter()
-            .zip(v)
-            .map(|(&p, &v)| self.model.dfdp(p, v))
-            .collect::<Vec<_>>()
-            .into_pyarray(py))
+        map_pairs(py, p, v, |p, v| self.model.dfdp(p, v))
     }
     fn dfdv<'py>(
         &self,
@@ -82,12 +87,7 @@ impl IdentifiedMortar {
         p: PyReadonlyArray1<'py, f64>,
         v: PyReadonlyArray1<'py, f64>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let (p, v) = pair(&p, &v)?;
-        Ok(p.iter()
-            .zip(v)
-            .map(|(&p, &v)| self.model.dfdv(p, v))
-            .collect::<Vec<_>>()
-            .into_pyarray(py))
+        map_pairs(py, p, v, |p, v| self.model.dfdv(p, v))
     }
     fn __reduce__<'py>(slf: &Bound<'py, Self>) -> (Bound<'py, PyAny>, (f64, f64)) {
         let m = slf.get().model;
@@ -123,12 +123,7 @@ impl HuntCrossleyMortar {
         p: PyReadonlyArray1<'py, f64>,
         v: PyReadonlyArray1<'py, f64>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let (p, v) = pair(&p, &v)?;
-        Ok(p.iter()
-            .zip(v)
-            .map(|(&p, &v)| self.model.force(p, v))
-            .collect::<Vec<_>>()
-            .into_pyarray(py))
+        map_pairs(py, p, v, |p, v| self.model.force(p, v))
     }
     fn __reduce__<'py>(slf: &Bound<'py, Self>) -> (Bound<'py, PyAny>, (f64, f64, f64)) {
         let m = slf.get().model;

@@ -13,5 +13,6 @@ def trowel_cli():
     default = next((p for p in (ROOT / "target" / d / "trowel" for d in ("ci", "release")) if p.exists()), ROOT / "target" / "release" / "trowel")
     path = pathlib.Path(os.environ.get("TROWEL_BIN", default))
     if not path.exists():
-        subprocess.run(["cargo", "build", "--release", "-q", "-p", "trowel-sim"], cwd=ROOT, check=True)
+        subprocess.run(["cargo", "build", "--profile", "ci", "-q", "-p", "trowel-sim"], cwd=ROOT, check=True)
+        path = ROOT / "target" / "ci" / "trowel"
     return str(path)

@@ -66,10 +66,6 @@ impl<T: Real, M: MortarModel<T>> Feedback<T, M> {
 }
 
 impl<T: Real, M: MortarModel<T>> PressStrategy<T> for Feedback<T, M> {
-    fn initial_state(&self) -> PressState<T> {
-        PressState::approaching(self.params.config().v0)
-    }
-
     fn params(&self) -> &PressParams<T> {
         &self.params
     }

@@ -47,10 +47,6 @@ impl<T: Real> FeedforwardPlayback<T> {
 }
 
 impl<T: Real> PressStrategy<T> for FeedforwardPlayback<T> {
-    fn initial_state(&self) -> PressState<T> {
-        PressState::approaching(self.params.config().v0)
-    }
-
     fn params(&self) -> &PressParams<T> {
         &self.params
     }

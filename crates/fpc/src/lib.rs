@@ -48,7 +48,9 @@ pub use trowel_mortar::{MortarModel, Real};
 /// A press strategy: immutable validated parameters in `self`, small `Copy` state outside.
 pub trait PressStrategy<T: Real> {
     /// The state before the first tick: approaching at v0, not in contact.
-    fn initial_state(&self) -> PressState<T>;
+    fn initial_state(&self) -> PressState<T> {
+        PressState::approaching(self.params().config().v0)
+    }
     /// One control tick (O(1), no allocation, no panic): reads `m`, advances `state`.
     fn step(&self, state: &mut PressState<T>, m: &Measurement<T>) -> Output<T>;
     /// The validated parameters (target x_d, limits, period) this strategy runs with.
