@@ -1,11 +1,15 @@
 #!/usr/bin/env bash
 # Every check CI runs, in one command: ./scripts/test.sh
-# fmt, clippy, the whole test suite, 10^5 hostile-input property cases, the thumbv7em build of
-# the no_std core (no allocator, no reachable panic), and a compile of every benchmark.
+# fmt, clippy, the whole test suite (Rust and Python), 10^5 hostile-input property cases, the
+# thumbv7em build of the no_std core, the sdp feature, the benchmark compile, and the Python
+# wheel with its tests against Pinocchio, JSON Schema and stubtest.
+#
+# One optimised profile (`ci`) builds every artifact: tests, property tests, benchmarks, the
+# CLI and the wheel share its dependency builds, so nothing is compiled twice.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-step() { printf '\n==> %s\n' "$*"; }
+step() { printf '\n==> %s (%ss)\n' "$*" "$SECONDS"; }
 
 step "toolchain"
 command -v cargo >/dev/null || { echo "cargo not found: install Rust with rustup" >&2; exit 1; }
@@ -32,19 +36,21 @@ cargo fmt --all -- --check
 
 step "cargo clippy (all targets and feature combinations, warnings are errors)"
 cargo clippy --workspace --all-targets --all-features --locked -- -D warnings
-# The code compiled only without the sdp feature (robot and the Python bindings).
+# The code compiled only without the sdp feature (robot and the Python bindings), and the
+# simulator library without its optional logging and plotting.
 cargo clippy -p trowel-robot -p trowel-python --all-targets --locked -- -D warnings
+cargo clippy -p trowel-sim --lib --no-default-features --locked -- -D warnings
 # Without the benches in the selection, the core crates build without their `std` feature.
 cargo clippy -p trowel-mortar -p trowel-profile -p trowel-fpc --all-targets --locked -- -D warnings
 
-step "cargo test --workspace"
-cargo test --workspace --locked
+step "cargo test --workspace (ci profile)"
+cargo test --workspace --profile ci --locked
+
+step "property tests: 100000 hostile-input cases per property"
+PROPTEST_CASES="${PROPTEST_CASES:-100000}" cargo test --profile ci --locked -p trowel-fpc --test hostile
 
 step "robot with the sdp feature (physically consistent identification, clarabel + OpenBLAS)"
-cargo test --locked -p trowel-robot --features sdp --test identification
-
-step "property tests: 100000 hostile-input cases per property (release)"
-PROPTEST_CASES="${PROPTEST_CASES:-100000}" cargo test --profile ci --locked -p trowel-fpc --test hostile
+cargo test --profile ci --locked -p trowel-robot --features sdp --test identification
 
 step "no_std core for thumbv7em-none-eabihf"
 cargo build --release --locked --target thumbv7em-none-eabihf -p trowel-mortar -p trowel-profile -p trowel-fpc
@@ -54,23 +60,27 @@ cargo build --release --locked --target thumbv7em-none-eabihf -p trowel-mortar -
 step "benchmarks compile (they are run by hand: see docs/BENCHMARKS.md)"
 cargo bench --workspace --locked --no-run --profile ci
 
-step "main job smoke run (a reduced campaign on the arm plant, with its MCAP log and plot)"
+step "main job smoke run with its MCAP log and plot (its table is pinned by tests/golden.rs)"
 cargo run --profile ci --locked -q -p trowel-fpc --example fig9 >/dev/null
-cargo run --profile ci --locked -q -p trowel-sim -- campaign --runs 3 --mcap target/smoke-campaign.mcap --plot target/smoke-campaign.png
+./target/ci/trowel campaign --runs 2 --mcap target/smoke-campaign.mcap --plot target/smoke-campaign.png >/dev/null
 test -s target/smoke-campaign.mcap && test -s target/smoke-campaign.png
 
-step "python: pip install ./bindings/python into a virtual environment, then pytest"
+step "python: the wheel in a virtual environment, then pytest, doctests and stubtest"
 PY="${PYTHON:-python3}"
 VENV="$PWD/target/venv"
 [ -x "$VENV/bin/python" ] || "$PY" -m venv "$VENV"
 "$VENV/bin/python" -m pip install -q --upgrade pip
-"$VENV/bin/python" -m pip install -q maturin pytest hypothesis numpy matplotlib
-# The wheel builds with cargo; sharing the workspace target directory reuses the release build.
+# Test oracles from PyPI that share no code with trowel: Pinocchio (dynamics), the official mcap
+# reader and jsonschema (logs), mypy's stubtest (stubs).
+"$VENV/bin/python" -m pip install -q maturin pytest hypothesis numpy matplotlib mypy jsonschema mcap pin example-robot-data
+# The wheel builds with cargo; sharing the workspace target directory reuses the ci build.
 CARGO_TARGET_DIR="$PWD/target" MATURIN_PEP517_ARGS="--profile ci" "$VENV/bin/python" -m pip install -q --force-reinstall --no-deps ./bindings/python
 (cd bindings/python && TROWEL_BIN="$PWD/../../target/ci/trowel" "$VENV/bin/python" -m pytest -q tests)
 "$VENV/bin/python" -m pytest -q --doctest-modules --pyargs trowel
+(cd target && "$VENV/bin/python" -m mypy.stubtest trowel._trowel)
 # The opt-in sdp build of the wheel: physically consistent identification through OpenBLAS.
 CARGO_TARGET_DIR="$PWD/target" MATURIN_PEP517_ARGS="--profile ci --features sdp" "$VENV/bin/python" -m pip install -q --force-reinstall --no-deps ./bindings/python
 (cd bindings/python && "$VENV/bin/python" -m pytest -q tests/test_api.py -k "identification or stub or pickles")
+(cd target && "$VENV/bin/python" -m mypy.stubtest trowel._trowel)
 
-printf '\nall checks passed\n'
+printf '\nall checks passed in %ss\n' "$SECONDS"

@@ -4,47 +4,36 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
+use std::ops::ControlFlow;
 use std::time::Duration;
-use trowel_fpc::{Feedback, Measurement, PressParams, PressStrategy};
-use trowel_sim::campaign::{run_campaign, CampaignSpec};
-use trowel_sim::plant::ArmPlant;
-use trowel_sim::press::{run_press, BrickSpec, Method};
-use trowel_sim::scenario::{PlantKind, Scenario};
+use trowel_fpc::{Feedback, Measurement, PressStrategy};
+use trowel_sim::plant::{target_pose, ArmPlant};
+use trowel_sim::{run_campaign, run_press, BrickSpec, CampaignSpec, Method, PlantKind, Scenario};
 
 fn presses(c: &mut Criterion) {
-    let axis = Scenario {
-        plant: PlantKind::Axis,
-        ..Scenario::default()
-    };
-    let arm = Scenario {
-        plant: PlantKind::Arm,
-        ..Scenario::default()
-    };
+    let arm = Scenario::default().to_si().expect("paper scenario");
+    let axis = arm.with_plant(PlantKind::Axis);
     let brick = BrickSpec {
-        index: 0,
         thickness: 2.5e-3,
-        mortar: axis.mortar().expect("valid"),
-        seed: 1,
+        ..arm.brick(0).expect("brick")
     };
     let mut g = c.benchmark_group("sim");
     g.bench_function("axis_press_feedback", |b| {
         b.iter(|| {
-            run_press(black_box(&axis), Method::Feedback, 8.0, &brick, false).map(|r| r.0.f_max_n)
+            run_press(black_box(&axis), Method::Feedback, 8.0, &brick, false)
+                .map(|r| r.summary.f_max_n)
         })
     });
     g.sample_size(20);
     g.bench_function("arm_press_feedback", |b| {
         b.iter(|| {
-            run_press(black_box(&arm), Method::Feedback, 8.0, &brick, false).map(|r| r.0.f_max_n)
+            run_press(black_box(&arm), Method::Feedback, 8.0, &brick, false)
+                .map(|r| r.summary.f_max_n)
         })
     });
     // One control tick in mid-press: 10 substeps of ABA + contact + sensor, plus IK and control.
-    let mortar = arm.mortar().expect("valid");
-    let mut plant = ArmPlant::new(&arm, mortar, 2.5e-3, 1).expect("arm builds");
-    let fb = Feedback::new(
-        PressParams::new(arm.press_config(8.0)).expect("valid"),
-        mortar,
-    );
+    let mut plant = ArmPlant::new(&arm, &brick, target_pose()).expect("arm builds");
+    let fb = Feedback::new(arm.press_params(8.0).expect("valid"), arm.mortar().model);
     let mut state = fb.initial_state();
     for _ in 0..400 {
         let ps = plant.state();
@@ -83,7 +72,12 @@ fn presses(c: &mut Criterion) {
         runs: 1000,
     };
     g.bench_function("arm_campaign_1000_bricks", |b| {
-        b.iter(|| run_campaign(black_box(&arm), &spec, false, &|| {}).map(|r| r.0.len()))
+        b.iter(|| {
+            run_campaign(black_box(&arm), &spec, false, &|_, _| {
+                ControlFlow::Continue(())
+            })
+            .map(|r| r.cells.len())
+        })
     });
     g.finish();
 }

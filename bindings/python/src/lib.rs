@@ -1,8 +1,11 @@
-//! The `trowel._trowel` extension: one-line delegations to the Rust crates, numpy in and out.
-//! Errors map onto `trowel.TrowelError` (a `ValueError`) in `errors.rs`.
+//! The `trowel._trowel` extension: conversions and one-line delegations to the Rust crates,
+//! numpy in and out. Errors map onto Python's exception tree in `errors.rs`; everything a
+//! function decides about bricklaying lives in the crate it calls.
 #![forbid(unsafe_code)]
 #![allow(missing_docs)] // Python-facing: documented in python/trowel/_trowel.pyi.
 
+mod campaign;
+mod convert;
 mod errors;
 mod mortar;
 mod press;
@@ -12,7 +15,12 @@ use pyo3::prelude::*;
 
 #[pymodule]
 fn _trowel(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add("TrowelError", m.py().get_type::<errors::TrowelError>())?;
+    let py = m.py();
+    m.add("TrowelError", py.get_type::<errors::TrowelError>())?;
+    m.add(
+        "ConvergenceError",
+        py.get_type::<errors::ConvergenceError>(),
+    )?;
     m.add_class::<mortar::IdentifiedMortar>()?;
     m.add_class::<mortar::HuntCrossleyMortar>()?;
     m.add_class::<mortar::MortarRls>()?;
@@ -22,8 +30,13 @@ fn _trowel(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(press::feedforward, m)?)?;
     m.add_class::<press::PressController>()?;
     m.add_function(wrap_pyfunction!(press::simulate_press, m)?)?;
-    m.add_function(wrap_pyfunction!(press::campaign, m)?)?;
+    m.add_function(wrap_pyfunction!(campaign::campaign, m)?)?;
     m.add_class::<robot::Robot>()?;
+    m.add("PAPER", press::paper(py)?)?;
+    m.add(
+        "MAIN_JOB",
+        convert::to_py(py, &trowel_sim::CampaignSpec::paper())?,
+    )?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("HAS_SDP", cfg!(feature = "sdp"))?;
     Ok(())

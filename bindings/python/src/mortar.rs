@@ -1,16 +1,20 @@
-//! Mortar models, least-squares fit and RLS (trowel-mortar).
+//! Mortar models, the least-squares fit and RLS (trowel-mortar), per sample over numpy arrays.
 
-use crate::errors::{bad, to_py};
-use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
+use crate::convert::Vector;
+use crate::errors::{bad, input};
+use numpy::{IntoPyArray, PyArray1};
 use pyo3::prelude::*;
 use trowel_mortar::identify::{RecursiveLeastSquares, StreamingLeastSquares};
-use trowel_mortar::{Identified, LinearInParams, MortarModel};
+use trowel_mortar::{HuntCrossley, Identified, LinearInParams, MortarModel};
 
-fn pair<'a>(
-    p: &'a PyReadonlyArray1<'_, f64>,
-    v: &'a PyReadonlyArray1<'_, f64>,
-) -> PyResult<(&'a [f64], &'a [f64])> {
-    let (p, v) = (p.as_slice().map_err(to_py)?, v.as_slice().map_err(to_py)?);
+/// Evaluates `f(p_i, v_i)` over paired samples into a new numpy array.
+fn map_pairs<'py>(
+    py: Python<'py>,
+    p: Vector<'py>,
+    v: Vector<'py>,
+    f: impl Fn(f64, f64) -> f64,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let (p, v) = (p.as_array(), v.as_array());
     if p.len() != v.len() {
         return Err(bad(format!(
             "p and v must have the same length, got {} and {}",
@@ -18,19 +22,8 @@ fn pair<'a>(
             v.len()
         )));
     }
-    Ok((p, v))
-}
-
-/// Evaluates `f(p_i, v_i)` over paired samples into a new numpy array.
-fn map_pairs<'py>(
-    py: Python<'py>,
-    p: PyReadonlyArray1<'py, f64>,
-    v: PyReadonlyArray1<'py, f64>,
-    f: impl Fn(f64, f64) -> f64,
-) -> PyResult<Bound<'py, PyArray1<f64>>> {
-    let (p, v) = pair(&p, &v)?;
     Ok(p.iter()
-        .zip(v)
+        .zip(v.iter())
         .map(|(&p, &v)| f(p, v))
         .collect::<Vec<_>>()
         .into_pyarray(py))
@@ -48,7 +41,7 @@ impl IdentifiedMortar {
     #[new]
     fn new(a: f64, b: f64) -> PyResult<Self> {
         Ok(Self {
-            model: Identified::new(a, b).map_err(to_py)?,
+            model: Identified::new(a, b).map_err(input)?,
         })
     }
     #[staticmethod]
@@ -68,24 +61,24 @@ impl IdentifiedMortar {
     fn force<'py>(
         &self,
         py: Python<'py>,
-        p: PyReadonlyArray1<'py, f64>,
-        v: PyReadonlyArray1<'py, f64>,
+        p: Vector<'py>,
+        v: Vector<'py>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         map_pairs(py, p, v, |p, v| self.model.force(p, v))
     }
     fn dfdp<'py>(
         &self,
         py: Python<'py>,
-        p: PyReadonlyArray1<'py, f64>,
-        v: PyReadonlyArray1<'py, f64>,
+        p: Vector<'py>,
+        v: Vector<'py>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         map_pairs(py, p, v, |p, v| self.model.dfdp(p, v))
     }
     fn dfdv<'py>(
         &self,
         py: Python<'py>,
-        p: PyReadonlyArray1<'py, f64>,
-        v: PyReadonlyArray1<'py, f64>,
+        p: Vector<'py>,
+        v: Vector<'py>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         map_pairs(py, p, v, |p, v| self.model.dfdv(p, v))
     }
@@ -106,7 +99,7 @@ impl IdentifiedMortar {
 #[pyclass(module = "trowel._trowel", frozen)]
 #[derive(Clone)]
 pub struct HuntCrossleyMortar {
-    model: trowel_mortar::HuntCrossley<f64>,
+    model: HuntCrossley<f64>,
 }
 
 #[pymethods]
@@ -114,14 +107,14 @@ impl HuntCrossleyMortar {
     #[new]
     fn new(k: f64, c: f64, n: f64) -> PyResult<Self> {
         Ok(Self {
-            model: trowel_mortar::HuntCrossley::new(k, c, n).map_err(to_py)?,
+            model: HuntCrossley::new(k, c, n).map_err(input)?,
         })
     }
     fn force<'py>(
         &self,
         py: Python<'py>,
-        p: PyReadonlyArray1<'py, f64>,
-        v: PyReadonlyArray1<'py, f64>,
+        p: Vector<'py>,
+        v: Vector<'py>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         map_pairs(py, p, v, |p, v| self.model.force(p, v))
     }
@@ -133,17 +126,13 @@ impl HuntCrossleyMortar {
 
 /// A least-squares fit of the identified model (Sec. 3.3): a, b (SI) and R².
 #[pyfunction]
-pub fn fit_mortar_arrays(
-    p: PyReadonlyArray1<'_, f64>,
-    v: PyReadonlyArray1<'_, f64>,
-    f: PyReadonlyArray1<'_, f64>,
-) -> PyResult<(f64, f64, f64)> {
-    let (p, v) = pair(&p, &v)?;
-    let f = f.as_slice().map_err(to_py)?;
-    if f.len() != p.len() {
+pub fn fit_mortar_arrays(p: Vector<'_>, v: Vector<'_>, f: Vector<'_>) -> PyResult<(f64, f64, f64)> {
+    let (p, v, f) = (p.as_array(), v.as_array(), f.as_array());
+    if p.len() != v.len() || p.len() != f.len() {
         return Err(bad(format!(
-            "f must have the length of p ({}), got {}",
+            "p, v and f must have the same length, got {}, {} and {}",
             p.len(),
+            v.len(),
             f.len()
         )));
     }
@@ -157,7 +146,7 @@ pub fn fit_mortar_arrays(
             )));
         }
     }
-    let (m, r2) = ls.solve_model(&template).map_err(to_py)?;
+    let (m, r2) = ls.solve_model(&template).map_err(input)?;
     Ok((m.a(), m.b(), r2))
 }
 
@@ -166,18 +155,19 @@ pub fn fit_mortar_arrays(
 #[derive(Clone)]
 pub struct MortarRls {
     rls: RecursiveLeastSquares<f64, 2>,
-    init: ([f64; 2], [f64; 2], f64),
 }
+
+/// The pickled state of an estimator: θ, P row by row, λ.
+type RlsState = ([f64; 2], [[f64; 2]; 2], f64);
 
 #[pymethods]
 impl MortarRls {
     #[new]
     #[pyo3(signature = (a0, b0, variance_a, variance_b, forgetting=0.995))]
     fn new(a0: f64, b0: f64, variance_a: f64, variance_b: f64, forgetting: f64) -> PyResult<Self> {
-        let init = ([a0, b0], [variance_a, variance_b], forgetting);
         Ok(Self {
-            rls: RecursiveLeastSquares::new(init.0, init.1, init.2).map_err(to_py)?,
-            init,
+            rls: RecursiveLeastSquares::new([a0, b0], [variance_a, variance_b], forgetting)
+                .map_err(input)?,
         })
     }
     fn update(&mut self, p: f64, v: f64, f: f64) -> PyResult<f64> {
@@ -193,12 +183,20 @@ impl MortarRls {
     fn b(&self) -> f64 {
         self.rls.theta()[1]
     }
-    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> (Bound<'py, PyAny>, (f64, f64, f64, f64, f64)) {
-        // Pickles the starting point: an estimator is re-created, not its history.
-        let i = slf.borrow().init;
-        (
-            slf.get_type().into_any(),
-            (i.0[0], i.0[1], i.1[0], i.1[1], i.2),
-        )
+    #[getter]
+    fn covariance(&self) -> [[f64; 2]; 2] {
+        self.rls.covariance()
+    }
+    #[staticmethod]
+    fn _from_state(state: RlsState) -> PyResult<Self> {
+        Ok(Self {
+            rls: RecursiveLeastSquares::from_state(state.0, state.1, state.2).map_err(input)?,
+        })
+    }
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyAny>, (RlsState,))> {
+        // The running state, so a copy continues exactly where this estimator is.
+        let r = slf.borrow().rls;
+        let state = (r.theta(), r.covariance(), r.forgetting());
+        Ok((slf.get_type().getattr("_from_state")?, (state,)))
     }
 }

@@ -1,7 +1,10 @@
-//! The robot model and identification (trowel-robot): numpy arrays in and out.
+//! The robot model, its dynamics and identification (trowel-robot), numpy in and out. Joint
+//! vectors are in the model's order, which is Pinocchio's (see `Robot.q_from` for named ones).
 
-use crate::errors::{bad, to_py};
-use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
+use crate::convert::{matrix, vector, Matrix, Vector};
+use crate::errors::{bad, robot};
+use numpy::ndarray::Array2;
+use numpy::{IntoPyArray, PyArray1, PyArray2, ToPyArray};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use trowel_robot::identification::{
@@ -9,58 +12,36 @@ use trowel_robot::identification::{
 };
 use trowel_robot::{Data, JacobianFrame, Model};
 
-fn slice<'a>(x: &'a PyReadonlyArray1<'_, f64>, n: usize, what: &str) -> PyResult<&'a [f64]> {
-    let s = x.as_slice().map_err(to_py)?;
-    if s.len() != n {
-        return Err(bad(format!(
-            "`{what}` has length {}, expected {n}",
-            s.len()
-        )));
-    }
-    if s.iter().any(|v| !v.is_finite()) {
-        return Err(bad(format!("`{what}` contains NaN or infinity")));
-    }
-    Ok(s)
+fn dense<'py>(py: Python<'py>, m: &nalgebra::DMatrix<f64>) -> Bound<'py, PyArray2<f64>> {
+    Array2::from_shape_fn((m.nrows(), m.ncols()), |(r, c)| m[(r, c)]).to_pyarray(py)
 }
 
-fn matrix<'py>(py: Python<'py>, m: &nalgebra::DMatrix<f64>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-    let rows: Vec<Vec<f64>> = (0..m.nrows())
-        .map(|r| m.row(r).iter().copied().collect())
-        .collect();
-    PyArray2::from_vec2(py, &rows).map_err(to_py)
+fn to_dmatrix(a: &Array2<f64>) -> nalgebra::DMatrix<f64> {
+    nalgebra::DMatrix::from_fn(a.nrows(), a.ncols(), |r, c| a[(r, c)])
 }
 
+/// Samples (rows per instant) of q, v, a and τ, checked against the model's joints.
 fn samples(
-    q: &PyReadonlyArray2<'_, f64>,
-    v: &PyReadonlyArray2<'_, f64>,
-    a: &PyReadonlyArray2<'_, f64>,
-    tau: &PyReadonlyArray2<'_, f64>,
     n: usize,
+    q: &Matrix<'_>,
+    v: &Matrix<'_>,
+    a: &Matrix<'_>,
+    tau: Option<&Matrix<'_>>,
 ) -> PyResult<Samples> {
-    let to = |x: &PyReadonlyArray2<'_, f64>, what: &str| -> PyResult<nalgebra::DMatrix<f64>> {
-        let a = x.as_array();
-        if a.ncols() != n {
-            return Err(bad(format!(
-                "`{what}` must have {n} columns (one per joint), got {}",
-                a.ncols()
-            )));
-        }
-        if a.iter().any(|x| !x.is_finite()) {
-            return Err(bad(format!("`{what}` contains NaN or infinity")));
-        }
-        Ok(nalgebra::DMatrix::from_fn(a.nrows(), n, |r, c| a[(r, c)]))
+    let (q, v, a) = (matrix(q, n, "q")?, matrix(v, n, "v")?, matrix(a, n, "a")?);
+    let tau = match tau {
+        Some(t) => matrix(t, n, "tau")?,
+        None => Array2::zeros(q.dim()),
     };
-    let s = Samples {
-        q: to(q, "q")?,
-        v: to(v, "v")?,
-        a: to(a, "a")?,
-        tau: to(tau, "tau")?,
-    };
-    let rows = s.q.nrows();
-    if s.v.nrows() != rows || s.a.nrows() != rows || s.tau.nrows() != rows {
+    if v.nrows() != q.nrows() || a.nrows() != q.nrows() || tau.nrows() != q.nrows() {
         return Err(bad("q, v, a and tau must have the same number of rows"));
     }
-    Ok(s)
+    Ok(Samples {
+        q: to_dmatrix(&q),
+        v: to_dmatrix(&v),
+        a: to_dmatrix(&a),
+        tau: to_dmatrix(&tau),
+    })
 }
 
 /// What `__reduce__` returns: a constructor and its arguments (URDF path or the shipped arm).
@@ -74,32 +55,39 @@ pub struct Robot {
     source: (Option<String>, bool),
 }
 
-#[pymethods]
 impl Robot {
-    /// Loads a URDF file.
-    #[staticmethod]
-    fn from_urdf(path: &str) -> PyResult<Self> {
-        let model = Model::from_urdf_file(path).map_err(to_py)?;
-        Ok(Self {
+    fn with(model: Model, source: (Option<String>, bool)) -> Self {
+        Self {
             data: Data::new(&model),
             model,
-            source: (Some(path.to_string()), false),
-        })
+            source,
+        }
+    }
+
+    fn base(&self, py: Python<'_>, seed: u64) -> PyResult<BaseParameters> {
+        py.detach(|| id::base_parameters(&self.model, 40, seed))
+            .map_err(robot)
+    }
+}
+
+#[pymethods]
+impl Robot {
+    /// Loads a URDF file (fixed joints are merged into their parent body).
+    #[staticmethod]
+    fn from_urdf(path: std::path::PathBuf) -> PyResult<Self> {
+        let model = Model::from_urdf_file(&path).map_err(robot)?;
+        Ok(Self::with(model, (Some(path.display().to_string()), false)))
     }
     /// The shipped 6-DOF arm, with the paper's brick in its gripper when `with_brick`.
     #[staticmethod]
     #[pyo3(signature = (with_brick=true))]
     fn arm(with_brick: bool) -> PyResult<Self> {
         let model = if with_brick {
-            trowel_robot::arm::model_with_brick().map_err(to_py)?.0
+            trowel_robot::arm::model_with_brick().map_err(robot)?.0
         } else {
-            trowel_robot::arm::model().map_err(to_py)?
+            trowel_robot::arm::model().map_err(robot)?
         };
-        Ok(Self {
-            data: Data::new(&model),
-            model,
-            source: (None, with_brick),
-        })
+        Ok(Self::with(model, (None, with_brick)))
     }
     #[getter]
     fn nv(&self) -> usize {
@@ -117,120 +105,190 @@ impl Robot {
     fn total_mass(&self) -> f64 {
         self.model.total_mass()
     }
+    /// q in model order from a named joint state (names the model lacks are ignored).
+    fn q_from<'py>(
+        &self,
+        py: Python<'py>,
+        names: Vec<String>,
+        values: Vector<'py>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let names: Vec<&str> = names.iter().map(String::as_str).collect();
+        let values = vector(&values, names.len(), "values")?;
+        Ok(self
+            .model
+            .q_from(&names, &values)
+            .map_err(robot)?
+            .into_pyarray(py))
+    }
+    /// Inverse dynamics τ = M(q) q̈ + C(q, q̇) q̇ + g(q) (Eq. 23), N·m.
     fn rnea<'py>(
         &mut self,
         py: Python<'py>,
-        q: PyReadonlyArray1<'py, f64>,
-        v: PyReadonlyArray1<'py, f64>,
-        a: PyReadonlyArray1<'py, f64>,
+        q: Vector<'py>,
+        v: Vector<'py>,
+        a: Vector<'py>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let n = self.model.nv();
-        let t = trowel_robot::rnea(
-            &self.model,
-            &mut self.data,
-            slice(&q, n, "q")?,
-            slice(&v, n, "v")?,
-            slice(&a, n, "a")?,
-        )
-        .map_err(to_py)?;
+        let (q, v, a) = (
+            vector(&q, n, "q")?,
+            vector(&v, n, "v")?,
+            vector(&a, n, "a")?,
+        );
+        let t = trowel_robot::rnea(&self.model, &mut self.data, &q, &v, &a).map_err(robot)?;
         Ok(t.as_slice().to_vec().into_pyarray(py))
     }
+    /// The joint-space inertia matrix M(q), nv × nv.
     fn crba<'py>(
         &mut self,
         py: Python<'py>,
-        q: PyReadonlyArray1<'py, f64>,
+        q: Vector<'py>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let n = self.model.nv();
-        let m = trowel_robot::crba(&self.model, &mut self.data, slice(&q, n, "q")?)
-            .map_err(to_py)?
-            .clone();
-        matrix(py, &m)
+        let q = vector(&q, self.model.nv(), "q")?;
+        let m = trowel_robot::crba(&self.model, &mut self.data, &q).map_err(robot)?;
+        Ok(dense(py, m))
     }
+    /// Forward dynamics q̈ for torques `tau`, rad/s².
     fn aba<'py>(
         &mut self,
         py: Python<'py>,
-        q: PyReadonlyArray1<'py, f64>,
-        v: PyReadonlyArray1<'py, f64>,
-        tau: PyReadonlyArray1<'py, f64>,
+        q: Vector<'py>,
+        v: Vector<'py>,
+        tau: Vector<'py>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let n = self.model.nv();
-        let a = trowel_robot::aba(
-            &self.model,
-            &mut self.data,
-            slice(&q, n, "q")?,
-            slice(&v, n, "v")?,
-            slice(&tau, n, "tau")?,
-        )
-        .map_err(to_py)?;
+        let (q, v, tau) = (
+            vector(&q, n, "q")?,
+            vector(&v, n, "v")?,
+            vector(&tau, n, "tau")?,
+        );
+        let a = trowel_robot::aba(&self.model, &mut self.data, &q, &v, &tau).map_err(robot)?;
         Ok(a.as_slice().to_vec().into_pyarray(py))
     }
-    /// The 4×4 placement of frame `frame` at q.
+    /// The 4 × 4 placement of `frame` in the base at q.
+    #[pyo3(signature = (q, frame="gripper_tip"))]
     fn forward_kinematics<'py>(
         &mut self,
         py: Python<'py>,
-        q: PyReadonlyArray1<'py, f64>,
+        q: Vector<'py>,
         frame: &str,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let n = self.model.nv();
-        let f = self.model.frame_id(frame).map_err(to_py)?;
-        trowel_robot::forward_kinematics(&self.model, &mut self.data, slice(&q, n, "q")?)
-            .map_err(to_py)?;
-        let x = trowel_robot::frame_placement(&self.model, &self.data, f).map_err(to_py)?;
+        let q = vector(&q, self.model.nv(), "q")?;
+        let f = self.model.frame_id(frame).map_err(robot)?;
+        trowel_robot::forward_kinematics(&self.model, &mut self.data, &q).map_err(robot)?;
+        let x = trowel_robot::frame_placement(&self.model, &self.data, f).map_err(robot)?;
         let mut h = nalgebra::DMatrix::identity(4, 4);
         h.view_mut((0, 0), (3, 3)).copy_from(&x.rotation);
         h.view_mut((0, 3), (3, 1)).copy_from(&x.translation);
-        matrix(py, &h)
+        Ok(dense(py, &h))
     }
-    /// The 6×nv Jacobian of `frame`, rows [linear; angular], in world axes or the frame's own.
-    #[pyo3(signature = (q, frame, local=false))]
+    /// Joint positions that put `frame` at the 4 × 4 pose `target`, by damped least squares
+    /// from `q0` (default: the middle of the joint limits, or 0), within the joint limits.
+    /// Raises `ConvergenceError` when the pose is out of reach.
+    #[pyo3(signature = (target, frame="gripper_tip", q0=None, max_iterations=200, tolerance=1e-10))]
+    fn inverse_kinematics<'py>(
+        &mut self,
+        py: Python<'py>,
+        target: Matrix<'py>,
+        frame: &str,
+        q0: Option<Vector<'py>>,
+        max_iterations: usize,
+        tolerance: f64,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let n = self.model.nv();
+        let h = matrix(&target, 4, "target")?;
+        if h.nrows() != 4 {
+            return Err(bad(format!(
+                "`target` must be a 4 x 4 pose, got {} rows",
+                h.nrows()
+            )));
+        }
+        let pose = trowel_robot::spatial::Se3::new(
+            nalgebra::Matrix3::from_fn(|r, c| h[(r, c)]),
+            nalgebra::Vector3::new(h[(0, 3)], h[(1, 3)], h[(2, 3)]),
+        );
+        let f = self.model.frame_id(frame).map_err(robot)?;
+        let mut q = match q0 {
+            Some(x) => vector(&x, n, "q0")?,
+            None => self
+                .model
+                .joints
+                .iter()
+                .map(|j| {
+                    let (l, u) = (j.limits.lower, j.limits.upper);
+                    if l.is_finite() && u.is_finite() {
+                        0.5 * (l + u)
+                    } else {
+                        0.0
+                    }
+                })
+                .collect(),
+        };
+        let settings = trowel_robot::ik::IkSettings {
+            max_iterations,
+            tolerance,
+            ..trowel_robot::ik::IkSettings::default()
+        };
+        trowel_robot::ik::inverse_kinematics(
+            &self.model,
+            &mut self.data,
+            f,
+            &pose,
+            &mut q,
+            &settings,
+        )
+        .map_err(robot)?;
+        Ok(q.into_pyarray(py))
+    }
+    /// The 6 × nv Jacobian of `frame`, rows [linear; angular], in base axes at the frame's
+    /// origin (or in the frame's own axes with `local`).
+    #[pyo3(signature = (q, frame="gripper_tip", local=false))]
     fn frame_jacobian<'py>(
         &mut self,
         py: Python<'py>,
-        q: PyReadonlyArray1<'py, f64>,
+        q: Vector<'py>,
         frame: &str,
         local: bool,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let n = self.model.nv();
-        let f = self.model.frame_id(frame).map_err(to_py)?;
+        let q = vector(&q, n, "q")?;
+        let f = self.model.frame_id(frame).map_err(robot)?;
         let axes = if local {
             JacobianFrame::Local
         } else {
             JacobianFrame::World
         };
-        let j =
-            trowel_robot::frame_jacobian(&self.model, &mut self.data, slice(&q, n, "q")?, f, axes)
-                .map_err(to_py)?;
-        let m = nalgebra::DMatrix::from_fn(6, n, |r, c| j[(r, c)]);
-        matrix(py, &m)
+        let j = trowel_robot::frame_jacobian(&self.model, &mut self.data, &q, f, axes)
+            .map_err(robot)?;
+        Ok(Array2::from_shape_fn((6, n), |(r, c)| j[(r, c)]).to_pyarray(py))
     }
+    /// W(q, q̇, q̈) with τ = W π (Eq. 25): 10 inertial parameters per body, then (f_c, f_v) per
+    /// joint.
     fn joint_torque_regressor<'py>(
         &mut self,
         py: Python<'py>,
-        q: PyReadonlyArray1<'py, f64>,
-        v: PyReadonlyArray1<'py, f64>,
-        a: PyReadonlyArray1<'py, f64>,
+        q: Vector<'py>,
+        v: Vector<'py>,
+        a: Vector<'py>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let n = self.model.nv();
-        let w = trowel_robot::joint_torque_regressor(
-            &self.model,
-            &mut self.data,
-            slice(&q, n, "q")?,
-            slice(&v, n, "v")?,
-            slice(&a, n, "a")?,
-        )
-        .map_err(to_py)?
-        .clone();
-        matrix(py, &w)
+        let (q, v, a) = (
+            vector(&q, n, "q")?,
+            vector(&v, n, "v")?,
+            vector(&a, n, "a")?,
+        );
+        let w = trowel_robot::joint_torque_regressor(&self.model, &mut self.data, &q, &v, &a)
+            .map_err(robot)?;
+        Ok(dense(py, w))
     }
-    /// The model's standard parameters in regressor order (10 per body, then f_c, f_v per joint).
+    /// The model's own parameter vector π in regressor order.
     fn parameters<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         trowel_robot::model_parameters(&self.model)
             .as_slice()
             .to_vec()
             .into_pyarray(py)
     }
-    /// Base parameters from `states` seeded random states: dict with `independent`, `rank`,
-    /// `condition`, and `k` (β = π[independent] + K π[dependent]).
+    /// Numerical base parameters by pivoted QR: ``independent``, ``dependent``, ``rank``,
+    /// ``condition`` and ``k`` (β = π[independent] + K π[dependent]).
     #[pyo3(signature = (states=40, seed=1))]
     fn base_parameters<'py>(
         &self,
@@ -240,17 +298,18 @@ impl Robot {
     ) -> PyResult<Bound<'py, PyDict>> {
         let b = py
             .detach(|| id::base_parameters(&self.model, states, seed))
-            .map_err(to_py)?;
+            .map_err(robot)?;
         let d = PyDict::new(py);
         d.set_item("independent", b.independent.clone())?;
         d.set_item("dependent", b.dependent.clone())?;
         d.set_item("rank", b.rank)?;
         d.set_item("condition", b.condition)?;
-        d.set_item("k", matrix(py, &b.k)?)?;
+        d.set_item("k", dense(py, &b.k))?;
         Ok(d)
     }
-    /// An optimised Fourier excitation (Eq. 26) sampled at `rate_hz` over one period: dict with
-    /// `t`, `q`, `v`, `a` (rows per instant), `condition`, `a_coeffs`, `b_coeffs`.
+    /// A Fourier excitation (Eq. 26) optimised for the base regressor's condition number within
+    /// the joint limits, sampled over one period: ``t``, ``q``, ``v``, ``a``, ``condition``,
+    /// ``a_coeffs``, ``b_coeffs``.
     #[pyo3(signature = (harmonics=5, fundamental_hz=0.1, iterations=200, seed=1, rate_hz=100.0))]
     fn excitation_trajectory<'py>(
         &self,
@@ -261,8 +320,10 @@ impl Robot {
         seed: u64,
         rate_hz: f64,
     ) -> PyResult<Bound<'py, PyDict>> {
-        if !(rate_hz > 0.0 && fundamental_hz > 0.0) {
-            return Err(bad("rate_hz and fundamental_hz must be positive"));
+        if !(rate_hz > 0.0 && rate_hz.is_finite()) {
+            return Err(bad(format!(
+                "rate_hz must be positive and finite, got {rate_hz}"
+            )));
         }
         let cfg = ExcitationConfig {
             harmonics,
@@ -271,20 +332,16 @@ impl Robot {
             seed,
             ..ExcitationConfig::default()
         };
-        let (traj, cond) = py
-            .detach(
-                || -> Result<(FourierTrajectory, f64), trowel_robot::RobotError> {
-                    let base = id::base_parameters(&self.model, 40, seed)?;
-                    id::optimize_excitation(&self.model, &base, &cfg)
-                },
-            )
-            .map_err(to_py)?;
+        let base = self.base(py, seed)?;
+        let (traj, cond): (FourierTrajectory, f64) = py
+            .detach(|| id::optimize_excitation(&self.model, &base, &cfg))
+            .map_err(robot)?;
         let n = self.model.nv();
         let count = (traj.period() * rate_hz).round() as usize;
         let (mut q, mut v, mut a) = (
-            nalgebra::DMatrix::zeros(count, n),
-            nalgebra::DMatrix::zeros(count, n),
-            nalgebra::DMatrix::zeros(count, n),
+            Array2::zeros((count, n)),
+            Array2::zeros((count, n)),
+            Array2::zeros((count, n)),
         );
         let (mut qs, mut vs, mut as_) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
         for k in 0..count {
@@ -296,60 +353,65 @@ impl Robot {
             }
         }
         let d = PyDict::new(py);
-        d.set_item(
-            "t",
-            (0..count)
-                .map(|k| k as f64 / rate_hz)
-                .collect::<Vec<_>>()
-                .into_pyarray(py),
-        )?;
-        d.set_item("q", matrix(py, &q)?)?;
-        d.set_item("v", matrix(py, &v)?)?;
-        d.set_item("a", matrix(py, &a)?)?;
+        let t: Vec<f64> = (0..count).map(|k| k as f64 / rate_hz).collect();
+        d.set_item("t", t.into_pyarray(py))?;
+        d.set_item("q", q.into_pyarray(py))?;
+        d.set_item("v", v.into_pyarray(py))?;
+        d.set_item("a", a.into_pyarray(py))?;
         d.set_item("condition", cond)?;
-        d.set_item("a_coeffs", PyArray2::from_vec2(py, &traj.a).map_err(to_py)?)?;
-        d.set_item("b_coeffs", PyArray2::from_vec2(py, &traj.b).map_err(to_py)?)?;
+        d.set_item(
+            "a_coeffs",
+            PyArray2::from_vec2(py, &traj.a).map_err(|e| bad(e.to_string()))?,
+        )?;
+        d.set_item(
+            "b_coeffs",
+            PyArray2::from_vec2(py, &traj.b).map_err(|e| bad(e.to_string()))?,
+        )?;
         Ok(d)
     }
-    /// Identifies the dynamics from samples (rows per instant). "least_squares": base
-    /// parameters β (`beta` on columns `independent`) and the fit's `rmse`.
-    /// "physically_consistent" (builds with the `sdp` feature): full parameters `pi` with every
-    /// body realisable, pulled toward `prior` (default: the model's own) with relative `weight`;
-    /// also its base projection `beta` and `rmse`.
+    /// Identifies the dynamics from samples (rows per instant): ``least_squares`` gives ``beta``
+    /// on the base parameters ``independent`` and the per-joint ``rmse`` (N·m);
+    /// ``physically_consistent`` (wheel built with the ``sdp`` feature) also gives the full
+    /// parameters ``pi`` with every body realisable, pulled toward ``prior`` with ``weight``.
     #[pyo3(signature = (q, v, a, tau, method="least_squares", seed=1, prior=None, weight=1e-4))]
     #[allow(clippy::too_many_arguments)]
     fn identify<'py>(
         &self,
         py: Python<'py>,
-        q: PyReadonlyArray2<'py, f64>,
-        v: PyReadonlyArray2<'py, f64>,
-        a: PyReadonlyArray2<'py, f64>,
-        tau: PyReadonlyArray2<'py, f64>,
+        q: Matrix<'py>,
+        v: Matrix<'py>,
+        a: Matrix<'py>,
+        tau: Matrix<'py>,
         method: &str,
         seed: u64,
-        prior: Option<PyReadonlyArray1<'py, f64>>,
+        prior: Option<Vector<'py>>,
         weight: f64,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let s = samples(&q, &v, &a, &tau, self.model.nv())?;
-        let base: BaseParameters = py
-            .detach(|| id::base_parameters(&self.model, 40, seed))
-            .map_err(to_py)?;
+        let s = samples(self.model.nv(), &q, &v, &a, Some(&tau))?;
+        let base = self.base(py, seed)?;
         let d = PyDict::new(py);
         d.set_item("independent", base.independent.clone())?;
         match method {
             "least_squares" => {
-                let fit: id::BaseFit = py
+                let fit = py
                     .detach(|| id::least_squares(&self.model, &base, &s))
-                    .map_err(to_py)?;
+                    .map_err(robot)?;
                 d.set_item("beta", fit.beta.as_slice().to_vec().into_pyarray(py))?;
                 d.set_item("rmse", fit.rmse)?;
             }
             "physically_consistent" => {
+                let p = self.model.nbodies() * trowel_robot::PARAMS_PER_BODY + 2 * self.model.nv();
                 let prior = match prior {
-                    Some(p) => nalgebra::DVector::from_column_slice(p.as_slice().map_err(to_py)?),
+                    Some(x) => nalgebra::DVector::from_vec(vector(&x, p, "prior")?),
                     None => trowel_robot::model_parameters(&self.model),
                 };
-                self.consistent(py, &d, &base, &s, &prior, weight)?;
+                let fit = consistent(py, &self.model, &s, &prior, weight)?;
+                d.set_item("pi", fit.pi.as_slice().to_vec().into_pyarray(py))?;
+                d.set_item(
+                    "beta",
+                    base.project(&fit.pi).as_slice().to_vec().into_pyarray(py),
+                )?;
+                d.set_item("rmse", fit.rmse)?;
             }
             other => {
                 return Err(bad(format!(
@@ -359,52 +421,32 @@ impl Robot {
         }
         Ok(d)
     }
-    /// Predicted torques W(q, v, a)[:, independent] β for samples (rows per instant).
+    /// Torques predicted by an `identify` result at samples (rows per instant), N·m.
     fn predict<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
-        q: PyReadonlyArray2<'py, f64>,
-        v: PyReadonlyArray2<'py, f64>,
-        a: PyReadonlyArray2<'py, f64>,
-        beta: PyReadonlyArray1<'py, f64>,
-        independent: Vec<usize>,
+        q: Matrix<'py>,
+        v: Matrix<'py>,
+        a: Matrix<'py>,
+        fit: &Bound<'py, PyDict>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let n = self.model.nv();
-        let beta = beta.as_slice().map_err(to_py)?;
-        if beta.len() != independent.len() {
-            return Err(bad("beta and independent must have the same length"));
-        }
-        let (q, v, a) = (q.as_array(), v.as_array(), a.as_array());
-        if q.ncols() != n
-            || v.ncols() != n
-            || a.ncols() != n
-            || q.nrows() != v.nrows()
-            || q.nrows() != a.nrows()
-        {
-            return Err(bad(format!(
-                "q, v and a must be arrays of shape (samples, {n}) with the same rows"
-            )));
-        }
-        let mut out = nalgebra::DMatrix::zeros(q.nrows(), n);
-        for k in 0..q.nrows() {
-            let row = |m: &numpy::ndarray::ArrayView2<f64>| m.row(k).to_vec();
-            let w = trowel_robot::joint_torque_regressor(
-                &self.model,
-                &mut self.data,
-                &row(&q),
-                &row(&v),
-                &row(&a),
-            )
-            .map_err(to_py)?;
-            for i in 0..n {
-                out[(k, i)] = independent
-                    .iter()
-                    .zip(beta)
-                    .map(|(&j, b)| w[(i, j)] * b)
-                    .sum();
-            }
-        }
-        matrix(py, &out)
+        let s = samples(n, &q, &v, &a, None)?;
+        let get = |k: &str| {
+            fit.get_item(k)?
+                .ok_or_else(|| bad(format!("`fit` has no `{k}`: pass what identify returned")))
+        };
+        let independent: Vec<usize> = get("independent")?.extract()?;
+        let beta: Vec<f64> = get("beta")?.extract()?;
+        let pred = id::predict(
+            &self.model,
+            &independent,
+            &nalgebra::DVector::from_vec(beta),
+            &s,
+        )
+        .map_err(robot)?;
+        let rows = s.len();
+        Ok(Array2::from_shape_fn((rows, n), |(r, c)| pred[r * n + c]).to_pyarray(py))
     }
     fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Reduce<'py>> {
         let s = slf.borrow().source.clone();
@@ -413,45 +455,45 @@ impl Robot {
     #[staticmethod]
     fn _rebuild(path: Option<String>, with_brick: bool) -> PyResult<Self> {
         match path {
-            Some(p) => Self::from_urdf(&p),
+            Some(p) => Self::from_urdf(p.into()),
             None => Self::arm(with_brick),
         }
     }
+    fn __repr__(&self) -> String {
+        format!(
+            "Robot(nv={}, mass={:.3} kg)",
+            self.model.nv(),
+            self.model.total_mass()
+        )
+    }
 }
 
-impl Robot {
-    #[cfg(feature = "sdp")]
-    fn consistent(
-        &self,
-        py: Python<'_>,
-        d: &Bound<'_, PyDict>,
-        base: &BaseParameters,
-        s: &Samples,
-        prior: &nalgebra::DVector<f64>,
-        weight: f64,
-    ) -> PyResult<()> {
-        let fit = py
-            .detach(|| id::physically_consistent(&self.model, s, prior, weight))
-            .map_err(to_py)?;
-        d.set_item("pi", fit.pi.as_slice().to_vec().into_pyarray(py))?;
-        d.set_item(
-            "beta",
-            base.project(&fit.pi).as_slice().to_vec().into_pyarray(py),
-        )?;
-        d.set_item("rmse", fit.rmse)?;
-        Ok(())
-    }
+#[cfg(feature = "sdp")]
+fn consistent(
+    py: Python<'_>,
+    model: &Model,
+    s: &Samples,
+    prior: &nalgebra::DVector<f64>,
+    weight: f64,
+) -> PyResult<id::ConsistentFit> {
+    py.detach(|| id::physically_consistent(model, s, prior, weight))
+        .map_err(robot)
+}
 
-    #[cfg(not(feature = "sdp"))]
-    fn consistent(
-        &self,
-        _py: Python<'_>,
-        _d: &Bound<'_, PyDict>,
-        _base: &BaseParameters,
-        _s: &Samples,
-        _prior: &nalgebra::DVector<f64>,
-        _weight: f64,
-    ) -> PyResult<()> {
-        Err(bad("this wheel was built without the `sdp` feature that physically consistent identification needs: reinstall with MATURIN_PEP517_ARGS=\"--features sdp\" pip install ./bindings/python (needs libopenblas-dev)"))
-    }
+#[cfg(not(feature = "sdp"))]
+fn consistent(
+    _py: Python<'_>,
+    _model: &Model,
+    _s: &Samples,
+    _prior: &nalgebra::DVector<f64>,
+    _weight: f64,
+) -> PyResult<ConsistentFit> {
+    Err(bad("method `physically_consistent` needs the `sdp` feature, which this wheel was built without: reinstall with MATURIN_PEP517_ARGS=\"--features sdp\" pip install ./bindings/python (needs libopenblas-dev)"))
+}
+
+/// The result type of [`consistent`] in builds without the SDP.
+#[cfg(not(feature = "sdp"))]
+struct ConsistentFit {
+    pi: nalgebra::DVector<f64>,
+    rmse: Vec<f64>,
 }

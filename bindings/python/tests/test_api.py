@@ -1,8 +1,11 @@
 """The Python API against the paper, the Rust CLI, and its own promises (pickling, errors)."""
 
 import json
+import pathlib
 import pickle
 import subprocess
+import threading
+import _thread
 
 import numpy as np
 import pytest
@@ -13,6 +16,7 @@ from hypothesis.extra.numpy import arrays
 import trowel
 
 PAPER_A, PAPER_B = 3.05e5, 3.25e3
+SCENARIOS = pathlib.Path(__file__).resolve().parents[3] / "scenarios"
 
 
 def cli(trowel_cli, *args):
@@ -41,6 +45,9 @@ def test_feedforward_equals_the_cli(trowel_cli):
 def test_simulated_press_equals_the_cli(trowel_cli):
     ref = cli(trowel_cli, "press", "--method", "feedforward", "--force-n", "8", "--brick-thickness-mm", "2.6", "--plant", "axis")
     res = trowel.simulate_press("feedforward", 8.0, 2.6e-3, plant="axis")
+    # The same press from a scenario file, as the CLI's --config reads it.
+    again = trowel.simulate_press("feedforward", 8.0, 2.6e-3, config=str(SCENARIOS / "paper.toml"), plant="axis")
+    assert again["summary"]["f_max_n"] == pytest.approx(res["summary"]["f_max_n"], rel=1e-12)
     # Same inputs up to the last ulp of the mm -> m conversion: numbers equal to 1e-12.
     assert res["summary"].keys() == ref.keys()
     for k, x in ref.items():
@@ -110,6 +117,35 @@ def test_controller_steps_like_the_fig9_press():
     assert peak == pytest.approx(8.0, rel=0.01)
 
 
+def _axis_press(controller, ticks, x=-2.0e-3, f=0.0):
+    """Steps `controller` on a Python rate-form axis plant (Eq. 30) for `ticks` ticks."""
+    x_contact, outs = -1.8e-3, []
+    for _ in range(ticks):
+        out = controller.step(x, f, 1e-3)
+        x_new = out["x_ref"]
+        if x_new > x_contact:
+            f += (PAPER_A * out["v_ref"] + PAPER_B) * (x_new - max(x, x_contact))
+        x = x_new
+        outs.append(out)
+    return outs, x, f
+
+
+def test_pickles_continue_the_running_press_and_estimate():
+    c = trowel.PressController("feedback", 8.0, plant="axis")
+    _, x, f = _axis_press(c, 600)
+    assert c.stage in ("case1", "case2")
+    copy = pickle.loads(pickle.dumps(c))
+    assert copy.stage == c.stage and copy.method == "feedback"
+    # Both continue identically: the copy carries the state, not a fresh press.
+    assert _axis_press(c, 300, x, f)[0] == _axis_press(copy, 300, x, f)[0]
+    rls = trowel.MortarRls(0.0, 0.0, 1e12, 1e8, 0.99)
+    for k in range(50):
+        rls.update(k * 1e-5, 2e-3, trowel.force(trowel.IdentifiedMortar.paper(), k * 1e-5, 2e-3))
+    back = pickle.loads(pickle.dumps(rls))
+    assert (back.a, back.b, back.covariance) == (rls.a, rls.b, rls.covariance)
+    assert back.update(3e-4, 1e-3, 1.0) == rls.update(3e-4, 1e-3, 1.0)
+
+
 def test_everything_pickles():
     objs = [trowel.IdentifiedMortar(1e5, 2e3), trowel.HuntCrossleyMortar(3e3, 300.0, 1.5), trowel.feedforward(8.0), trowel.Robot.arm(), trowel.PressController("feedforward", 7.0), trowel.MortarRls(1.0, 2.0, 1.0, 1.0)]
     for o in objs:
@@ -134,14 +170,47 @@ def test_everything_pickles():
         (lambda: trowel.fit_mortar([1e-3, np.nan], [1e-3, 2e-3], [1.0, 2.0]), "not finite"),
         (lambda: trowel.simulate_press("sideways"), "unknown method"),
         (lambda: trowel.simulate_press("feedback", 8.0, 2.5e-3, thickness_mm=-1), "thickness_mm"),
-        (lambda: trowel.simulate_press("feedback", 8.0, 2.5e-3, colour=3), "unknown scenario key"),
-        (lambda: trowel.Robot.from_urdf("/nonexistent.urdf"), "cannot read URDF"),
+        (lambda: trowel.simulate_press("feedback", 8.0, 1e308), "plausible range"),
+        (lambda: trowel.simulate_press("feedback", 8.0, 2.5e-3, colour=3), "unknown scenario key `colour`"),
+        (lambda: trowel.simulate_press("feedback", 8.0, 2.5e-3, sensor_rate_hz="fast"), "invalid type"),
+        (lambda: trowel.campaign(["feedback"], [8.0], 0), "runs"),
+        (lambda: trowel.Robot.arm().q_from(["joint_1"], [0.0]), "not among the names"),
     ],
 )
 def test_bad_input_raises_value_error_with_the_reason(call, message):
     with pytest.raises(ValueError, match=message):
         call()
     assert issubclass(trowel.TrowelError, ValueError)
+
+
+def test_missing_files_raise_os_errors_and_no_answer_raises_a_runtime_error():
+    with pytest.raises(FileNotFoundError, match="nonexistent.urdf"):
+        trowel.Robot.from_urdf("/nonexistent.urdf")
+    with pytest.raises(FileNotFoundError, match="nope.toml"):
+        trowel.simulate_press(config="/nonexistent/nope.toml")
+    far = np.eye(4)
+    far[:3, 3] = [3.0, 0.0, 0.5]
+    with pytest.raises(trowel.ConvergenceError, match="inverse kinematics did not converge") as e:
+        trowel.Robot.arm().inverse_kinematics(far)
+    assert isinstance(e.value, RuntimeError) and not isinstance(e.value, ValueError)
+
+
+def test_inverse_kinematics_reaches_a_forward_kinematics_pose():
+    r = trowel.Robot.arm()
+    q = np.array([0.2, 0.6, 1.3, -0.1, 0.8, 0.3])
+    target = r.forward_kinematics(q, "brick_centre")
+    sol = r.inverse_kinematics(target, "brick_centre", q0=q + 0.05)
+    np.testing.assert_allclose(r.forward_kinematics(sol, "brick_centre"), target, atol=1e-9)
+
+
+def test_q_from_maps_a_named_joint_state_onto_model_order():
+    r = trowel.Robot.arm()
+    names = list(reversed(r.joint_names)) + ["finger_left"]
+    values = np.arange(len(names), dtype=float)
+    q = r.q_from(names, values)
+    for name, value in zip(names, values):
+        if name in r.joint_names:
+            assert q[r.joint_names.index(name)] == value
 
 
 def test_robot_dynamics_agree_with_each_other():
@@ -157,6 +226,25 @@ def test_robot_dynamics_agree_with_each_other():
     assert r.frame_jacobian(q, "brick_centre").shape == (6, 6)
     h = r.forward_kinematics(np.zeros(6), "gripper_tip")
     assert h[2, 3] == pytest.approx(0.947) and h[3, 3] == 1.0
+
+
+def test_a_progress_callbacks_exception_and_ctrl_c_stop_a_campaign():
+    class Stop(Exception):
+        pass
+
+    def fail(done, total):
+        raise Stop(f"{done} of {total}")
+
+    with pytest.raises(Stop):
+        trowel.campaign(["feedback"], [8.0], runs=100_000, progress=fail, plant="axis")
+    # Ctrl-C arrives as SIGINT on the main thread while the campaign runs.
+    timer = threading.Timer(0.5, _thread.interrupt_main)
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            trowel.campaign(["feedback"], [8.0], runs=100_000, plant="axis")
+    finally:
+        timer.cancel()
 
 
 def test_campaign_returns_the_table_and_reports_progress():
@@ -176,6 +264,8 @@ def test_identification_both_ways():
     ls = robot.identify(traj["q"], traj["v"], traj["a"], tau)
     # Noise-free torques: the base parameters reproduce them exactly.
     np.testing.assert_allclose(robot.predict(traj["q"], traj["v"], traj["a"], ls), tau, atol=1e-8)
+    # Lists and integer arrays are array-likes too.
+    assert robot.rnea([0, 0, 0, 0, 0, 0], np.zeros(6, dtype=int), [0.0] * 6).shape == (6,)
     if not trowel.HAS_SDP:
         with pytest.raises(ValueError, match="sdp"):
             robot.identify(traj["q"], traj["v"], traj["a"], tau, method="physically_consistent")

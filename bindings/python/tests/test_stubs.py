@@ -1,22 +1,28 @@
-"""The hand-written stubs list exactly what the built extension exports."""
+"""The hand-written stubs say what the built extension exports, with its signatures: checked by
+mypy's stubtest (run by scripts/test.sh as `python -m mypy.stubtest trowel._trowel`) and here
+for what stubtest does not look at."""
 
 import pathlib
-import re
+import shutil
+import subprocess
+import sys
+
+import pytest
 
 import trowel
 from trowel import _trowel
 
-STUB = pathlib.Path(trowel.__file__).with_name("_trowel.pyi").read_text()
+
+def test_stubtest_accepts_the_stubs(tmp_path):
+    if shutil.which("mypy") is None and subprocess.run([sys.executable, "-c", "import mypy"]).returncode:
+        pytest.skip("mypy is not installed")
+    out = subprocess.run([sys.executable, "-m", "mypy.stubtest", "trowel._trowel"], capture_output=True, text=True, cwd=tmp_path)
+    assert out.returncode == 0, out.stdout + out.stderr
 
 
-def test_stub_names_match_the_module():
-    stubbed = set(re.findall(r"^(?:class|def) (\w+)", STUB, flags=re.M)) | set(re.findall(r"^([A-Za-z]\w*): ", STUB, flags=re.M))
-    exported = {n for n in dir(_trowel) if not n.startswith("_")}
-    assert stubbed == exported
+def test_the_package_is_typed_and_documented():
     assert pathlib.Path(trowel.__file__).with_name("py.typed").exists()
-
-
-def test_every_public_function_has_a_docstring():
+    assert set(_trowel.__all__) <= set(dir(_trowel))
     for name in trowel.__all__:
         obj = getattr(trowel, name)
         if callable(obj) and not isinstance(obj, type):

@@ -21,14 +21,14 @@ pub struct AxisScenario<T> {
 impl<T: Real> AxisScenario<T> {
     /// The paper's nominal press: 2.3 mm of mortar, 0.5 mm gap, starting 0.2 mm above contact.
     pub fn paper() -> Self {
-        Self::with_thickness(T::lit(2.3e-3))
+        Self::with_thickness(T::lit(trowel_profile::PAPER_THICKNESS))
     }
 
     /// The paper's press with another mortar thickness (m).
     pub fn with_thickness(thickness: T) -> Self {
         Self {
             thickness,
-            gap: T::lit(0.5e-3),
+            gap: T::lit(trowel_profile::PAPER_GAP),
             clearance: T::lit(0.2e-3),
             max_time: T::lit(30.0),
         }

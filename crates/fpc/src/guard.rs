@@ -1,7 +1,7 @@
 //! What every strategy shares: measurement screening, the over-force abort, the safe stop,
 //! velocity and acceleration clamps and the landing on x_d.
 
-use crate::{Command, Fault, Measurement, Output, PressParams, PressState, Real, Stage};
+use crate::{Command, Fault, Measurement, Output, PressParams, PressState, Real, Signal, Stage};
 
 /// What a strategy asks of the guard for one tick.
 pub(crate) struct Wish<T> {
@@ -24,10 +24,10 @@ impl<T: Real> PressParams<T> {
             return Some(Fault::BadDt(m.dt.to_f64_lossless()));
         }
         if !m.x.is_finite() {
-            return Some(Fault::NonFinite("x"));
+            return Some(Fault::NonFinite(Signal::Position));
         }
         if !m.f_c.is_finite() {
-            return Some(Fault::NonFinite("f_c"));
+            return Some(Fault::NonFinite(Signal::Force));
         }
         if m.f_c > cfg.f_abort {
             return Some(Fault::OverForce {

@@ -28,6 +28,7 @@ pub struct Command<T> {
 
 /// The two motion profiles of Fig. 3 / Table 1.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Case {
     /// Case 1 (x_b <= Δx, latch set): cruise at v_c, then brake at A_r.
     Case1,
@@ -37,6 +38,7 @@ pub enum Case {
 
 /// Where a press is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Stage {
     /// Moving toward the mortar at v0; force-position control not yet active.
     Approach,
@@ -50,11 +52,32 @@ pub enum Stage {
     SafeStop,
 }
 
+/// Which reading of a [`Measurement`] a fault is about.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum Signal {
+    /// The position x_c.
+    Position,
+    /// The contact force F_c.
+    Force,
+}
+
+impl Signal {
+    /// The field's name in [`Measurement`].
+    pub fn field(self) -> &'static str {
+        match self {
+            Signal::Position => "x",
+            Signal::Force => "f_c",
+        }
+    }
+}
+
 /// A fault that stops the press.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Fault {
-    /// A measurement was NaN or infinite: the named field.
-    NonFinite(&'static str),
+    /// A measurement was NaN or infinite.
+    NonFinite(Signal),
     /// δt outside (0, 10·dt]: the value received, s.
     BadDt(f64),
     /// The contact force exceeded the abort limit.
@@ -69,7 +92,9 @@ pub enum Fault {
 impl fmt::Display for Fault {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match *self {
-            Self::NonFinite(field) => write!(f, "measurement `{field}` is not finite"),
+            Self::NonFinite(signal) => {
+                write!(f, "measurement `{}` is not finite", signal.field())
+            }
             Self::BadDt(dt) => write!(f, "tick period {dt} s is outside (0, 10 dt]"),
             Self::OverForce { force, limit } => {
                 write!(
@@ -85,6 +110,7 @@ impl core::error::Error for Fault {}
 
 /// F_d lies outside what is reachable for the penetration left at activation (Eq. 7).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Unreachable<T> {
     /// Desired peak force F_d, N.
     pub desired: T,
@@ -116,6 +142,7 @@ pub struct Output<T> {
 
 /// The small `Copy` state a strategy advances each tick.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct PressState<T> {
     /// Current stage.
     pub stage: Stage,

@@ -41,7 +41,7 @@ mod params;
 pub use constant::ConstantVelocity;
 pub use feedback::Feedback;
 pub use feedforward::FeedforwardPlayback;
-pub use io::{Case, Command, Fault, Measurement, Output, PressState, Stage, Unreachable};
+pub use io::{Case, Command, Fault, Measurement, Output, PressState, Signal, Stage, Unreachable};
 pub use params::{ParamError, PressConfig, PressParams};
 pub use trowel_mortar::{MortarModel, Real};
 

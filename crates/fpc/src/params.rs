@@ -37,15 +37,17 @@ pub struct PressConfig<T> {
 }
 
 impl<T: Real> PressConfig<T> {
-    /// The paper's simulation settings (Sec. 3.4.2) with the guards on.
+    /// The paper's simulation settings (Sec. 3.4.2) with the guards on; the speeds and A_m are
+    /// [`PressLimits::paper`]'s.
     pub fn paper() -> Self {
+        let limits = PressLimits::<T>::paper();
         Self {
             x_d: T::zero(),
             f_d: T::lit(8.0),
-            v0: T::lit(1e-3),
-            v_min: T::lit(0.2e-3),
-            v_max: T::lit(8e-3),
-            a_m: T::lit(0.1),
+            v0: limits.v0,
+            v_min: limits.v_min,
+            v_max: limits.v_max,
+            a_m: limits.a_m,
             a_r: T::lit(0.08),
             k_f: T::one(),
             f_activation: T::lit(0.5),
@@ -59,7 +61,7 @@ impl<T: Real> PressConfig<T> {
     /// The paper's experiment settings (Sec. 3.5): A_m 20 mm/s², A_r 10 mm/s², k_f 2 N.
     pub fn paper_experiment() -> Self {
         Self {
-            a_m: T::lit(0.02),
+            a_m: PressLimits::<T>::paper_experiment().a_m,
             a_r: T::lit(0.01),
             k_f: T::lit(2.0),
             v_creep: T::lit(0.02e-3),

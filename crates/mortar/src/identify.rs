@@ -26,6 +26,8 @@ pub enum IdentifyError {
     Inadmissible(ModelError),
     /// A forgetting factor outside (0, 1].
     BadForgetting(f64),
+    /// A restored covariance that is not finite and symmetric.
+    BadCovariance,
 }
 
 impl fmt::Display for IdentifyError {
@@ -40,6 +42,7 @@ impl fmt::Display for IdentifyError {
             ),
             Self::Inadmissible(e) => write!(f, "fitted parameters are not admissible: {e}"),
             Self::BadForgetting(l) => write!(f, "forgetting factor must lie in (0, 1], got {l}"),
+            Self::BadCovariance => write!(f, "a covariance must be finite and symmetric"),
         }
     }
 }
@@ -272,6 +275,36 @@ impl<T: Real, const N: usize> RecursiveLeastSquares<T, N> {
             }
         }
         Some(residual)
+    }
+
+    /// Restores an estimator from a saved state ([`Self::theta`], [`Self::covariance`],
+    /// [`Self::forgetting`]): the covariance must be symmetric with a positive diagonal.
+    pub fn from_state(
+        theta: [T; N],
+        covariance: [[T; N]; N],
+        lambda: T,
+    ) -> Result<Self, IdentifyError> {
+        let mut rls = Self::new(theta, core::array::from_fn(|i| covariance[i][i]), lambda)?;
+        for i in 0..N {
+            for j in 0..N {
+                let (a, b) = (covariance[i][j], covariance[j][i]);
+                if !(a.is_finite() && a == b) {
+                    return Err(IdentifyError::BadCovariance);
+                }
+            }
+        }
+        rls.p = covariance;
+        Ok(rls)
+    }
+
+    /// The covariance P, for saving the estimator's state.
+    pub fn covariance(&self) -> [[T; N]; N] {
+        self.p
+    }
+
+    /// The forgetting factor λ.
+    pub fn forgetting(&self) -> T {
+        self.lambda
     }
 
     /// The current estimate θ.

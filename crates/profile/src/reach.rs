@@ -4,6 +4,11 @@ use crate::error::{check_finite, check_non_negative, check_positive, ProfileErro
 use crate::{f_hat, PressLimits, Real, TrapezoidProfile};
 use trowel_mortar::MortarModel;
 
+/// The paper's nominal mortar thickness (Sec. 3.4.2), m.
+pub const PAPER_THICKNESS: f64 = 2.3e-3;
+/// The paper's final joint gap between the bricks (Sec. 3.4.2), m.
+pub const PAPER_GAP: f64 = 0.5e-3;
+
 /// Where a press starts and how far it has to go: the travel of the profile.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Travel<T> {
@@ -47,7 +52,7 @@ impl<T: Real> Travel<T> {
     pub fn paper() -> Self {
         Self {
             p_start: T::zero(),
-            distance: T::lit(1.8e-3),
+            distance: T::lit(PAPER_THICKNESS - PAPER_GAP),
             f_start: T::zero(),
         }
     }

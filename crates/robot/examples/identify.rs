@@ -54,8 +54,9 @@ fn main() -> Result<(), RobotError> {
     );
     #[cfg(feature = "sdp")]
     {
+        use trowel_rng::Draw;
         let truth_pi = trowel_robot::model_parameters(&model);
-        let mut rng = SeededRng::new(21);
+        let mut rng = trowel_rng::seeded(21);
         let prior = nalgebra::DVector::from_iterator(
             truth_pi.len(),
             truth_pi.iter().map(|x| x * rng.range(0.7, 1.3)),

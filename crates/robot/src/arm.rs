@@ -8,6 +8,27 @@ use nalgebra::{Matrix3, Vector3};
 /// The arm's URDF text.
 pub const URDF: &str = include_str!("../assets/arm6.urdf");
 
+/// A configuration near the press pose in front of the base: shoulder and elbow bent so the
+/// tool points down. IK for presses and wall building starts here.
+pub const Q_PRESS: [f64; 6] = [0.0, 0.7, 1.5, 0.0, 0.94, 0.0];
+
+/// The wrist joint (joint 5) whose rotation tilts the tool for the load cell's static payload
+/// calibration.
+pub const TILT_JOINT: usize = 4;
+
+/// Capsule radii of the arm's links for collision checks, m: shoulder to wrist, then the thin
+/// gripper segment that carries the brick (one per joint plus the tool).
+pub const CAPSULE_RADII: [f64; 7] = [0.06, 0.05, 0.045, 0.035, 0.035, 0.02, 0.02];
+
+/// Mass of the gripper below the load cell, kg (the URDF's `gripper` link; a test keeps the two
+/// equal).
+pub const GRIPPER_MASS: f64 = 0.55;
+
+/// Mass below the load cell while it holds a paper brick: gripper and brick, kg.
+pub fn payload_below_cell() -> f64 {
+    GRIPPER_MASS + Brick::paper().mass
+}
+
 /// A 1:6-scale acrylic brick (Sec. 3.3) of a 240 × 115 × 53 mm Chinese standard brick.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Brick {
@@ -63,4 +84,18 @@ pub fn model_with_brick() -> Result<(Model, FrameId), RobotError> {
     let brick = m.frame_id("brick_centre")?;
     m.attach_payload(brick, &Brick::paper().inertia())?;
     Ok((m, brick))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_gripper_mass_is_the_urdfs() {
+        let robot = urdf_rs::read_from_string(URDF).unwrap();
+        let gripper = robot.links.iter().find(|l| l.name == "gripper").unwrap();
+        assert_eq!(gripper.inertial.mass.value, GRIPPER_MASS);
+        assert_eq!(Q_PRESS.len(), model().unwrap().nv());
+        assert_eq!(CAPSULE_RADII.len(), model().unwrap().nv() + 1);
+    }
 }

@@ -73,15 +73,18 @@ pub enum RobotError {
         /// Which condition failed.
         why: &'static str,
     },
-    /// A link moved by a joint carries no mass (no inertial, or mass 0), so its dynamics are
-    /// singular.
-    #[error("link `{link}` moved by joint `{joint}` has no inertial (or zero mass)")]
+    /// A link moved by a joint carries no mass, and neither does anything it carries, so its
+    /// dynamics are singular.
+    #[error("link `{link}` moved by joint `{joint}` carries no mass (no inertial, or mass 0, in its whole subtree)")]
     MissingInertial {
         /// The link.
         link: String,
         /// The joint moving it.
         joint: String,
     },
+    /// A joint of the model is missing from a named joint state.
+    #[error("joint `{0}` of the model is not among the names given")]
+    UnknownJoint(String),
     /// No frame has that name.
     #[error("no frame named `{0}`")]
     UnknownFrame(String),
@@ -98,7 +101,84 @@ pub enum RobotError {
         /// The length expected.
         expected: usize,
     },
-    /// A numerical routine failed.
-    #[error("{0}")]
-    Numerical(String),
+    /// A setting or argument is outside what the routine accepts.
+    #[error("invalid {what} = {value}: {why}")]
+    BadArgument {
+        /// The argument or setting.
+        what: &'static str,
+        /// Its value (the offending entry, or the count).
+        value: f64,
+        /// What it must satisfy.
+        why: &'static str,
+    },
+    /// Too little data for the routine.
+    #[error("{what}: {got} given, at least {needed} needed")]
+    TooFewSamples {
+        /// What is counted.
+        what: &'static str,
+        /// How many were given.
+        got: usize,
+        /// How many are needed.
+        needed: usize,
+    },
+    /// An iterative routine stopped at its cap without meeting its tolerance.
+    #[error("{what} did not converge within {iterations} iterations (residual {residual:.3e})")]
+    NotConverged {
+        /// The routine and what it was after.
+        what: &'static str,
+        /// The cap it ran into.
+        iterations: usize,
+        /// The residual it stopped at.
+        residual: f64,
+    },
+    /// A matrix that must be invertible is singular.
+    #[error("{0} is singular")]
+    Singular(&'static str),
+    /// A planning start or goal is itself in collision.
+    #[error("the {0} configuration collides with the scene")]
+    InCollision(&'static str),
+    /// The planner found no collision-free path.
+    #[error("no collision-free path found in {iterations} iterations")]
+    NoPath {
+        /// The iteration cap.
+        iterations: usize,
+    },
+    /// Smoothing could not keep the path clear of the obstacles.
+    #[error("could not smooth the path without touching an obstacle after {rounds} refinements")]
+    SmoothingFailed {
+        /// Densification rounds tried.
+        rounds: usize,
+    },
+    /// A path cannot be followed within the joint limits.
+    #[error("the path cannot be followed within the velocity and acceleration limits at s = {s:.4} ({why})")]
+    Infeasible {
+        /// Path parameter where it fails.
+        s: f64,
+        /// What fails there.
+        why: &'static str,
+    },
+    /// An external solver gave up.
+    #[error("{solver} failed: {status}")]
+    Solver {
+        /// The solver.
+        solver: &'static str,
+        /// Its status or message.
+        status: String,
+    },
+}
+
+impl RobotError {
+    /// Whether a routine failed to find an answer (no convergence, no path, a solver gave up),
+    /// as opposed to being given bad input: the bindings raise `RuntimeError` for these.
+    pub fn is_convergence_failure(&self) -> bool {
+        matches!(
+            self,
+            RobotError::NotConverged { .. }
+                | RobotError::NoPath { .. }
+                | RobotError::SmoothingFailed { .. }
+                | RobotError::Solver { .. }
+                | RobotError::Singular(_)
+                | RobotError::Infeasible { .. }
+        )
+    }
 }

@@ -101,7 +101,7 @@ pub fn inverse_kinematics(
         let jjt = damped_jjt(j, settings.damping.powi(2));
         let y = jjt
             .cholesky()
-            .ok_or_else(|| RobotError::Numerical("IK: singular J Jᵀ".into()))?
+            .ok_or(RobotError::Singular("the damped IK matrix J Jᵀ + λ² I"))?
             .solve(&e);
         for i in 0..n {
             let dq = j.column(i).dot(&y);
@@ -109,10 +109,12 @@ pub fn inverse_kinematics(
             q[i] = (q[i] + dq).clamp(lim.lower, lim.upper);
         }
     }
-    Err(RobotError::Numerical(format!(
-        "IK did not reach the pose within {} iterations (error {err_norm:.3e}): out of reach or against a joint limit",
-        settings.max_iterations
-    )))
+    // Out of reach, or held against a joint limit.
+    Err(RobotError::NotConverged {
+        what: "inverse kinematics",
+        iterations: settings.max_iterations,
+        residual: err_norm,
+    })
 }
 
 /// A straight-line press along a fixed axis from a start pose, keeping the orientation: maps
@@ -141,9 +143,11 @@ impl PressLine {
     ) -> Result<PressLine, RobotError> {
         let norm = axis.norm();
         if !(norm > 0.0 && norm.is_finite()) {
-            return Err(RobotError::Numerical(
-                "press axis must be a non-zero finite vector".into(),
-            ));
+            return Err(RobotError::BadArgument {
+                what: "press axis norm",
+                value: norm,
+                why: "the press axis must be a non-zero finite vector",
+            });
         }
         if q0.len() != model.nv() {
             return Err(RobotError::Dimension {
@@ -211,7 +215,7 @@ impl PressLine {
             let jjt = damped_jjt(j, 1e-10);
             let y = jjt
                 .cholesky()
-                .ok_or_else(|| RobotError::Numerical("press line: singular Jacobian".into()))?
+                .ok_or(RobotError::Singular("the press line's Jacobian J Jᵀ"))?
                 .solve(rhs);
             for (i, o) in out.iter_mut().enumerate() {
                 *o = j.column(i).dot(&y);

@@ -246,6 +246,31 @@ impl Model {
         false
     }
 
+    /// The joint vector q (model order) of a named joint state, as a ROS `JointState` or a
+    /// Pinocchio script gives one: every model joint must be named once; names the model does
+    /// not have (a gripper's fingers, say) are ignored.
+    pub fn q_from(&self, names: &[&str], values: &[f64]) -> Result<Vec<f64>, RobotError> {
+        if names.len() != values.len() {
+            return Err(RobotError::Dimension {
+                what: "values (one per name)",
+                got: values.len(),
+                expected: names.len(),
+            });
+        }
+        let mut q: Vec<Option<f64>> = vec![None; self.nv()];
+        for (name, &value) in names.iter().zip(values) {
+            if let Some(i) = self.joints.iter().position(|j| j.name == *name) {
+                if q[i].replace(value).is_some() {
+                    return Err(RobotError::DuplicateJoint(name.to_string()));
+                }
+            }
+        }
+        q.iter()
+            .zip(&self.joints)
+            .map(|(x, j)| x.ok_or_else(|| RobotError::UnknownJoint(j.name.clone())))
+            .collect()
+    }
+
     /// Lower and upper position limits as vectors.
     pub fn position_limits(&self) -> (Vec<f64>, Vec<f64>) {
         (

@@ -108,6 +108,9 @@ impl TryFrom<&urdf_rs::Robot> for Model {
     type Error = RobotError;
 
     fn try_from(robot: &urdf_rs::Robot) -> Result<Model, RobotError> {
+        if robot.links.is_empty() {
+            return Err(RobotError::Parse("the robot has no links".into()));
+        }
         let mut links: HashMap<&str, usize> = HashMap::new();
         for (k, l) in robot.links.iter().enumerate() {
             if links.insert(l.name.as_str(), k).is_some() {
@@ -163,88 +166,112 @@ impl TryFrom<&urdf_rs::Robot> for Model {
             }],
             gravity: Vector3::new(0.0, 0.0, -9.81),
         };
-        // Depth-first from the root: (link, the body it belongs to, its placement in that body).
-        let mut stack = vec![(links[root.name.as_str()], None::<usize>, Se3::identity())];
+        // Joints are numbered in the order Pinocchio's URDF parser gives them, so a q vector
+        // means the same in both: depth-first from the root, and at every link its child joints
+        // in name order (urdfdom keeps a link's children in a map keyed by joint name).
+        for c in children.iter_mut() {
+            c.sort_by(|&a, &b| robot.joints[a].name.cmp(&robot.joints[b].name));
+        }
+        let root_idx = links[root.name.as_str()];
         let mut visited = vec![false; robot.links.len()];
-        while let Some((link_idx, body, link_in_body)) = stack.pop() {
-            if std::mem::replace(&mut visited[link_idx], true) {
-                return Err(RobotError::Loop(robot.links[link_idx].name.clone()));
+        visited[root_idx] = true;
+        // (URDF joint, the body its parent link belongs to, that link's placement in the body).
+        let mut stack: Vec<(usize, Option<usize>, Se3)> = children[root_idx]
+            .iter()
+            .rev()
+            .map(|&j| (j, None, Se3::identity()))
+            .collect();
+        while let Some((jk, body, link_in_body)) = stack.pop() {
+            let j = &robot.joints[jk];
+            let child = links[j.child.link.as_str()];
+            if std::mem::replace(&mut visited[child], true) {
+                return Err(RobotError::Loop(robot.links[child].name.clone()));
             }
-            for &jk in children[link_idx].iter().rev() {
-                let j = &robot.joints[jk];
-                let child = links[j.child.link.as_str()];
-                let origin = link_in_body.compose(&Se3::from_rpy_xyz(*j.origin.rpy, *j.origin.xyz));
-                let kind = match j.joint_type {
-                    urdf_rs::JointType::Revolute => JointKind::Revolute,
-                    urdf_rs::JointType::Continuous => JointKind::Continuous,
-                    urdf_rs::JointType::Prismatic => JointKind::Prismatic,
-                    urdf_rs::JointType::Fixed => {
-                        let inertia = link_inertia(&robot.links[child])?;
-                        if let Some(b) = body {
-                            model.inertias[b] =
-                                model.inertias[b].add(&inertia.transformed(&origin));
-                        }
-                        model.frames.push(Frame {
-                            name: robot.links[child].name.clone(),
-                            parent: body,
-                            placement: origin,
-                        });
-                        model.frames.push(Frame {
-                            name: j.name.clone(),
-                            parent: body,
-                            placement: origin,
-                        });
-                        stack.push((child, body, origin));
-                        continue;
+            let origin = link_in_body.compose(&Se3::from_rpy_xyz(*j.origin.rpy, *j.origin.xyz));
+            let kind = match j.joint_type {
+                urdf_rs::JointType::Revolute => JointKind::Revolute,
+                urdf_rs::JointType::Continuous => JointKind::Continuous,
+                urdf_rs::JointType::Prismatic => JointKind::Prismatic,
+                urdf_rs::JointType::Fixed => {
+                    let inertia = link_inertia(&robot.links[child])?;
+                    if let Some(b) = body {
+                        model.inertias[b] = model.inertias[b].add(&inertia.transformed(&origin));
                     }
-                    ref other => {
-                        return Err(RobotError::UnsupportedJoint {
-                            joint: j.name.clone(),
-                            kind: format!("{other:?}").to_lowercase(),
-                        })
+                    model.frames.push(Frame {
+                        name: robot.links[child].name.clone(),
+                        parent: body,
+                        placement: origin,
+                    });
+                    model.frames.push(Frame {
+                        name: j.name.clone(),
+                        parent: body,
+                        placement: origin,
+                    });
+                    for &ck in children[child].iter().rev() {
+                        stack.push((ck, body, origin));
                     }
-                };
-                let axis = Vector3::new(j.axis.xyz[0], j.axis.xyz[1], j.axis.xyz[2]);
-                let norm = axis.norm();
-                if !(norm.is_finite() && norm > 1e-12) {
-                    return Err(RobotError::BadAxis(j.name.clone()));
+                    continue;
                 }
-                let index = model.joints.len();
-                model.joints.push(Joint {
-                    name: j.name.clone(),
-                    kind,
-                    axis: axis / norm,
-                    parent: body,
-                    placement: origin,
-                    limits: joint_limits(j, kind)?,
-                    friction: j
-                        .dynamics
-                        .as_ref()
-                        .map(|d| Friction {
-                            coulomb: d.friction,
-                            viscous: d.damping,
-                        })
-                        .unwrap_or_default(),
-                    link: robot.links[child].name.clone(),
-                });
-                model.inertias.push(link_inertia(&robot.links[child])?);
-                model.frames.push(Frame {
-                    name: j.name.clone(),
-                    parent: Some(index),
-                    placement: Se3::identity(),
-                });
-                model.frames.push(Frame {
-                    name: robot.links[child].name.clone(),
-                    parent: Some(index),
-                    placement: Se3::identity(),
-                });
-                stack.push((child, Some(index), Se3::identity()));
+                ref other => {
+                    return Err(RobotError::UnsupportedJoint {
+                        joint: j.name.clone(),
+                        kind: format!("{other:?}").to_lowercase(),
+                    })
+                }
+            };
+            let axis = Vector3::new(j.axis.xyz[0], j.axis.xyz[1], j.axis.xyz[2]);
+            let norm = axis.norm();
+            if !(norm.is_finite() && norm > 1e-12) {
+                return Err(RobotError::BadAxis(j.name.clone()));
+            }
+            let index = model.joints.len();
+            model.joints.push(Joint {
+                name: j.name.clone(),
+                kind,
+                axis: axis / norm,
+                parent: body,
+                placement: origin,
+                limits: joint_limits(j, kind)?,
+                friction: j
+                    .dynamics
+                    .as_ref()
+                    .map(|d| Friction {
+                        coulomb: d.friction,
+                        viscous: d.damping,
+                    })
+                    .unwrap_or_default(),
+                link: robot.links[child].name.clone(),
+            });
+            model.inertias.push(link_inertia(&robot.links[child])?);
+            model.frames.push(Frame {
+                name: j.name.clone(),
+                parent: Some(index),
+                placement: Se3::identity(),
+            });
+            model.frames.push(Frame {
+                name: robot.links[child].name.clone(),
+                parent: Some(index),
+                placement: Se3::identity(),
+            });
+            for &ck in children[child].iter().rev() {
+                stack.push((ck, Some(index), Se3::identity()));
             }
         }
-        // A depth-first pop order can visit a later sibling's subtree first; joint indices are
-        // assigned on push, so parents always precede children.
+        if let Some(k) = visited.iter().position(|v| !v) {
+            // Unreachable from the root although it has a parent: it sits on a cycle.
+            return Err(RobotError::Loop(robot.links[k].name.clone()));
+        }
+        // A massless moving link is fine while something it carries has mass (a universal
+        // joint built from two revolutes, a virtual link); a moving subtree with no mass at all
+        // makes the dynamics singular. Preorder numbering lets children accumulate into parents.
+        let mut subtree_mass: Vec<f64> = model.inertias.iter().map(|i| i.mass).collect();
+        for k in (0..model.joints.len()).rev() {
+            if let Some(p) = model.joints[k].parent {
+                subtree_mass[p] += subtree_mass[k];
+            }
+        }
         for (k, j) in model.joints.iter().enumerate() {
-            if model.inertias[k].mass <= 0.0 {
+            if !(subtree_mass[k] > 0.0) {
                 return Err(RobotError::MissingInertial {
                     link: j.link.clone(),
                     joint: j.name.clone(),

@@ -45,7 +45,10 @@ fn ik_reaches_reachable_poses_and_refuses_unreachable_ones() {
             &mut q,
             &IkSettings::default()
         ),
-        Err(RobotError::Numerical(_))
+        Err(RobotError::NotConverged {
+            what: "inverse kinematics",
+            ..
+        })
     ));
 }
 

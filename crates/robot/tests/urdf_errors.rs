@@ -19,6 +19,69 @@ fn robot(body: &str) -> Result<Model, RobotError> {
 }
 
 #[test]
+fn joints_are_numbered_as_pinocchio_numbers_them() {
+    // Pinocchio's URDF parser walks the tree depth-first and visits a link's children in the
+    // order of their joint names (urdfdom keeps them in a map by name), whatever the file order.
+    // The expected order is written out by hand from that rule.
+    let body = format!(
+        "{}{}{}{}{}{}{}{}{}",
+        link("base"),
+        link("z"),
+        link("z2"),
+        link("m"),
+        link("a"),
+        joint("jz", "revolute", "base", "z"),
+        joint("jm", "prismatic", "base", "m"),
+        joint("ja", "revolute", "base", "a"),
+        joint("jz2", "revolute", "z", "z2"),
+    );
+    let m = robot(&body).unwrap();
+    let names: Vec<&str> = m.joints.iter().map(|j| j.name.as_str()).collect();
+    assert_eq!(names, ["ja", "jm", "jz", "jz2"]);
+    // Depth-first, not breadth-first: a subtree comes before the next sibling.
+    let body = format!(
+        "{}{}{}{}{}{}{}{}{}",
+        link("base"),
+        link("p"),
+        link("q"),
+        link("p1"),
+        link("q1"),
+        joint("b1", "revolute", "base", "p"),
+        joint("c1", "revolute", "base", "q"),
+        joint("a0", "revolute", "p", "p1"),
+        joint("a2", "revolute", "q", "q1"),
+    );
+    let names: Vec<String> = robot(&body)
+        .unwrap()
+        .joints
+        .into_iter()
+        .map(|j| j.name)
+        .collect();
+    assert_eq!(names, ["b1", "a0", "c1", "a2"]);
+    for (k, j) in m.joints.iter().enumerate() {
+        assert!(
+            j.parent.is_none_or(|p| p < k),
+            "a parent precedes its child"
+        );
+    }
+    let q = m
+        .q_from(
+            &["jz2", "extra_finger", "ja", "jz", "jm"],
+            &[4.0, 9.0, 1.0, 3.0, 2.0],
+        )
+        .unwrap();
+    assert_eq!(q, [1.0, 2.0, 3.0, 4.0]);
+    assert_eq!(
+        m.q_from(&["ja", "jm", "jz"], &[1.0, 2.0, 3.0]),
+        Err(RobotError::UnknownJoint("jz2".into()))
+    );
+    assert_eq!(
+        m.q_from(&["ja", "ja", "jm", "jz", "jz2"], &[1.0; 5]),
+        Err(RobotError::DuplicateJoint("ja".into()))
+    );
+}
+
+#[test]
 fn each_defect_is_named() {
     let base = link("base");
     let a = link("a");
@@ -59,6 +122,30 @@ fn each_defect_is_named() {
             joint: "j".into()
         })
     );
+    // A massless link that carries mass is fine (two revolutes as a universal joint) ...
+    let universal = robot(&format!(
+        "{base}<link name=\"cross\"/>{}{a}{}",
+        joint("j1", "revolute", "base", "cross"),
+        joint("j2", "revolute", "cross", "a")
+    ))
+    .unwrap();
+    assert_eq!(universal.nv(), 2);
+    // ... but a moving subtree without any mass is refused at its top.
+    assert_eq!(
+        robot(&format!(
+            "{base}<link name=\"cross\"/><link name=\"tip\"/>{}{}",
+            joint("j1", "revolute", "base", "cross"),
+            joint("j2", "revolute", "cross", "tip")
+        )),
+        Err(RobotError::MissingInertial {
+            link: "cross".into(),
+            joint: "j1".into()
+        })
+    );
+    assert!(matches!(
+        robot(""),
+        Err(RobotError::Parse(_) | RobotError::Roots(_))
+    ));
     assert_eq!(
         robot(&format!("{base}{a}{}", joint("j", "floating", "base", "a"))),
         Err(RobotError::UnsupportedJoint {

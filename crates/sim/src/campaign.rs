@@ -1,16 +1,18 @@
 //! Campaigns: many bricks, several methods and forces, in parallel with rayon, reduced in a fixed
 //! order so a given seed gives bit-identical results whatever the thread count (Table 3, Fig. 13).
 
-use crate::press::{run_press, BrickSpec, Method, PressSummary, TraceRow};
-use crate::scenario::{brick_seed, Scenario};
+use crate::config::SimConfig;
+use crate::press::{run_press, PressSummary, TraceRow};
+use crate::scenario::Scenario;
+use crate::strategy::Method;
 use crate::SimError;
 use rayon::prelude::*;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
+use std::ops::ControlFlow;
 use trowel_profile::{reachability, Travel};
-use trowel_robot::identification::SeededRng;
 
-/// What to run.
-#[derive(Debug, Clone, PartialEq)]
+/// What a campaign runs: every method at every desired force on the same `runs` bricks.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct CampaignSpec {
     /// Strategies to compare.
     pub methods: Vec<Method>,
@@ -20,8 +22,51 @@ pub struct CampaignSpec {
     pub runs: usize,
 }
 
+impl CampaignSpec {
+    /// The main job: the three methods of Table 3 at 7.5-9 N on 20 bricks (6 and 7 N lie below
+    /// what 2.7 mm of mortar can reach at the simulation's A_m).
+    pub fn paper() -> Self {
+        Self {
+            methods: Method::ALL.to_vec(),
+            forces_n: vec![7.5, 8.0, 8.5, 9.0],
+            runs: 20,
+        }
+    }
+
+    /// Checks that there is something to run and that every force is plausible.
+    pub fn validate(&self) -> Result<(), SimError> {
+        if self.runs == 0 {
+            return Err(SimError::Scenario {
+                field: "runs",
+                value: 0.0,
+                why: "a campaign needs at least one brick",
+            });
+        }
+        if self.methods.is_empty() || self.forces_n.is_empty() {
+            return Err(SimError::Scenario {
+                field: if self.methods.is_empty() {
+                    "methods"
+                } else {
+                    "forces_n"
+                },
+                value: 0.0,
+                why: "a campaign needs at least one method and one force",
+            });
+        }
+        for &f in &self.forces_n {
+            Scenario::check_force("forces_n", f)?;
+        }
+        Ok(())
+    }
+
+    /// Presses in the whole campaign.
+    pub fn presses(&self) -> usize {
+        self.runs * self.methods.len() * self.forces_n.len()
+    }
+}
+
 /// Statistics of one (method, force) cell: a row of Table 3.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct CellStats {
     /// Strategy.
     pub method: Method,
@@ -46,7 +91,7 @@ pub struct CellStats {
 }
 
 /// One press of a campaign.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct CampaignPress {
     /// Brick index.
     pub brick: u64,
@@ -59,41 +104,29 @@ pub struct CampaignPress {
     pub trace: Vec<TraceRow>,
 }
 
-/// The bricks of a campaign: thickness and plant mortar drawn per brick from its own seed.
-pub fn bricks(s: &Scenario, runs: usize) -> Result<Vec<BrickSpec>, SimError> {
-    (0..runs as u64)
-        .map(|i| {
-            let seed = brick_seed(s.seed, i);
-            let mut rng = SeededRng::new(seed);
-            Ok(BrickSpec {
-                index: i,
-                thickness: s.draw_thickness(&mut rng),
-                mortar: s.draw_plant_mortar(&mut rng)?,
-                seed,
-            })
-        })
-        .collect()
+/// A finished campaign: the table and every press, in (method, force, brick) order.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CampaignResult {
+    /// One row per (method, force).
+    pub cells: Vec<CellStats>,
+    /// Every press.
+    pub presses: Vec<CampaignPress>,
 }
 
-/// Runs every (brick, method, force) press in parallel; `on_done` is called once per press (for
-/// a progress bar); `keep_traces` keeps the time series for logging.
+/// Runs every (brick, method, force) press in parallel. `progress(done, total)` is called as
+/// presses finish (from worker threads) and may stop the campaign with `ControlFlow::Break`,
+/// which returns [`SimError::Cancelled`]; `keep_traces` keeps the time series for logging.
 pub fn run_campaign(
-    s: &Scenario,
+    cfg: &SimConfig,
     spec: &CampaignSpec,
     keep_traces: bool,
-    on_done: &(dyn Fn() + Sync),
-) -> Result<(Vec<CellStats>, Vec<CampaignPress>), SimError> {
-    s.validate()?;
-    if spec.runs == 0 || spec.methods.is_empty() || spec.forces_n.is_empty() {
-        return Err(SimError::Scenario {
-            field: "runs",
-            value: spec.runs as f64,
-            why: "a campaign needs runs >= 1, a method and a force",
-        });
-    }
-    let bricks = bricks(s, spec.runs)?;
-    let mortar = s.mortar()?;
-    let mut jobs = Vec::new();
+    progress: &(dyn Fn(usize, usize) -> ControlFlow<()> + Sync),
+) -> Result<CampaignResult, SimError> {
+    spec.validate()?;
+    let bricks = (0..spec.runs as u64)
+        .map(|i| cfg.brick(i))
+        .collect::<Result<Vec<_>, _>>()?;
+    let mut jobs = Vec::with_capacity(spec.presses());
     for &method in &spec.methods {
         for &f_d in &spec.forces_n {
             for b in &bricks {
@@ -101,22 +134,34 @@ pub fn run_campaign(
             }
         }
     }
-    let limits = s.limits();
+    let limits = cfg.limits();
+    let total = jobs.len();
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let stop = std::sync::atomic::AtomicBool::new(false);
     let results: Vec<Result<CampaignPress, SimError>> = jobs
         .par_iter()
         .map(|(method, f_d, brick)| {
-            let travel = Travel::from_contact(brick.thickness, s.gap_mm * 1e-3)?;
-            let reach = reachability(&mortar, &limits, &travel)?;
-            let (summary, trace) = run_press(s, *method, *f_d, brick, keep_traces)?;
-            on_done();
+            if stop.load(std::sync::atomic::Ordering::Relaxed) {
+                return Err(SimError::Cancelled);
+            }
+            let travel = Travel::from_contact(brick.thickness, cfg.mortar.gap)?;
+            let reach = reachability(&cfg.mortar.model, &limits, &travel)?;
+            let run = run_press(cfg, *method, *f_d, brick, keep_traces)?;
+            let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+            if progress(n, total).is_break() {
+                stop.store(true, std::sync::atomic::Ordering::Relaxed);
+            }
             Ok(CampaignPress {
                 brick: brick.index,
                 reachable: reach.contains(*f_d),
-                summary,
-                trace,
+                summary: run.summary,
+                trace: run.trace,
             })
         })
         .collect();
+    if stop.load(std::sync::atomic::Ordering::Relaxed) {
+        return Err(SimError::Cancelled);
+    }
     let presses: Vec<CampaignPress> = results.into_iter().collect::<Result<_, _>>()?;
     let mut cells = Vec::new();
     for &method in &spec.methods {
@@ -128,7 +173,7 @@ pub fn run_campaign(
             cells.push(stats(method, f_d, &cell));
         }
     }
-    Ok((cells, presses))
+    Ok(CampaignResult { cells, presses })
 }
 
 fn stats(method: Method, f_d: f64, cell: &[&CampaignPress]) -> CellStats {

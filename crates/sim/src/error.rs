@@ -1,12 +1,29 @@
-//! The simulator's error type: what the CLI prints as one line before exiting non-zero.
+//! The simulator's error type: what the CLI prints as one line before exiting non-zero, and
+//! what Python raises.
 
 use thiserror::Error;
+
+/// A number as a person wants to read it in an error: plain when moderate, scientific when huge
+/// or tiny (`1e308`, not three hundred digits).
+#[derive(Debug, Clone, Copy)]
+pub struct Shown(pub f64);
+
+impl std::fmt::Display for Shown {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let x = self.0;
+        if x == 0.0 || !x.is_finite() || (1e-4..1e6).contains(&x.abs()) {
+            write!(f, "{x}")
+        } else {
+            write!(f, "{x:e}")
+        }
+    }
+}
 
 /// Why a simulation, a scenario or an output could not be produced.
 #[derive(Debug, Error)]
 pub enum SimError {
-    /// A scenario value is out of range.
-    #[error("invalid {field} = {value}: {why}")]
+    /// A scenario value breaks a rule (sign, ordering, consistency with another value).
+    #[error("invalid {field} = {}: {why}", Shown(*.value))]
     Scenario {
         /// The field, with its unit suffix as written in a scenario file or flag.
         field: &'static str,
@@ -15,12 +32,44 @@ pub enum SimError {
         /// What it must satisfy.
         why: &'static str,
     },
-    /// A scenario file could not be read or parsed.
-    #[error("scenario file {path}: {reason}")]
-    ScenarioFile {
+    /// A scenario value is outside the range a real press could have.
+    #[error("{field} = {} is outside the plausible range [{low}, {high}]{unit}", Shown(*.value))]
+    Implausible {
+        /// The field, with its unit suffix.
+        field: &'static str,
+        /// The value given.
+        value: f64,
+        /// Lowest plausible value.
+        low: f64,
+        /// Highest plausible value.
+        high: f64,
+        /// The unit, with a leading space (or empty).
+        unit: &'static str,
+    },
+    /// A name (method, plant, sweep) is not one trowel knows.
+    #[error("unknown {what} `{given}` (known: {known})")]
+    UnknownName {
+        /// What kind of name.
+        what: &'static str,
+        /// The name given.
+        given: String,
+        /// The names trowel knows.
+        known: &'static str,
+    },
+    /// A scenario or layout file could not be read.
+    #[error("cannot read {path}: {reason}")]
+    Io {
         /// The path.
         path: String,
-        /// What went wrong.
+        /// What the system said.
+        reason: String,
+    },
+    /// A scenario or layout file could not be parsed.
+    #[error("{path}: {reason}")]
+    Parse {
+        /// The path (or `scenario` for in-memory input).
+        path: String,
+        /// What the parser said.
         reason: String,
     },
     /// Controller parameters were rejected.
@@ -43,4 +92,18 @@ pub enum SimError {
         /// What the system said.
         reason: String,
     },
+    /// The caller asked a long run to stop (Ctrl-C, a callback).
+    #[error("stopped on request")]
+    Cancelled,
+}
+
+impl SimError {
+    /// Whether the error is the caller's input (a scenario, a name, a range) rather than a
+    /// failure to compute or to write: the bindings raise `ValueError` for these.
+    pub fn is_bad_input(&self) -> bool {
+        !matches!(
+            self,
+            SimError::Io { .. } | SimError::Output { .. } | SimError::Cancelled
+        ) && !matches!(self, SimError::Robot(e) if e.is_convergence_failure())
+    }
 }

@@ -1,17 +1,34 @@
-//! The bricklaying simulator (Zhou et al. 2025, Sec. 3.4-3.5): presses on an axis plant or on
-//! the 6-DOF arm with mortar contact and a load cell, campaigns that reproduce Table 3 and
-//! Fig. 9 and 13, MCAP logs and PNG plots. The `trowel` binary is its CLI.
+//! The bricklaying simulator (Zhou et al. 2025, Sec. 3.4-3.6) as a library: presses on an axis
+//! plant or on the 6-DOF arm with the brick's own mortar and a load cell, campaigns that
+//! reproduce and extend Table 3, the Fig. 9 sweeps, the corner wall of Sec. 3.6, MCAP logs
+//! (feature `mcap`) and PNG plots (feature `plot`). The `trowel` CLI (crate `trowel-cli`) and
+//! the Python wheel are thin shells over it.
+//!
+//! A run starts from a [`Scenario`] in the paper's units, converted once by
+//! [`Scenario::to_si`] into a validated [`SimConfig`] that everything else takes.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
 pub mod campaign;
+pub mod config;
 mod error;
+#[cfg(feature = "mcap")]
 pub mod log;
 pub mod plant;
+#[cfg(feature = "plot")]
 pub mod plot;
 pub mod press;
+pub mod report;
 pub mod scenario;
 pub mod sensor;
+pub mod strategy;
+pub mod sweep;
 pub mod wall;
 
+pub use campaign::{run_campaign, CampaignResult, CampaignSpec, CellStats};
+pub use config::{BrickSpec, PlantKind, SimConfig};
 pub use error::SimError;
+pub use press::{run_press, run_press_at, PressRun, PressSummary, TraceRow};
+pub use scenario::Scenario;
+pub use strategy::{Method, Strategy};
+pub use sweep::{run_sweep, Sweep, SweepKind};

@@ -3,7 +3,8 @@
 //! Text uses the bundled DejaVu Sans, so no system font library is needed.
 
 use crate::campaign::CampaignPress;
-use crate::press::{Method, TraceRow};
+use crate::press::TraceRow;
+use crate::strategy::Method;
 use crate::SimError;
 use plotters::prelude::*;
 use plotters::style::FontStyle;

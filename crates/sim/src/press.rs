@@ -1,81 +1,17 @@
 //! One simulated press: load cell -> press strategy -> plant, every control tick.
 
-use crate::plant::{ArmPlant, AxisPlant, PlantState, G_ALONG_AXIS};
-use crate::scenario::{PlantKind, Scenario};
+use crate::config::{BrickSpec, BrickStream, PlantKind, SimConfig};
+use crate::plant::{target_pose, ArmPlant, AxisPlant, PlantState, G_ALONG_AXIS};
 use crate::sensor::LoadCell;
+use crate::strategy::{Method, Strategy};
 use crate::SimError;
 use serde::{Deserialize, Serialize};
-use trowel_fpc::{
-    ConstantVelocity, Feedback, FeedforwardPlayback, Measurement, Output, PressParams, PressState,
-    PressStrategy, Stage,
-};
-use trowel_mortar::Identified;
-use trowel_robot::arm::Brick;
+use trowel_fpc::{Case, Measurement, PressStrategy, Stage};
+use trowel_robot::arm;
+use trowel_robot::spatial::Se3;
 
-/// A press strategy, by the names the CLI uses.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, clap::ValueEnum)]
-#[serde(rename_all = "lowercase")]
-pub enum Method {
-    /// Constant-velocity pressing (the 1 mm/s baseline).
-    Constant,
-    /// Feedforward playback of the profile solved for the nominal thickness.
-    Feedforward,
-    /// Force-position feedback control.
-    Feedback,
-}
-
-impl Method {
-    /// The CLI name.
-    pub fn name(&self) -> &'static str {
-        match self {
-            Method::Constant => "constant",
-            Method::Feedforward => "feedforward",
-            Method::Feedback => "feedback",
-        }
-    }
-}
-
-/// The three strategies behind one static dispatch.
-enum Strategy {
-    Constant(ConstantVelocity<f64>),
-    Feedforward(FeedforwardPlayback<f64>),
-    Feedback(Feedback<f64, Identified<f64>>),
-}
-
-impl Strategy {
-    fn build(s: &Scenario, method: Method, f_d: f64) -> Result<Strategy, SimError> {
-        let params = PressParams::new(s.press_config(f_d))?;
-        let mortar = s.mortar()?;
-        Ok(match method {
-            Method::Constant => {
-                Strategy::Constant(ConstantVelocity::new(params, s.constant_speed_mm_s * 1e-3)?)
-            }
-            Method::Feedforward => Strategy::Feedforward(FeedforwardPlayback::new(
-                params,
-                &mortar,
-                s.thickness_mm * 1e-3,
-                s.gap_mm * 1e-3,
-            )?),
-            Method::Feedback => Strategy::Feedback(Feedback::new(params, mortar)),
-        })
-    }
-
-    fn initial_state(&self) -> PressState<f64> {
-        match self {
-            Strategy::Constant(x) => x.initial_state(),
-            Strategy::Feedforward(x) => x.initial_state(),
-            Strategy::Feedback(x) => x.initial_state(),
-        }
-    }
-
-    fn step(&self, state: &mut PressState<f64>, m: &Measurement<f64>) -> Output<f64> {
-        match self {
-            Strategy::Constant(x) => x.step(state, m),
-            Strategy::Feedforward(x) => x.step(state, m),
-            Strategy::Feedback(x) => x.step(state, m),
-        }
-    }
-}
+/// Time the brick rests above the mortar while the load cell is zeroed, s.
+const ZERO_CALIBRATION_S: f64 = 0.1;
 
 /// The plant a press runs on.
 enum Plant {
@@ -90,23 +26,64 @@ impl Plant {
             Plant::Arm(p) => p.state(),
         }
     }
+
+    fn tick(&mut self, cmd: &trowel_fpc::Command<f64>, f_c: f64, dt: f64) -> Result<(), SimError> {
+        match self {
+            Plant::Axis(p) => p.tick(cmd, dt),
+            Plant::Arm(p) => p.tick(cmd, if f_c.is_finite() { f_c } else { 0.0 }, dt)?,
+        }
+        Ok(())
+    }
 }
 
-/// One brick: what is pressed, into what.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct BrickSpec {
-    /// Index within a campaign (0 for a single press).
-    pub index: u64,
-    /// Mortar thickness under it, m.
-    pub thickness: f64,
-    /// The plant's mortar (may differ from the controller's model).
-    pub mortar: Identified<f64>,
-    /// Seed of its sensor noise and model perturbation.
-    pub seed: u64,
+/// Where a press is, by the names logs use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "mcap", derive(schemars::JsonSchema))]
+#[serde(rename_all = "snake_case")]
+pub enum StageName {
+    /// Approaching the mortar.
+    Approach,
+    /// Following a planned profile.
+    Playback,
+    /// Regulating in Case 1.
+    Case1,
+    /// Regulating in Case 2.
+    Case2,
+    /// At the target.
+    Done,
+    /// Stopped on a fault.
+    SafeStop,
+}
+
+impl From<Stage> for StageName {
+    fn from(stage: Stage) -> Self {
+        match stage {
+            Stage::Approach => StageName::Approach,
+            Stage::Playback => StageName::Playback,
+            Stage::Regulating(Case::Case1) => StageName::Case1,
+            Stage::Regulating(Case::Case2) => StageName::Case2,
+            Stage::Done => StageName::Done,
+            Stage::SafeStop => StageName::SafeStop,
+        }
+    }
+}
+
+impl StageName {
+    /// The name as logs and Python write it.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            StageName::Approach => "approach",
+            StageName::Playback => "playback",
+            StageName::Case1 => "case1",
+            StageName::Case2 => "case2",
+            StageName::Done => "done",
+            StageName::SafeStop => "safe_stop",
+        }
+    }
 }
 
 /// One control tick of a press, for logs and plots.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct TraceRow {
     /// Time since the press started, s.
     pub t: f64,
@@ -122,20 +99,21 @@ pub struct TraceRow {
     pub a_ref: f64,
     /// True contact force, N.
     pub f_true: f64,
-    /// Compensated load-cell force F_c, N.
+    /// Compensated load-cell force F_c, N (NaN while the reading is invalid).
     pub f_measured: f64,
     /// Estimated peak force F_hat, N (when regulating).
     pub f_hat: Option<f64>,
-    /// Stage name.
-    pub stage: &'static str,
-    /// Joint positions (arm plant).
-    pub q: Option<[f64; 6]>,
-    /// Joint velocities (arm plant).
-    pub qd: Option<[f64; 6]>,
+    /// Stage.
+    pub stage: StageName,
+    /// Joint positions, rad (arm plant).
+    pub q: Option<Vec<f64>>,
+    /// Joint velocities, rad/s (arm plant).
+    pub qd: Option<Vec<f64>>,
 }
 
 /// What a press achieved.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "mcap", derive(schemars::JsonSchema))]
 pub struct PressSummary {
     /// Strategy.
     pub method: Method,
@@ -153,73 +131,76 @@ pub struct PressSummary {
     pub duration_s: f64,
     /// Faults that stopped the press.
     pub faults: Vec<String>,
-    /// The reachable range at activation when F_d was outside it, N.
+    /// The reachable range [low, high] at activation when F_d was outside it, N.
     pub unreachable: Option<(f64, f64)>,
     /// Whether the press ended at the target (Done).
     pub completed: bool,
 }
 
-/// Runs one press of `brick` with `method` toward `f_d` (N). With `record`, returns every tick.
+/// A press's summary and, when recorded, its ticks.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PressRun {
+    /// What it achieved.
+    pub summary: PressSummary,
+    /// Every tick (empty unless recorded).
+    pub trace: Vec<TraceRow>,
+}
+
+/// Runs one press of `brick` with `method` toward `f_d` (N) at the default placement. With
+/// `record`, keeps every tick.
 pub fn run_press(
-    s: &Scenario,
+    cfg: &SimConfig,
     method: Method,
     f_d: f64,
     brick: &BrickSpec,
     record: bool,
-) -> Result<(PressSummary, Vec<TraceRow>), SimError> {
-    run_press_at(s, method, f_d, brick, record, None)
+) -> Result<PressRun, SimError> {
+    run_press_at(cfg, method, f_d, brick, record, target_pose())
 }
 
 /// As [`run_press`], with the arm pressing onto `target` (brick centre at the end of the press,
-/// tool axis along the press) instead of the default placement.
+/// tool axis along the press); the axis plant ignores it.
 pub fn run_press_at(
-    s: &Scenario,
+    cfg: &SimConfig,
     method: Method,
     f_d: f64,
     brick: &BrickSpec,
     record: bool,
-    target: Option<trowel_robot::spatial::Se3>,
-) -> Result<(PressSummary, Vec<TraceRow>), SimError> {
-    s.validate()?;
-    let strategy = Strategy::build(s, method, f_d)?;
-    let dt = 1.0 / s.control_hz;
-    let mut plant = match s.plant {
+    target: Se3,
+) -> Result<PressRun, SimError> {
+    let strategy = Strategy::build(cfg, method, f_d)?;
+    let dt = cfg.dt();
+    let mortar = &cfg.mortar;
+    let mut plant = match cfg.plant {
         PlantKind::Axis => Plant::Axis(AxisPlant::new(
             brick.mortar,
             brick.thickness,
-            s.gap_mm * 1e-3,
-            s.clearance_mm * 1e-3,
+            mortar.gap,
+            mortar.clearance,
         )),
-        PlantKind::Arm => Plant::Arm(Box::new(match target {
-            Some(t) => ArmPlant::new_at(s, brick.mortar, brick.thickness, brick.seed, t)?,
-            None => ArmPlant::new(s, brick.mortar, brick.thickness, brick.seed)?,
-        })),
+        PlantKind::Arm => Plant::Arm(Box::new(ArmPlant::new(cfg, brick, target)?)),
     };
     // Mass below the cell: gripper + brick; on the arm, as its static-pose calibration found it.
+    let true_payload = arm::payload_below_cell();
     let payload = match &plant {
         Plant::Arm(p) => p.payload_mass,
-        Plant::Axis(_) => 0.55 + Brick::paper().mass,
+        Plant::Axis(_) => true_payload,
     };
-    let true_payload = 0.55 + Brick::paper().mass;
-    let mut cell = LoadCell::new(s, brick.seed ^ 0x5E45);
-    // Pre-roll: 0.1 s at rest above the mortar while the cell is zeroed (gravity of the payload
-    // and bias), as before every press on the real robot. Faults are timed from the press start.
+    let mut cell = LoadCell::new(&cfg.sensor, brick.stream(BrickStream::LoadCell));
+    // Pre-roll at rest above the mortar while the cell is zeroed (gravity of the payload and
+    // bias), as before every press on the real robot. Faults are timed from the press start.
     let hold = trowel_fpc::Command {
         x_ref: plant.state().x,
         v_ref: 0.0,
         a_ref: 0.0,
     };
-    for k in 0..(0.1 / dt).round() as usize {
+    let zero_ticks = (ZERO_CALIBRATION_S / dt).round() as usize;
+    for k in 0..zero_ticks {
         let ps = plant.state();
-        let reading = cell.read(
-            -0.1 + k as f64 * dt,
-            ps.f_contact + true_payload * (ps.a - G_ALONG_AXIS),
-        );
+        let t = (k as f64 - zero_ticks as f64) * dt;
+        let reading = cell.read(t, ps.f_contact + true_payload * (ps.a - G_ALONG_AXIS));
         cell.calibrate_zero(reading);
-        match &mut plant {
-            Plant::Axis(p) => p.tick(&hold, dt),
-            Plant::Arm(p) => p.tick(&hold, 0.0, dt)?,
-        }
+        plant.tick(&hold, 0.0, dt)?;
     }
     let mut state = strategy.initial_state();
     // The brick starts at rest: the strategy ramps to v0 at A_m.
@@ -227,9 +208,11 @@ pub fn run_press_at(
     let mut trace = Vec::new();
     let (mut f_max, mut t, mut t_contact, mut t_end) = (0.0f64, 0.0, None, None);
     let mut a_cmd = 0.0;
-    let mut faults = Vec::new();
-    let max_ticks = (s.max_time_s / dt) as usize;
-    let settle_ticks = (s.settle_s / dt).round() as usize;
+    let max_ticks = (cfg.max_time / dt) as usize;
+    let settle_ticks = match plant {
+        Plant::Axis(_) => 0,
+        Plant::Arm(_) => (cfg.arm.settle / dt).round() as usize,
+    };
     let mut after = 0usize;
     for _ in 0..max_ticks {
         let ps = plant.state();
@@ -239,10 +222,7 @@ pub fn run_press_at(
         let f_c = cell.contact_force(reading, payload, a_cmd);
         let out = strategy.step(&mut state, &Measurement { x: ps.x, f_c, dt });
         a_cmd = out.command.a_ref;
-        match &mut plant {
-            Plant::Axis(p) => p.tick(&out.command, dt),
-            Plant::Arm(p) => p.tick(&out.command, if f_c.is_finite() { f_c } else { 0.0 }, dt)?,
-        }
+        plant.tick(&out.command, f_c, dt)?;
         t += dt;
         let ns = plant.state();
         f_max = f_max.max(ns.f_contact);
@@ -253,11 +233,7 @@ pub fn run_press_at(
             let (q, qd) = match &plant {
                 Plant::Arm(p) => {
                     let (q, v) = p.joints();
-                    let mut a = [0.0; 6];
-                    let mut b = [0.0; 6];
-                    a.copy_from_slice(q);
-                    b.copy_from_slice(v);
-                    (Some(a), Some(b))
+                    (Some(q.to_vec()), Some(v.to_vec()))
                 }
                 Plant::Axis(_) => (None, None),
             };
@@ -271,7 +247,7 @@ pub fn run_press_at(
                 f_true: ns.f_contact,
                 f_measured: f_c,
                 f_hat: out.f_hat,
-                stage: stage_name(out.stage),
+                stage: out.stage.into(),
                 q,
                 qd,
             });
@@ -281,24 +257,21 @@ pub fn run_press_at(
         if finished {
             t_end.get_or_insert(t);
             after += 1;
-            let settled = match plant {
-                Plant::Axis(_) => true,
-                Plant::Arm(_) => after > settle_ticks,
-            };
-            if settled {
+            if after > settle_ticks {
                 break;
             }
         }
     }
+    let mut faults = Vec::new();
     if let Some(f) = state.fault {
         faults.push(f.to_string());
     }
     if t_end.is_none() {
-        faults.push(format!("press did not finish within {} s", s.max_time_s));
+        faults.push(format!("press did not finish within {} s", cfg.max_time));
     }
     let end = plant.state();
-    Ok((
-        PressSummary {
+    Ok(PressRun {
+        summary: PressSummary {
             method,
             f_d_n: f_d,
             thickness_mm: brick.thickness * 1e3,
@@ -311,17 +284,5 @@ pub fn run_press_at(
             completed: state.stage == Stage::Done,
         },
         trace,
-    ))
-}
-
-/// A stage's log name.
-pub fn stage_name(stage: Stage) -> &'static str {
-    match stage {
-        Stage::Approach => "approach",
-        Stage::Playback => "playback",
-        Stage::Regulating(trowel_fpc::Case::Case1) => "case1",
-        Stage::Regulating(trowel_fpc::Case::Case2) => "case2",
-        Stage::Done => "done",
-        Stage::SafeStop => "safe_stop",
-    }
+    })
 }

@@ -1,33 +1,35 @@
-//! A press scenario: every setting with the paper's defaults (Sec. 3.4.2). Scenario files and
-//! CLI flags speak the paper's units with the unit in the name; `to_si` is the one place they
-//! become SI.
+//! A press scenario as people write it: every setting in the paper's units with the unit in its
+//! name (`thickness_mm`, `accel_mm_s2`), as TOML files (`scenarios/*.toml`), CLI flags or Python
+//! keywords. [`Scenario::to_si`] is the one place these become SI, and where every value is
+//! checked against what a real press could have.
 
+use crate::config::{
+    ArmConfig, FaultKind, MortarConfig, PlantKind, SensorConfig, SensorFault, SimConfig,
+    ThicknessDraw,
+};
 use crate::SimError;
 use serde::{Deserialize, Serialize};
-use trowel_fpc::PressConfig;
+use trowel_fpc::axis::AxisScenario;
+use trowel_fpc::{PressConfig, PressParams};
 use trowel_mortar::Identified;
 use trowel_profile::PressLimits;
-use trowel_robot::identification::SeededRng;
 
-/// Which plant presses the brick.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
-#[serde(rename_all = "lowercase")]
-pub enum PlantKind {
-    /// Perfect velocity tracking along the press axis (reproduces Fig. 9).
-    Axis,
-    /// The 6-DOF arm integrated with ABA under joint control.
-    Arm,
-}
+/// mm (and mm/s, mm/s²) per m.
+const MM: f64 = 1e-3;
+/// N·s/mm² per N·s/m², N/mm per N/m.
+const PER_MM: f64 = 1e3;
+const PER_MM2: f64 = 1e6;
 
 /// How mortar thickness is drawn per brick.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum ThicknessDistribution {
-    /// Always `thickness_mm`.
+    /// Always `thickness_mean_mm`.
     Fixed,
-    /// Uniform in [thickness_min_mm, thickness_max_mm].
+    /// Uniform in [`thickness_min_mm`, `thickness_max_mm`].
     Uniform,
-    /// Normal with mean `thickness_mm` and `thickness_sigma_mm`, cut to [min, max].
+    /// Normal with `thickness_mean_mm` and `thickness_std_mm`, truncated to
+    /// [`thickness_min_mm`, `thickness_max_mm`].
     Normal,
 }
 
@@ -48,45 +50,36 @@ pub struct FaultSpec {
     pub magnitude_n: f64,
 }
 
-/// The kinds of injectable load-cell fault.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
-#[serde(rename_all = "lowercase")]
-pub enum FaultKind {
-    /// No new readings: the driver's watchdog reports NaN after three periods.
-    Dropout,
-    /// One wild reading.
-    Spike,
-    /// A NaN reading.
-    Nan,
-    /// A bias that grows linearly.
-    Drift,
-}
-
 /// Everything a press needs, paper units at the edge. Defaults: the paper's simulation
-/// settings with sensor noise on.
+/// settings (Sec. 3.4.2), taken from the control core's own `paper()` constructors, with the
+/// load cell of Sec. 3.1.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Scenario {
-    /// Mortar a, N·s/mm² (paper 0.305).
-    pub mortar_a: f64,
-    /// Mortar b, N/mm (paper 3.25).
-    pub mortar_b: f64,
-    /// Plant mortar parameters differ from the controller's by up to this fraction (uniform,
-    /// per brick): model mismatch.
+    /// The controller's mortar a, N·s/mm² (paper 0.305, Eq. 28).
+    pub mortar_a_n_s_per_mm2: f64,
+    /// The controller's mortar b, N/mm (paper 3.25).
+    pub mortar_b_n_per_mm: f64,
+    /// The plant's a and b each differ from the controller's by a uniform factor within
+    /// ± this fraction, drawn per brick (default 0).
     pub mortar_mismatch: f64,
-    /// Nominal (and fixed / mean) mortar thickness, mm (paper 2.3); feedforward plans with it.
+    /// Nominal mortar thickness, mm (paper 2.3); the feedforward plan uses it.
     pub thickness_mm: f64,
-    /// Thickness distribution per brick.
+    /// How each brick's thickness is drawn (default uniform).
     pub thickness_distribution: ThicknessDistribution,
-    /// Lower end of the thickness draw, mm.
+    /// Lower end of the draw (and of the truncated normal), mm (default 2.3).
     pub thickness_min_mm: f64,
-    /// Upper end of the thickness draw, mm.
+    /// Upper end of the draw (and of the truncated normal), mm (default 2.7).
     pub thickness_max_mm: f64,
-    /// Standard deviation of a normal draw, mm.
-    pub thickness_sigma_mm: f64,
+    /// Mean of a normal draw, and the thickness of a fixed one, mm (default 2.5).
+    pub thickness_mean_mm: f64,
+    /// Standard deviation of a normal draw, mm (default 0.1).
+    pub thickness_std_mm: f64,
+    /// Every brick's thickness instead of a drawn one, mm (default: drawn).
+    pub brick_thickness_mm: Option<f64>,
     /// Final joint gap between the bricks, mm (paper 0.5).
     pub gap_mm: f64,
-    /// Distance above first contact where a press starts, mm.
+    /// Distance above first contact where a press starts, mm (default 0.2).
     pub clearance_mm: f64,
     /// Contact velocity v0, mm/s (paper 1).
     pub v0_mm_s: f64,
@@ -102,65 +95,70 @@ pub struct Scenario {
     pub k_f_n: f64,
     /// Activation force, N (paper 0.5).
     pub activation_n: f64,
-    /// Case 2 creep speed, mm/s.
+    /// Case 2 creep speed, mm/s (default 0.05).
     pub creep_mm_s: f64,
-    /// Over-force abort, N.
+    /// Over-force abort, N (default 20).
     pub abort_n: f64,
-    /// Never command past x_d.
+    /// Never command past x_d (default on).
     pub overshoot_guard: bool,
-    /// Constant-velocity baseline speed, mm/s (paper 1).
+    /// Constant-velocity baseline speed, mm/s (paper 1, the contact speed).
     pub constant_speed_mm_s: f64,
     /// Control rate, Hz (paper 1000).
     pub control_hz: f64,
-    /// Arm integration substep, ms.
+    /// Arm integration substep, ms (default 0.1).
     pub substep_ms: f64,
     /// Load-cell resolution, N (paper 0.08).
     pub sensor_resolution_n: f64,
-    /// Load-cell noise σ, N.
+    /// Load-cell noise σ, N (default 0.02).
     pub sensor_noise_n: f64,
-    /// Load-cell bias (removed by zero calibration), N.
+    /// Load-cell bias (removed by zero calibration), N (default 0.3).
     pub sensor_bias_n: f64,
-    /// Load-cell rate, Hz (1000, or the paper's 100).
+    /// Load-cell rate, Hz (default 1000; the paper's cell runs at 100).
     pub sensor_rate_hz: f64,
     /// Injected faults.
     pub faults: Vec<FaultSpec>,
-    /// Relative error of the arm model used for feedforward (the "identified" model).
+    /// Relative error of the arm model used for feedforward (default 0.05).
     pub model_error: f64,
     /// Time the arm holds the target after a press before the final position is read, s.
     pub settle_s: f64,
-    /// Longest press, s.
+    /// Longest press, s (default 30).
     pub max_time_s: f64,
-    /// Which plant.
+    /// Which plant (default arm; `axis` for the 1-D plant of Fig. 9).
     pub plant: PlantKind,
-    /// Seed of every random draw.
+    /// Seed of every random draw (default 1).
     pub seed: u64,
 }
 
 impl Default for Scenario {
     fn default() -> Self {
+        let p = PressConfig::<f64>::paper();
+        let m = Identified::PAPER;
+        let axis = AxisScenario::<f64>::paper();
         Self {
-            mortar_a: 0.305,
-            mortar_b: 3.25,
+            mortar_a_n_s_per_mm2: m.a() / PER_MM2,
+            mortar_b_n_per_mm: m.b() / PER_MM,
             mortar_mismatch: 0.0,
-            thickness_mm: 2.3,
+            thickness_mm: axis.thickness / MM,
             thickness_distribution: ThicknessDistribution::Uniform,
             thickness_min_mm: 2.3,
             thickness_max_mm: 2.7,
-            thickness_sigma_mm: 0.1,
-            gap_mm: 0.5,
-            clearance_mm: 0.2,
-            v0_mm_s: 1.0,
-            vmin_mm_s: 0.2,
-            vmax_mm_s: 8.0,
-            accel_mm_s2: 100.0,
-            rated_accel_mm_s2: 80.0,
-            k_f_n: 1.0,
-            activation_n: 0.5,
-            creep_mm_s: 0.05,
-            abort_n: 20.0,
-            overshoot_guard: true,
-            constant_speed_mm_s: 1.0,
-            control_hz: 1000.0,
+            thickness_mean_mm: 2.5,
+            thickness_std_mm: 0.1,
+            brick_thickness_mm: None,
+            gap_mm: axis.gap / MM,
+            clearance_mm: axis.clearance / MM,
+            v0_mm_s: p.v0 / MM,
+            vmin_mm_s: p.v_min / MM,
+            vmax_mm_s: p.v_max / MM,
+            accel_mm_s2: p.a_m / MM,
+            rated_accel_mm_s2: p.a_r / MM,
+            k_f_n: p.k_f,
+            activation_n: p.f_activation,
+            creep_mm_s: p.v_creep / MM,
+            abort_n: p.f_abort,
+            overshoot_guard: p.overshoot_guard,
+            constant_speed_mm_s: p.v0 / MM,
+            control_hz: 1.0 / p.dt,
             substep_ms: 0.1,
             sensor_resolution_n: 0.08,
             sensor_noise_n: 0.02,
@@ -169,15 +167,56 @@ impl Default for Scenario {
             faults: Vec::new(),
             model_error: 0.05,
             settle_s: 0.3,
-            max_time_s: 30.0,
-            plant: PlantKind::Axis,
+            max_time_s: axis.max_time,
+            plant: PlantKind::Arm,
             seed: 1,
         }
     }
 }
 
-fn check(field: &'static str, value: f64, ok: bool, why: &'static str) -> Result<(), SimError> {
-    if ok && value.is_finite() {
+/// What a real press can have: values outside these are typing errors, not experiments.
+pub mod plausible {
+    /// Mortar thickness, mm.
+    pub const THICKNESS_MM: (f64, f64) = (0.05, 20.0);
+    /// Final joint gap, mm.
+    pub const GAP_MM: (f64, f64) = (0.0, 10.0);
+    /// Speeds, mm/s.
+    pub const SPEED_MM_S: (f64, f64) = (1e-4, 500.0);
+    /// Accelerations, mm/s².
+    pub const ACCEL_MM_S2: (f64, f64) = (1e-3, 1e5);
+    /// Forces (activation, abort, k_f, a desired peak force), N.
+    pub const FORCE_N: (f64, f64) = (1e-3, 1e4);
+    /// Control and sensor rates, Hz.
+    pub const RATE_HZ: (f64, f64) = (1.0, 1e5);
+    /// Mortar a, N·s/mm².
+    pub const MORTAR_A: (f64, f64) = (0.0, 1e3);
+    /// Mortar b, N/mm.
+    pub const MORTAR_B: (f64, f64) = (1e-4, 1e4);
+    /// Durations (press, settle, fault times), s.
+    pub const TIME_S: (f64, f64) = (0.0, 3600.0);
+}
+
+fn range(
+    field: &'static str,
+    value: f64,
+    (low, high): (f64, f64),
+    unit: &'static str,
+) -> Result<f64, SimError> {
+    if value.is_finite() && value >= low && value <= high {
+        Ok(value)
+    } else {
+        Err(SimError::Implausible {
+            field,
+            value,
+            low,
+            high,
+            unit,
+        })
+    }
+}
+
+fn rule(field: &'static str, value: f64, ok: bool, why: &'static str) -> Result<(), SimError> {
+    if ok {
         Ok(())
     } else {
         Err(SimError::Scenario { field, value, why })
@@ -185,196 +224,367 @@ fn check(field: &'static str, value: f64, ok: bool, why: &'static str) -> Result
 }
 
 impl Scenario {
-    /// Reads a TOML scenario; unknown keys are errors.
-    pub fn from_toml_file(path: &str) -> Result<Scenario, SimError> {
-        let text = std::fs::read_to_string(path).map_err(|e| SimError::ScenarioFile {
-            path: path.into(),
+    /// Reads a TOML scenario; unknown keys are errors, and the values are checked as by
+    /// [`Scenario::to_si`].
+    pub fn from_toml_file(path: &std::path::Path) -> Result<Scenario, SimError> {
+        let shown = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| SimError::Io {
+            path: shown.clone(),
             reason: e.to_string(),
         })?;
-        let s: Scenario = toml::from_str(&text).map_err(|e| SimError::ScenarioFile {
-            path: path.into(),
-            reason: e.to_string(),
+        let s = Scenario::from_toml_str(&text).map_err(|e| match e {
+            SimError::Parse { reason, .. } => SimError::Parse {
+                path: shown,
+                reason,
+            },
+            other => other,
         })?;
-        s.validate()?;
         Ok(s)
     }
 
-    /// Checks the values the controller crates do not see (they check theirs themselves).
-    pub fn validate(&self) -> Result<(), SimError> {
-        check(
-            "thickness_mm",
-            self.thickness_mm,
-            self.thickness_mm > 0.0,
-            "mortar thickness must be positive",
-        )?;
-        check(
-            "gap_mm",
-            self.gap_mm,
-            self.gap_mm >= 0.0,
-            "the gap must be >= 0",
-        )?;
-        check(
-            "gap_mm",
-            self.gap_mm,
-            self.gap_mm < self.thickness_min_mm.min(self.thickness_mm),
-            "the gap must be smaller than the thinnest mortar",
-        )?;
-        check(
+    /// Parses TOML text as a scenario and checks it.
+    pub fn from_toml_str(text: &str) -> Result<Scenario, SimError> {
+        let s: Scenario = toml::from_str(text).map_err(|e| SimError::Parse {
+            path: "scenario".into(),
+            reason: e.to_string(),
+        })?;
+        s.to_si()?;
+        Ok(s)
+    }
+
+    /// The validated SI configuration: the only place paper units become SI. Every value is
+    /// checked against [`plausible`] ranges and against the others it must agree with; the
+    /// controller's parameters are validated by the control core itself.
+    pub fn to_si(&self) -> Result<SimConfig, SimError> {
+        use plausible::*;
+        let mm = " mm";
+        let mm_s = " mm/s";
+        let n = " N";
+        let gap = range("gap_mm", self.gap_mm, GAP_MM, mm)? * MM;
+        let nominal = range("thickness_mm", self.thickness_mm, THICKNESS_MM, mm)? * MM;
+        let min = range("thickness_min_mm", self.thickness_min_mm, THICKNESS_MM, mm)? * MM;
+        let max = range("thickness_max_mm", self.thickness_max_mm, THICKNESS_MM, mm)? * MM;
+        let mean = range(
+            "thickness_mean_mm",
+            self.thickness_mean_mm,
+            THICKNESS_MM,
+            mm,
+        )? * MM;
+        let std = range("thickness_std_mm", self.thickness_std_mm, (0.0, 10.0), mm)? * MM;
+        rule(
             "thickness_min_mm",
             self.thickness_min_mm,
-            self.thickness_min_mm > 0.0 && self.thickness_min_mm <= self.thickness_max_mm,
-            "needs 0 < min <= max",
+            min <= max,
+            "must not exceed thickness_max_mm",
         )?;
-        check(
-            "thickness_sigma_mm",
-            self.thickness_sigma_mm,
-            self.thickness_sigma_mm >= 0.0,
-            "must be >= 0",
+        let thickness = match (self.brick_thickness_mm, self.thickness_distribution) {
+            (Some(t), _) => {
+                ThicknessDraw::Fixed(range("brick_thickness_mm", t, THICKNESS_MM, mm)? * MM)
+            }
+            (None, ThicknessDistribution::Fixed) => ThicknessDraw::Fixed(mean),
+            (None, ThicknessDistribution::Uniform) => ThicknessDraw::Uniform { min, max },
+            (None, ThicknessDistribution::Normal) => {
+                rule(
+                    "thickness_mean_mm",
+                    self.thickness_mean_mm,
+                    (min..=max).contains(&mean),
+                    "the mean of a truncated normal must lie in [thickness_min_mm, thickness_max_mm]",
+                )?;
+                ThicknessDraw::Normal {
+                    mean,
+                    std,
+                    min,
+                    max,
+                }
+            }
+        };
+        rule(
+            "gap_mm",
+            self.gap_mm,
+            gap < nominal.min(thickness.min()),
+            "the gap must be smaller than the nominal and the thinnest drawn mortar",
         )?;
-        check(
-            "clearance_mm",
-            self.clearance_mm,
-            self.clearance_mm >= 0.0,
-            "must be >= 0",
-        )?;
-        check(
+        let clearance = range("clearance_mm", self.clearance_mm, (0.0, 50.0), mm)? * MM;
+        let mismatch = range("mortar_mismatch", self.mortar_mismatch, (0.0, 0.9), "")?;
+        rule(
             "mortar_mismatch",
-            self.mortar_mismatch,
-            (0.0..0.9).contains(&self.mortar_mismatch),
-            "must lie in [0, 0.9)",
+            mismatch,
+            mismatch < 0.9,
+            "must be below 0.9 (a and b stay positive)",
         )?;
-        check(
-            "control_hz",
-            self.control_hz,
-            self.control_hz >= 10.0,
-            "must be >= 10 Hz",
+        let a = range(
+            "mortar_a_n_s_per_mm2",
+            self.mortar_a_n_s_per_mm2,
+            MORTAR_A,
+            " N·s/mm²",
         )?;
-        check(
-            "substep_ms",
-            self.substep_ms,
-            self.substep_ms > 0.0 && self.substep_ms <= 1000.0 / self.control_hz,
-            "must be > 0 and at most one control period",
+        let b = range(
+            "mortar_b_n_per_mm",
+            self.mortar_b_n_per_mm,
+            MORTAR_B,
+            " N/mm",
         )?;
-        check(
-            "sensor_resolution_n",
-            self.sensor_resolution_n,
-            self.sensor_resolution_n >= 0.0,
-            "must be >= 0",
-        )?;
-        check(
-            "sensor_noise_n",
-            self.sensor_noise_n,
-            self.sensor_noise_n >= 0.0,
-            "must be >= 0",
-        )?;
-        check(
-            "sensor_rate_hz",
-            self.sensor_rate_hz,
-            self.sensor_rate_hz > 0.0 && self.sensor_rate_hz <= self.control_hz,
-            "must be > 0 and at most the control rate",
-        )?;
-        check(
-            "model_error",
-            self.model_error,
-            (0.0..0.5).contains(&self.model_error),
-            "must lie in [0, 0.5)",
-        )?;
-        check(
+        let model = Identified::new(a * PER_MM2, b * PER_MM)?;
+        let control_hz = range("control_hz", self.control_hz, (10.0, RATE_HZ.1), " Hz")?;
+        let dt = 1.0 / control_hz;
+        let press = PressConfig {
+            x_d: 0.0,
+            f_d: PressConfig::<f64>::paper().f_d,
+            v0: range("v0_mm_s", self.v0_mm_s, SPEED_MM_S, mm_s)? * MM,
+            v_min: range("vmin_mm_s", self.vmin_mm_s, SPEED_MM_S, mm_s)? * MM,
+            v_max: range("vmax_mm_s", self.vmax_mm_s, SPEED_MM_S, mm_s)? * MM,
+            a_m: range("accel_mm_s2", self.accel_mm_s2, ACCEL_MM_S2, " mm/s²")? * MM,
+            a_r: range(
+                "rated_accel_mm_s2",
+                self.rated_accel_mm_s2,
+                ACCEL_MM_S2,
+                " mm/s²",
+            )? * MM,
+            k_f: range("k_f_n", self.k_f_n, FORCE_N, n)?,
+            f_activation: range("activation_n", self.activation_n, FORCE_N, n)?,
+            v_creep: range("creep_mm_s", self.creep_mm_s, SPEED_MM_S, mm_s)? * MM,
+            f_abort: range("abort_n", self.abort_n, FORCE_N, n)?,
+            dt,
+            overshoot_guard: self.overshoot_guard,
+        };
+        PressLimits::new(press.v0, press.v_min, press.v_max, press.a_m)?;
+        // Everything but F_d, which each press sets: validate with one F_d the rules allow.
+        PressParams::new(PressConfig {
+            f_d: 0.5 * (press.f_activation + press.f_abort),
+            ..press
+        })?;
+        let constant_speed = range(
             "constant_speed_mm_s",
             self.constant_speed_mm_s,
-            self.constant_speed_mm_s > 0.0,
-            "must be positive",
+            SPEED_MM_S,
+            mm_s,
+        )? * MM;
+        rule(
+            "constant_speed_mm_s",
+            self.constant_speed_mm_s,
+            constant_speed <= press.v_max,
+            "must not exceed vmax_mm_s",
         )?;
-        check(
-            "max_time_s",
-            self.max_time_s,
-            self.max_time_s > 0.0,
-            "must be positive",
+        let substep = range("substep_ms", self.substep_ms, (1e-3, 1e3), " ms")? * 1e-3;
+        rule(
+            "substep_ms",
+            self.substep_ms,
+            substep <= dt * (1.0 + 1e-12),
+            "must be at most one control period",
         )?;
-        check(
-            "mortar_a",
-            self.mortar_a,
-            self.mortar_a >= 0.0,
-            "must be >= 0",
+        let rate_hz = range("sensor_rate_hz", self.sensor_rate_hz, RATE_HZ, " Hz")?;
+        rule(
+            "sensor_rate_hz",
+            rate_hz,
+            rate_hz <= control_hz,
+            "must not exceed control_hz",
         )?;
-        check(
-            "mortar_b",
-            self.mortar_b,
-            self.mortar_b > 0.0,
-            "must be positive",
-        )?;
-        Ok(())
+        let max_time = range("max_time_s", self.max_time_s, TIME_S, " s")?;
+        rule("max_time_s", max_time, max_time > 0.0, "must be positive")?;
+        let faults = self
+            .faults
+            .iter()
+            .map(|f| {
+                Ok(SensorFault {
+                    kind: f.kind,
+                    at: range("faults.at_s", f.at_s, TIME_S, " s")?,
+                    duration: range("faults.duration_s", f.duration_s, TIME_S, " s")?,
+                    magnitude: range("faults.magnitude_n", f.magnitude_n, (-1e6, 1e6), n)?,
+                })
+            })
+            .collect::<Result<Vec<_>, SimError>>()?;
+        Ok(SimConfig {
+            mortar: MortarConfig {
+                model,
+                nominal_thickness: nominal,
+                gap,
+                clearance,
+                thickness,
+                mismatch,
+            },
+            press,
+            constant_speed,
+            sensor: SensorConfig {
+                resolution: range(
+                    "sensor_resolution_n",
+                    self.sensor_resolution_n,
+                    (0.0, 100.0),
+                    n,
+                )?,
+                noise: range("sensor_noise_n", self.sensor_noise_n, (0.0, 100.0), n)?,
+                bias: range("sensor_bias_n", self.sensor_bias_n, (-1e4, 1e4), n)?,
+                rate_hz,
+                faults,
+            },
+            arm: ArmConfig {
+                substep,
+                model_error: range("model_error", self.model_error, (0.0, 0.49), "")?,
+                settle: range("settle_s", self.settle_s, (0.0, 60.0), " s")?,
+            },
+            max_time,
+            plant: self.plant,
+            seed: self.seed,
+        })
     }
 
-    /// The controller's mortar model in SI.
-    pub fn mortar(&self) -> Result<Identified<f64>, SimError> {
-        Ok(Identified::new(self.mortar_a * 1e6, self.mortar_b * 1e3)?)
-    }
-
-    /// The profile limits in SI.
-    pub fn limits(&self) -> PressLimits<f64> {
-        PressLimits {
-            v0: self.v0_mm_s * 1e-3,
-            v_min: self.vmin_mm_s * 1e-3,
-            v_max: self.vmax_mm_s * 1e-3,
-            a_m: self.accel_mm_s2 * 1e-3,
-        }
-    }
-
-    /// The press-controller configuration in SI for desired force `f_d_n` (x_d = 0).
-    pub fn press_config(&self, f_d_n: f64) -> PressConfig<f64> {
-        PressConfig {
-            x_d: 0.0,
-            f_d: f_d_n,
-            v0: self.v0_mm_s * 1e-3,
-            v_min: self.vmin_mm_s * 1e-3,
-            v_max: self.vmax_mm_s * 1e-3,
-            a_m: self.accel_mm_s2 * 1e-3,
-            a_r: self.rated_accel_mm_s2 * 1e-3,
-            k_f: self.k_f_n,
-            f_activation: self.activation_n,
-            v_creep: self.creep_mm_s * 1e-3,
-            f_abort: self.abort_n,
-            dt: 1.0 / self.control_hz,
-            overshoot_guard: self.overshoot_guard,
-        }
-    }
-
-    /// Draws one brick's mortar thickness, m.
-    pub fn draw_thickness(&self, rng: &mut SeededRng) -> f64 {
-        let mm = match self.thickness_distribution {
-            ThicknessDistribution::Fixed => self.thickness_mm,
-            ThicknessDistribution::Uniform => {
-                rng.range(self.thickness_min_mm, self.thickness_max_mm)
+    /// This scenario with the keys of `overrides` replaced (values as in a scenario file), checked
+    /// like a file: an unknown key is an error that names it.
+    pub fn with_overrides(
+        &self,
+        overrides: &serde_json::Map<String, serde_json::Value>,
+    ) -> Result<Scenario, SimError> {
+        let mut value = serde_json::to_value(self).map_err(|e| SimError::Parse {
+            path: "scenario".into(),
+            reason: e.to_string(),
+        })?;
+        let fields = value.as_object_mut().ok_or(SimError::Parse {
+            path: "scenario".into(),
+            reason: "a scenario is a table of keys".into(),
+        })?;
+        for (key, v) in overrides {
+            match fields.get_mut(key) {
+                Some(slot) => *slot = v.clone(),
+                None => {
+                    return Err(SimError::UnknownName {
+                        what: "scenario key",
+                        given: key.clone(),
+                        known: "the keys of scenarios/paper.toml and scenarios/README.md",
+                    })
+                }
             }
-            ThicknessDistribution::Normal => (self.thickness_mm
-                + self.thickness_sigma_mm * rng.gauss())
-            .clamp(self.thickness_min_mm, self.thickness_max_mm),
-        };
-        mm * 1e-3
+        }
+        let s: Scenario = serde_json::from_value(value).map_err(|e| SimError::Parse {
+            path: "scenario".into(),
+            reason: e.to_string(),
+        })?;
+        s.to_si()?;
+        Ok(s)
     }
 
-    /// Draws one brick's plant mortar: the controller's model scaled within the mismatch.
-    pub fn draw_plant_mortar(&self, rng: &mut SeededRng) -> Result<Identified<f64>, SimError> {
-        let m = self.mortar()?;
-        if self.mortar_mismatch == 0.0 {
-            return Ok(m);
-        }
-        let (sa, sb) = (
-            1.0 + self.mortar_mismatch * rng.range(-1.0, 1.0),
-            1.0 + self.mortar_mismatch * rng.range(-1.0, 1.0),
-        );
-        Ok(Identified::new(m.a() * sa, m.b() * sb)?)
+    /// A desired peak force checked like every scenario force, N.
+    pub fn check_force(field: &'static str, f_d_n: f64) -> Result<f64, SimError> {
+        range(field, f_d_n, plausible::FORCE_N, " N")
     }
 }
 
-/// A deterministic per-brick seed: the same brick gets the same draws whatever the thread count.
-pub fn brick_seed(seed: u64, brick: u64) -> u64 {
-    let mut z = seed
-        ^ brick
-            .wrapping_mul(0x9E37_79B9_7F4A_7C15)
-            .wrapping_add(0x632B_E59B_D9B4_E019);
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_defaults_are_the_cores_paper_settings() {
+        let cfg = Scenario::default().to_si().unwrap();
+        let paper = PressConfig::<f64>::paper();
+        let p = cfg.press();
+        // The mm round trip may move the last ulp; nothing more.
+        for (x, y) in [
+            (p.v0, paper.v0),
+            (p.v_min, paper.v_min),
+            (p.v_max, paper.v_max),
+            (p.a_m, paper.a_m),
+            (p.a_r, paper.a_r),
+            (p.v_creep, paper.v_creep),
+            (p.dt, paper.dt),
+            (cfg.mortar().model.a(), Identified::PAPER.a()),
+            (cfg.mortar().model.b(), Identified::PAPER.b()),
+        ] {
+            assert!((x - y).abs() <= 4.0 * f64::EPSILON * y.abs(), "{x} vs {y}");
+        }
+        assert_eq!(
+            (p.k_f, p.f_activation, p.f_abort),
+            (paper.k_f, paper.f_activation, paper.f_abort)
+        );
+    }
+
+    #[test]
+    fn implausible_values_are_refused_with_the_range() {
+        let bad = Scenario {
+            thickness_max_mm: 1e308,
+            ..Scenario::default()
+        };
+        let e = bad.to_si().unwrap_err().to_string();
+        assert!(
+            e.contains("thickness_max_mm") && e.contains("[0.05, 20] mm"),
+            "{e}"
+        );
+        let bad = Scenario {
+            gap_mm: 2.5,
+            ..Scenario::default()
+        };
+        assert!(matches!(
+            bad.to_si(),
+            Err(SimError::Scenario {
+                field: "gap_mm",
+                ..
+            })
+        ));
+        let bad = Scenario {
+            sensor_rate_hz: 2000.0,
+            ..Scenario::default()
+        };
+        assert!(bad
+            .to_si()
+            .unwrap_err()
+            .to_string()
+            .contains("sensor_rate_hz"));
+        let bad = Scenario {
+            rated_accel_mm_s2: 200.0,
+            ..Scenario::default()
+        };
+        assert!(bad.to_si().unwrap_err().to_string().contains("a_r"));
+    }
+
+    #[test]
+    fn every_key_is_documented_in_the_scenarios_readme() {
+        let readme = std::fs::read_to_string(
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/README.md"),
+        )
+        .unwrap();
+        let keys = serde_json::to_value(Scenario::default()).unwrap();
+        for key in keys.as_object().unwrap().keys() {
+            assert!(
+                readme.contains(&format!("| `{key}` |")),
+                "scenarios/README.md lacks `{key}`"
+            );
+        }
+    }
+
+    #[test]
+    fn overrides_replace_keys_and_name_unknown_ones() {
+        let mut o = serde_json::Map::new();
+        o.insert("gap_mm".into(), 0.4.into());
+        assert_eq!(Scenario::default().with_overrides(&o).unwrap().gap_mm, 0.4);
+        o.insert("colour".into(), 3.into());
+        let e = Scenario::default()
+            .with_overrides(&o)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("unknown scenario key `colour`"), "{e}");
+    }
+
+    #[test]
+    fn the_shipped_scenarios_parse_and_the_experiment_file_is_the_cores_preset() {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios");
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.extension().is_some_and(|e| e == "toml") {
+                Scenario::from_toml_file(&path)
+                    .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            }
+        }
+        let exp = Scenario::from_toml_file(&dir.join("paper_experiment.toml"))
+            .unwrap()
+            .to_si()
+            .unwrap();
+        let core = PressConfig::<f64>::paper_experiment();
+        let p = exp.press();
+        for (x, y) in [
+            (p.a_m, core.a_m),
+            (p.a_r, core.a_r),
+            (p.k_f, core.k_f),
+            (p.v_creep, core.v_creep),
+        ] {
+            assert!((x - y).abs() <= 4.0 * f64::EPSILON * y.abs(), "{x} vs {y}");
+        }
+    }
 }

@@ -2,8 +2,8 @@
 //! optional 100 Hz rate, injectable faults, zero calibration before contact, payload gravity
 //! calibration from static poses, and inertial compensation F_c = F_e − F_i (Eq. 14).
 
-use crate::scenario::{FaultKind, Scenario};
-use trowel_robot::identification::SeededRng;
+use crate::config::{FaultKind, SensorConfig, SensorFault};
+use trowel_rng::{Draw, Rng};
 
 /// The load cell and its driver (watchdog, zero offset).
 #[derive(Debug, Clone)]
@@ -12,8 +12,8 @@ pub struct LoadCell {
     noise: f64,
     bias: f64,
     period: f64,
-    faults: Vec<crate::scenario::FaultSpec>,
-    rng: SeededRng,
+    faults: Vec<SensorFault>,
+    rng: Rng,
     held: f64,
     last_sample_t: f64,
     zero: f64,
@@ -22,15 +22,16 @@ pub struct LoadCell {
 }
 
 impl LoadCell {
-    /// A cell with the scenario's resolution, noise, bias, rate and faults.
-    pub fn new(s: &Scenario, seed: u64) -> Self {
+    /// A cell with `sensor`'s resolution, noise, bias, rate and faults, drawing its noise
+    /// from `rng`.
+    pub fn new(sensor: &SensorConfig, rng: Rng) -> Self {
         Self {
-            resolution: s.sensor_resolution_n,
-            noise: s.sensor_noise_n,
-            bias: s.sensor_bias_n,
-            period: 1.0 / s.sensor_rate_hz,
-            faults: s.faults.clone(),
-            rng: SeededRng::new(seed),
+            resolution: sensor.resolution,
+            noise: sensor.noise,
+            bias: sensor.bias,
+            period: 1.0 / sensor.rate_hz,
+            faults: sensor.faults.clone(),
+            rng,
             held: f64::NAN,
             last_sample_t: f64::NEG_INFINITY,
             zero: 0.0,
@@ -47,11 +48,11 @@ impl LoadCell {
         let mut drift = 0.0;
         let mut dropped = false;
         for fault in &self.faults {
-            let active = t >= fault.at_s && t < fault.at_s + fault.duration_s.max(1e-9);
+            let active = t >= fault.at && t < fault.at + fault.duration.max(1e-9);
             match fault.kind {
                 FaultKind::Dropout if active => dropped = true,
-                FaultKind::Drift if t >= fault.at_s => {
-                    drift += fault.magnitude_n * (t - fault.at_s).min(fault.duration_s.max(0.0))
+                FaultKind::Drift if t >= fault.at => {
+                    drift += fault.magnitude * (t - fault.at).min(fault.duration.max(0.0))
                 }
                 _ => {}
             }
@@ -70,9 +71,9 @@ impl LoadCell {
         }
         let mut out = self.held;
         for fault in &self.faults {
-            let this_tick = t >= fault.at_s && t < fault.at_s + 1e-3 + 1e-12;
+            let this_tick = t >= fault.at && t < fault.at + 1e-3 + 1e-12;
             match fault.kind {
-                FaultKind::Spike if this_tick => out = fault.magnitude_n,
+                FaultKind::Spike if this_tick => out = fault.magnitude,
                 FaultKind::Nan if this_tick => out = f64::NAN,
                 _ => {}
             }
@@ -121,32 +122,39 @@ pub fn calibrate_payload(poses: &[(f64, f64)]) -> Option<(f64, f64)> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scenario::{FaultSpec, Scenario};
 
-    fn quiet(s: Scenario) -> LoadCell {
+    fn paper() -> SensorConfig {
+        crate::scenario::Scenario::default()
+            .to_si()
+            .unwrap()
+            .sensor()
+            .clone()
+    }
+
+    fn quiet(s: SensorConfig) -> LoadCell {
         LoadCell::new(
-            &Scenario {
-                sensor_noise_n: 0.0,
-                sensor_bias_n: 0.0,
+            &SensorConfig {
+                noise: 0.0,
+                bias: 0.0,
                 ..s
             },
-            1,
+            trowel_rng::seeded(1),
         )
     }
 
     #[test]
     fn readings_are_quantised_to_the_resolution() {
-        let mut cell = quiet(Scenario::default());
+        let mut cell = quiet(paper());
         assert_eq!(cell.read(0.0, 1.23), 0.08 * 15.0);
         assert!((cell.read(0.001, 8.0) - 8.0).abs() < 1e-12);
     }
 
     #[test]
     fn a_100_hz_cell_holds_between_samples_and_the_watchdog_catches_a_dropout() {
-        let mut cell = quiet(Scenario {
-            sensor_rate_hz: 100.0,
-            sensor_resolution_n: 0.0,
-            ..Scenario::default()
+        let mut cell = quiet(SensorConfig {
+            rate_hz: 100.0,
+            resolution: 0.0,
+            ..paper()
         });
         assert_eq!(cell.read(0.0, 1.0), 1.0);
         assert_eq!(
@@ -155,16 +163,16 @@ mod tests {
             "held until the next 10 ms sample"
         );
         assert_eq!(cell.read(0.010, 3.0), 3.0);
-        let dropout = FaultSpec {
-            kind: crate::scenario::FaultKind::Dropout,
-            at_s: 0.1,
-            duration_s: 0.1,
-            magnitude_n: 0.0,
+        let dropout = SensorFault {
+            kind: FaultKind::Dropout,
+            at: 0.1,
+            duration: 0.1,
+            magnitude: 0.0,
         };
-        let mut cell = quiet(Scenario {
+        let mut cell = quiet(SensorConfig {
             faults: vec![dropout],
-            sensor_resolution_n: 0.0,
-            ..Scenario::default()
+            resolution: 0.0,
+            ..paper()
         });
         assert_eq!(cell.read(0.099, 1.0), 1.0);
         assert!(
@@ -180,13 +188,13 @@ mod tests {
     #[test]
     fn zero_calibration_and_inertial_compensation_recover_the_contact_force() {
         let mut cell = LoadCell::new(
-            &Scenario {
-                sensor_noise_n: 0.0,
-                sensor_resolution_n: 0.0,
-                sensor_bias_n: 0.7,
-                ..Scenario::default()
+            &SensorConfig {
+                noise: 0.0,
+                resolution: 0.0,
+                bias: 0.7,
+                ..paper()
             },
-            2,
+            trowel_rng::seeded(2),
         );
         let m = 0.56;
         for k in 0..10 {

@@ -2,10 +2,10 @@
 //! channel; and a killed run's `.partial` file whose finished chunks are still readable.
 
 use std::collections::BTreeMap;
-use trowel_sim::campaign::{run_campaign, CampaignSpec};
-use trowel_sim::log::McapLog;
-use trowel_sim::press::Method;
-use trowel_sim::scenario::{PlantKind, Scenario};
+use std::ops::ControlFlow;
+use trowel_sim::log::messages::PressForce;
+use trowel_sim::log::{LogRate, McapLog};
+use trowel_sim::{run_campaign, CampaignSpec, Method, Scenario};
 
 fn tmp(name: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("trowel-mcap-{}", std::process::id()));
@@ -15,22 +15,27 @@ fn tmp(name: &str) -> std::path::PathBuf {
 
 #[test]
 fn a_campaign_log_reads_back_complete() {
-    let s = Scenario {
-        plant: PlantKind::Arm,
-        ..Scenario::default()
-    };
+    let cfg = Scenario::default().to_si().unwrap();
     let spec = CampaignSpec {
         methods: vec![Method::Feedback],
         forces_n: vec![8.0],
         runs: 2,
     };
-    let (_, presses) = run_campaign(&s, &spec, true, &|| {}).unwrap();
+    let presses = run_campaign(&cfg, &spec, true, &|_, _| ControlFlow::Continue(()))
+        .unwrap()
+        .presses;
     let path = tmp("campaign.mcap");
     let mut log = McapLog::create(&path).unwrap();
     let model = trowel_robot::arm::model_with_brick().unwrap().0;
     for p in &presses {
-        log.write_press(p.brick, &p.trace, &p.summary, Some(&model), (1, 10))
-            .unwrap();
+        log.write_press(
+            p.brick,
+            &p.trace,
+            &p.summary,
+            Some(&model),
+            LogRate::SINGLE_PRESS,
+        )
+        .unwrap();
     }
     log.finish().unwrap();
     let bytes = std::fs::read(&path).unwrap();
@@ -81,7 +86,14 @@ fn a_killed_run_leaves_readable_chunks() {
     let mut log = McapLog::create(&path).unwrap();
     let total = 20_000;
     for k in 0..total {
-        log.write("/press/force", k as f64 * 1e-3, &serde_json::json!({"brick": 0, "measured_n": k as f64, "true_n": 0.0, "estimated_n": null, "desired_n": 8.0})).unwrap();
+        let m = PressForce {
+            brick: 0,
+            measured_n: Some(k as f64),
+            true_n: 0.0,
+            estimated_n: None,
+            desired_n: 8.0,
+        };
+        log.write(k as f64 * 1e-3, &m).unwrap();
     }
     // A kill: no finish, no flush of the buffered tail, no summary.
     std::mem::forget(log);

@@ -2,16 +2,19 @@
 //! controller with feedforward, and the ABA substeps with contact.
 
 use trowel_alloc_counter::count;
-use trowel_fpc::{Feedback, Measurement, PressParams, PressStrategy, Stage};
-use trowel_sim::plant::ArmPlant;
-use trowel_sim::scenario::Scenario;
+use trowel_fpc::{Feedback, Measurement, PressStrategy, Stage};
+use trowel_sim::plant::{target_pose, ArmPlant};
+use trowel_sim::{BrickSpec, Scenario};
 
 #[test]
 fn an_arm_press_control_loop_allocates_nothing() {
-    let s = Scenario::default();
-    let mortar = s.mortar().unwrap();
-    let mut plant = ArmPlant::new(&s, mortar, 2.5e-3, 1).unwrap();
-    let fb = Feedback::new(PressParams::new(s.press_config(8.0)).unwrap(), mortar);
+    let cfg = Scenario::default().to_si().unwrap();
+    let brick = BrickSpec {
+        thickness: 2.5e-3,
+        ..cfg.brick(1).unwrap()
+    };
+    let mut plant = ArmPlant::new(&cfg, &brick, target_pose()).unwrap();
+    let fb = Feedback::new(cfg.press_params(8.0).unwrap(), cfg.mortar().model);
     let mut state = fb.initial_state();
     let dt = 1e-3;
     let (ticks, n) = count(|| {

@@ -2,17 +2,20 @@
 //! with sensor noise the Table 3 comparison (feedback within 1 % and 0.1 N std, the other two
 //! several times more spread, all within 0.02 mm of x_d).
 
-use trowel_sim::campaign::{run_campaign, CampaignSpec};
-use trowel_sim::press::{run_press, BrickSpec, Method};
-use trowel_sim::scenario::{PlantKind, Scenario, ThicknessDistribution};
+use std::ops::ControlFlow;
+use trowel_sim::{
+    run_campaign, run_press, BrickSpec, CampaignSpec, Method, PlantKind, Scenario, SimConfig,
+};
 
-fn brick(s: &Scenario, mm: f64) -> BrickSpec {
+fn brick(cfg: &SimConfig, mm: f64) -> BrickSpec {
     BrickSpec {
-        index: 0,
         thickness: mm * 1e-3,
-        mortar: s.mortar().unwrap(),
-        seed: 3,
+        ..cfg.brick(3).unwrap()
     }
+}
+
+fn quiet(_: usize, _: usize) -> ControlFlow<()> {
+    ControlFlow::Continue(())
 }
 
 #[test]
@@ -20,7 +23,9 @@ fn fig9_on_the_axis_plant_with_the_load_cell() {
     let s = Scenario {
         plant: PlantKind::Axis,
         ..Scenario::default()
-    };
+    }
+    .to_si()
+    .unwrap();
     for (f_d, l) in [
         (8.0, 2.3),
         (8.0, 2.5),
@@ -29,7 +34,9 @@ fn fig9_on_the_axis_plant_with_the_load_cell() {
         (7.0, 2.3),
         (9.0, 2.3),
     ] {
-        let (r, _) = run_press(&s, Method::Feedback, f_d, &brick(&s, l), false).unwrap();
+        let r = run_press(&s, Method::Feedback, f_d, &brick(&s, l), false)
+            .unwrap()
+            .summary;
         assert!(
             (r.f_max_n - f_d).abs() <= 0.01 * f_d,
             "F_d {f_d} at {l} mm: {}",
@@ -41,16 +48,13 @@ fn fig9_on_the_axis_plant_with_the_load_cell() {
 
 #[test]
 fn arm_campaign_reproduces_table_3() {
-    let s = Scenario {
-        plant: PlantKind::Arm,
-        ..Scenario::default()
-    };
+    let s = Scenario::default().to_si().unwrap();
     let spec = CampaignSpec {
         methods: vec![Method::Constant, Method::Feedforward, Method::Feedback],
         forces_n: vec![7.5, 9.0],
         runs: 8,
     };
-    let (cells, _) = run_campaign(&s, &spec, false, &|| {}).unwrap();
+    let cells = run_campaign(&s, &spec, false, &quiet).unwrap().cells;
     let get = |m: Method, f: f64| {
         cells
             .iter()
@@ -94,17 +98,18 @@ fn a_brick_outside_its_own_reach_is_counted_not_averaged() {
     // 2.7 mm of mortar: even the slowest press gives about 7.2 N, so F_d = 7 N is unreachable.
     let s = Scenario {
         plant: PlantKind::Axis,
-        thickness_distribution: ThicknessDistribution::Fixed,
-        thickness_mm: 2.7,
-        thickness_max_mm: 2.7,
+        brick_thickness_mm: Some(2.7),
         ..Scenario::default()
-    };
+    }
+    .to_si()
+    .unwrap();
     let spec = CampaignSpec {
         methods: vec![Method::Feedback],
         forces_n: vec![7.0, 8.0],
         runs: 3,
     };
-    let (cells, presses) = run_campaign(&s, &spec, false, &|| {}).unwrap();
+    let r = run_campaign(&s, &spec, false, &quiet).unwrap();
+    let (cells, presses) = (r.cells, r.presses);
     assert_eq!(cells[0].unreachable, 3);
     assert!(cells[0].f_max_mean_n.is_nan());
     assert_eq!(cells[1].unreachable, 0);
@@ -132,9 +137,10 @@ fn campaigns_are_bit_identical_whatever_the_thread_count() {
             .num_threads(threads)
             .build()
             .unwrap();
-        let (cells, _) = pool
-            .install(|| run_campaign(&s, &spec, false, &|| {}))
-            .unwrap();
+        let cells = pool
+            .install(|| run_campaign(&s.to_si().unwrap(), &spec, false, &quiet))
+            .unwrap()
+            .cells;
         serde_json::to_string(&cells).unwrap()
     };
     assert_eq!(run(1), run(2));
@@ -142,7 +148,9 @@ fn campaigns_are_bit_identical_whatever_the_thread_count() {
         seed: 2,
         ..s.clone()
     };
-    let (cells, _) = run_campaign(&other_seed, &spec, false, &|| {}).unwrap();
+    let cells = run_campaign(&other_seed.to_si().unwrap(), &spec, false, &quiet)
+        .unwrap()
+        .cells;
     assert_ne!(
         serde_json::to_string(&cells).unwrap(),
         run(1),
@@ -152,7 +160,8 @@ fn campaigns_are_bit_identical_whatever_the_thread_count() {
 
 #[test]
 fn sensor_faults_end_in_a_reported_safe_stop() {
-    use trowel_sim::scenario::{FaultKind, FaultSpec};
+    use trowel_sim::config::FaultKind;
+    use trowel_sim::scenario::FaultSpec;
     for (kind, magnitude) in [
         (FaultKind::Nan, 0.0),
         (FaultKind::Dropout, 0.0),
@@ -168,8 +177,12 @@ fn sensor_faults_end_in_a_reported_safe_stop() {
             plant: PlantKind::Axis,
             faults: vec![fault],
             ..Scenario::default()
-        };
-        let (r, _) = run_press(&s, Method::Feedback, 8.0, &brick(&s, 2.5), false).unwrap();
+        }
+        .to_si()
+        .unwrap();
+        let r = run_press(&s, Method::Feedback, 8.0, &brick(&s, 2.5), false)
+            .unwrap()
+            .summary;
         assert!(!r.completed, "{kind:?}");
         assert_eq!(r.faults.len(), 1, "{kind:?}: {:?}", r.faults);
         assert_eq!(r.final_velocity_mm_s, 0.0);
@@ -183,7 +196,11 @@ fn the_papers_100_hz_load_cell_still_reaches_the_force() {
         plant: PlantKind::Axis,
         sensor_rate_hz: 100.0,
         ..Scenario::default()
-    };
-    let (r, _) = run_press(&s, Method::Feedback, 8.0, &brick(&s, 2.5), false).unwrap();
+    }
+    .to_si()
+    .unwrap();
+    let r = run_press(&s, Method::Feedback, 8.0, &brick(&s, 2.5), false)
+        .unwrap()
+        .summary;
     assert!((r.f_max_n - 8.0).abs() < 0.02 * 8.0, "{}", r.f_max_n);
 }

@@ -2,29 +2,28 @@
 //! comparison — feedback's peak-force spread several times smaller while the shape errors stay
 //! alike.
 
-use trowel_sim::press::Method;
-use trowel_sim::scenario::{PlantKind, Scenario};
-use trowel_sim::wall::{build_wall, Layout, LayoutFile};
+use trowel_sim::wall::{build_wall, Layout, LayoutFile, WallSettings};
+use trowel_sim::{Method, Scenario, SimConfig};
 
-fn scenario() -> Scenario {
-    Scenario {
-        plant: PlantKind::Arm,
-        ..Scenario::default()
-    }
+fn scenario() -> SimConfig {
+    Scenario::default().to_si().unwrap()
 }
 
 #[test]
 fn the_corner_wall_is_built_like_tables_5_and_6() {
     let s = scenario();
-    let layout = Layout::load("corner", s.gap_mm * 1e-3).unwrap();
+    let layout = Layout::load("corner", s.mortar().gap).unwrap();
     assert_eq!(layout.bricks.len(), 24);
     let mut summaries = Vec::new();
     for m in [Method::Constant, Method::Feedforward, Method::Feedback] {
-        let build = build_wall(&s, &layout, m, 9.0).unwrap();
-        let (results, summary, moves) = (build.results, build.summary, build.moves);
-        assert_eq!(results.len(), 24);
-        assert_eq!(moves.len(), 72);
-        assert!(results.iter().all(|r| r.press.faults.is_empty()), "{m:?}");
+        let build = build_wall(&s, &layout, m, 9.0, &WallSettings::paper()).unwrap();
+        let summary = build.summary;
+        assert_eq!(build.bricks.len(), 24);
+        assert!(
+            build.bricks.iter().all(|b| b.result.press.faults.is_empty()
+                && b.moves.in_order().iter().all(|m| m.duration() > 0.0)),
+            "{m:?}"
+        );
         println!("{summary:?}");
         summaries.push(summary);
     }
@@ -63,9 +62,15 @@ fn bad_layouts_are_refused_before_anything_moves() {
         ..overlapping.clone()
     };
     let layout = Layout::from_file(&far, 0.5e-3).unwrap();
-    let e = build_wall(&scenario(), &layout, Method::Feedback, 9.0)
-        .unwrap_err()
-        .to_string();
+    let e = build_wall(
+        &scenario(),
+        &layout,
+        Method::Feedback,
+        9.0,
+        &WallSettings::paper(),
+    )
+    .unwrap_err()
+    .to_string();
     assert!(e.contains("out of reach"), "{e}");
     let empty = LayoutFile {
         bricks: vec![],

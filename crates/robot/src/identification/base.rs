@@ -2,9 +2,9 @@
 //! standard parameters that the joint torques actually depend on.
 
 use super::qr::col_piv_qr;
-use super::rng::SeededRng;
 use crate::{joint_torque_regressor, Data, Model, RobotError};
 use nalgebra::{DMatrix, DVector};
+use trowel_rng::Draw;
 
 /// The base parameter set of a model.
 #[derive(Debug, Clone, PartialEq)]
@@ -45,12 +45,14 @@ pub fn base_parameters(
 ) -> Result<BaseParameters, RobotError> {
     let n = model.nv();
     if states * n < 2 {
-        return Err(RobotError::Numerical(
-            "base_parameters needs at least one state".into(),
-        ));
+        return Err(RobotError::TooFewSamples {
+            what: "base_parameters: states x joints",
+            got: states * n,
+            needed: 2,
+        });
     }
     let mut data = Data::new(model);
-    let mut rng = SeededRng::new(seed);
+    let mut rng = trowel_rng::seeded(seed);
     let p = data.regressor.matrix.ncols();
     let mut w = DMatrix::zeros(states * n, p);
     for s in 0..states {
@@ -78,7 +80,7 @@ pub fn base_parameters(
     let r12 = r.view((0, rank), (rank, p - rank)).clone_owned();
     let k = r11
         .solve_upper_triangular(&r12)
-        .ok_or_else(|| RobotError::Numerical("base-parameter R11 is singular".into()))?;
+        .ok_or(RobotError::Singular("the base-parameter block R11"))?;
     let independent = perm[..rank].to_vec();
     let wb = w.select_columns(independent.iter());
     let sv = wb.singular_values();

@@ -2,9 +2,9 @@
 //! base regressor, within joint position, velocity and acceleration limits.
 
 use super::base::BaseParameters;
-use super::rng::SeededRng;
 use crate::{joint_torque_regressor, Data, Model, RobotError};
 use nalgebra::DMatrix;
+use trowel_rng::Draw;
 
 /// q_i(t) = q_i0 + Σ_l a_il/(ω_f l) sin(ω_f l t) − b_il/(ω_f l) cos(ω_f l t) (Eq. 26).
 #[derive(Debug, Clone, PartialEq)]
@@ -166,16 +166,31 @@ pub fn optimize_excitation(
     base: &BaseParameters,
     cfg: &ExcitationConfig,
 ) -> Result<(FourierTrajectory, f64), RobotError> {
-    if cfg.harmonics == 0 || cfg.samples * model.nv() < base.rank || !(cfg.omega_f > 0.0) {
-        return Err(RobotError::Numerical(format!(
-            "excitation needs harmonics > 0, omega_f > 0 and samples · nv >= {} base parameters",
-            base.rank
-        )));
+    if cfg.harmonics == 0 {
+        return Err(RobotError::BadArgument {
+            what: "harmonics",
+            value: 0.0,
+            why: "an excitation needs at least one harmonic",
+        });
+    }
+    if !(cfg.omega_f > 0.0 && cfg.omega_f.is_finite()) {
+        return Err(RobotError::BadArgument {
+            what: "omega_f",
+            value: cfg.omega_f,
+            why: "the fundamental frequency must be positive and finite",
+        });
+    }
+    if cfg.samples * model.nv() < base.rank {
+        return Err(RobotError::TooFewSamples {
+            what: "excitation: samples x joints",
+            got: cfg.samples * model.nv(),
+            needed: base.rank,
+        });
     }
     let n = model.nv();
-    let mut rng = SeededRng::new(cfg.seed);
+    let mut rng = trowel_rng::seeded(cfg.seed);
     let mut data = Data::new(model);
-    let random = |rng: &mut SeededRng| -> Vec<Vec<f64>> {
+    let random = |rng: &mut trowel_rng::Rng| -> Vec<Vec<f64>> {
         (0..n)
             .map(|_| (0..cfg.harmonics).map(|_| rng.range(-1.0, 1.0)).collect())
             .collect()

@@ -2,6 +2,7 @@
 
 use super::base::BaseParameters;
 use super::measure::Samples;
+use crate::PARAMS_PER_BODY;
 use crate::{joint_torque_regressor, Data, Model, RobotError};
 use nalgebra::{DMatrix, DVector};
 
@@ -62,17 +63,21 @@ pub fn least_squares(
     samples: &Samples,
 ) -> Result<BaseFit, RobotError> {
     if samples.len() * model.nv() < base.rank {
-        return Err(RobotError::Numerical(format!(
-            "least squares needs at least {} torque samples",
-            base.rank
-        )));
+        return Err(RobotError::TooFewSamples {
+            what: "least squares: torque samples",
+            got: samples.len() * model.nv(),
+            needed: base.rank,
+        });
     }
     let (w, tau) = stack(model, &base.independent, samples)?;
     let beta = w
         .clone()
         .svd(true, true)
         .solve(&tau, 1e-12)
-        .map_err(|e| RobotError::Numerical(e.to_string()))?;
+        .map_err(|e| RobotError::Solver {
+            solver: "SVD least squares",
+            status: e.to_string(),
+        })?;
     let rmse = rmse_per_joint(model.nv(), &(&w * &beta), &tau);
     Ok(BaseFit { beta, rmse })
 }
@@ -89,4 +94,31 @@ impl BaseFit {
         let (w, tau) = stack(model, &base.independent, samples)?;
         Ok((w * &self.beta, tau))
     }
+}
+
+/// Torques W[:, independent] β at `samples` for base parameters `beta` on the regressor columns
+/// `independent` (as an identification returned them), stacked joint-fastest, N·m.
+pub fn predict(
+    model: &Model,
+    independent: &[usize],
+    beta: &DVector<f64>,
+    samples: &Samples,
+) -> Result<DVector<f64>, RobotError> {
+    if beta.len() != independent.len() {
+        return Err(RobotError::Dimension {
+            what: "beta (one per independent column)",
+            got: beta.len(),
+            expected: independent.len(),
+        });
+    }
+    let columns = PARAMS_PER_BODY * model.nbodies() + 2 * model.nv();
+    if let Some(&j) = independent.iter().find(|&&j| j >= columns) {
+        return Err(RobotError::BadArgument {
+            what: "independent column",
+            value: j as f64,
+            why: "a regressor column index must be below 10 per body + 2 per joint",
+        });
+    }
+    let (w, _) = stack(model, independent, samples)?;
+    Ok(w * beta)
 }

@@ -2,9 +2,9 @@
 //! noise added, then low-pass filtered and differentiated as one does with a real robot.
 
 use super::excitation::FourierTrajectory;
-use super::rng::SeededRng;
 use crate::{friction, rnea, Data, Model, RobotError};
 use nalgebra::DMatrix;
+use trowel_rng::Draw;
 
 /// Measured samples, one row per instant, one column per joint.
 #[derive(Debug, Clone, PartialEq)]
@@ -98,14 +98,23 @@ pub fn simulate_measurements(
 ) -> Result<Samples, RobotError> {
     let n = model.nv();
     let count = (traj.period() * periods * fs_hz).round() as usize;
-    if count < 20 || !(fs_hz > 0.0) {
-        return Err(RobotError::Numerical(
-            "simulate_measurements needs at least 20 samples".into(),
-        ));
+    if !(fs_hz > 0.0 && fs_hz.is_finite()) {
+        return Err(RobotError::BadArgument {
+            what: "fs_hz",
+            value: fs_hz,
+            why: "the sampling rate must be positive and finite",
+        });
+    }
+    if count < 20 {
+        return Err(RobotError::TooFewSamples {
+            what: "simulate_measurements: samples (period x periods x rate)",
+            got: count,
+            needed: 20,
+        });
     }
     let dt = 1.0 / fs_hz;
     let mut data = Data::new(model);
-    let mut rng = SeededRng::new(noise.seed);
+    let mut rng = trowel_rng::seeded(noise.seed);
     let (mut q, mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
     let mut q_meas = DMatrix::zeros(count, n);
     let mut tau_meas = DMatrix::zeros(count, n);

@@ -7,14 +7,12 @@ mod excitation;
 mod fit;
 mod measure;
 mod qr;
-mod rng;
 #[cfg(feature = "sdp")]
 mod sdp;
 
 pub use base::{base_parameters, BaseParameters};
 pub use excitation::{optimize_excitation, ExcitationConfig, FourierTrajectory};
-pub use fit::{least_squares, rmse_per_joint, BaseFit};
+pub use fit::{least_squares, predict, rmse_per_joint, BaseFit};
 pub use measure::{filtfilt_butterworth2, simulate_measurements, MeasurementNoise, Samples};
-pub use rng::SeededRng;
 #[cfg(feature = "sdp")]
 pub use sdp::{physically_consistent, ConsistentFit};

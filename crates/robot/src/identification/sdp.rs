@@ -82,9 +82,11 @@ pub fn physically_consistent(
         });
     }
     if !(weight >= 0.0 && weight.is_finite()) {
-        return Err(RobotError::Numerical(format!(
-            "weight must be finite and >= 0, got {weight}"
-        )));
+        return Err(RobotError::BadArgument {
+            what: "weight",
+            value: weight,
+            why: "the prior weight must be finite and >= 0",
+        });
     }
     let columns: Vec<usize> = (0..p).collect();
     let (w, tau) = stack(model, &columns, samples)?;
@@ -117,7 +119,10 @@ pub fn physically_consistent(
         .verbose(false)
         .max_iter(200)
         .build()
-        .map_err(|e| RobotError::Numerical(format!("clarabel settings: {e:?}")))?;
+        .map_err(|e| RobotError::Solver {
+            solver: "clarabel (settings)",
+            status: format!("{e:?}"),
+        })?;
     let mut solver = DefaultSolver::new(
         &csc(&p_mat, true),
         q_vec.as_slice(),
@@ -126,14 +131,18 @@ pub fn physically_consistent(
         &cones,
         settings,
     )
-    .map_err(|e| RobotError::Numerical(format!("clarabel setup: {e:?}")))?;
+    .map_err(|e| RobotError::Solver {
+        solver: "clarabel (setup)",
+        status: format!("{e:?}"),
+    })?;
     solver.solve();
     match solver.solution.status {
         SolverStatus::Solved | SolverStatus::AlmostSolved => {}
         other => {
-            return Err(RobotError::Numerical(format!(
-                "clarabel did not solve the SDP: {other:?}"
-            )))
+            return Err(RobotError::Solver {
+                solver: "clarabel (physically consistent SDP)",
+                status: format!("{other:?}"),
+            })
         }
     }
     let pi = DVector::from_column_slice(&solver.solution.x);

@@ -1,8 +1,8 @@
 //! RRT and RRT-Connect in joint space, seeded and reproducible, with random shortcutting.
 
 use super::collision::{CollisionModel, Scene};
-use crate::identification::SeededRng;
 use crate::{Model, RobotError};
+use trowel_rng::Draw;
 
 /// Which tree search.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -125,15 +125,13 @@ pub fn plan(
     }
     for (what, q) in [("start", start), ("goal", goal)] {
         if !cm.is_free(model, scene, q)? {
-            return Err(RobotError::Numerical(format!(
-                "the {what} configuration collides with the scene"
-            )));
+            return Err(RobotError::InCollision(what));
         }
     }
     if edge_free(model, cm, scene, start, goal, s.resolution)? {
         return Ok(vec![start.to_vec(), goal.to_vec()]);
     }
-    let mut rng = SeededRng::new(s.seed);
+    let mut rng = trowel_rng::seeded(s.seed);
     let bounds: Vec<(f64, f64)> = model
         .joints
         .iter()
@@ -144,7 +142,7 @@ pub fn plan(
             )
         })
         .collect();
-    let sample = |rng: &mut SeededRng| -> Vec<f64> {
+    let sample = |rng: &mut trowel_rng::Rng| -> Vec<f64> {
         bounds.iter().map(|&(lo, hi)| rng.range(lo, hi)).collect()
     };
     let mut a = Tree {
@@ -207,11 +205,13 @@ pub fn plan(
             }
         }
     }
-    Err(RobotError::Numerical(format!(
-        "no collision-free path found in {} iterations",
-        s.max_iterations
-    )))
+    Err(RobotError::NoPath {
+        iterations: s.max_iterations,
+    })
 }
+
+/// How often [`smooth`] doubles the waypoints before it gives up (64x the original density).
+pub const SMOOTHING_ROUNDS: usize = 6;
 
 /// Random shortcutting: `attempts` times, joins two random waypoints directly when the segment
 /// between them is free, dropping the ones in between. Seeded.
@@ -225,7 +225,7 @@ pub fn shortcut(
     seed: u64,
 ) -> Result<Vec<Vec<f64>>, RobotError> {
     let mut p = path.to_vec();
-    let mut rng = SeededRng::new(seed);
+    let mut rng = trowel_rng::seeded(seed);
     for _ in 0..attempts {
         if p.len() < 3 {
             break;
@@ -254,7 +254,7 @@ pub fn smooth(
     samples: usize,
 ) -> Result<super::CubicSpline, RobotError> {
     let mut pts = path.to_vec();
-    for _ in 0..6 {
+    for _ in 0..SMOOTHING_ROUNDS {
         let spline = super::CubicSpline::through(&pts)?;
         let n = pts[0].len();
         let (mut q, mut d1, mut d2) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
@@ -283,7 +283,7 @@ pub fn smooth(
         dense.push(pts[pts.len() - 1].clone());
         pts = dense;
     }
-    Err(RobotError::Numerical(
-        "could not smooth the path without touching an obstacle".into(),
-    ))
+    Err(RobotError::SmoothingFailed {
+        rounds: SMOOTHING_ROUNDS,
+    })
 }

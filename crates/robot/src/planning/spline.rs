@@ -28,18 +28,22 @@ impl CubicSpline {
             }
         }
         if pts.len() < 2 {
-            return Err(RobotError::Numerical(
-                "a spline needs two distinct waypoints".into(),
-            ));
+            return Err(RobotError::TooFewSamples {
+                what: "distinct spline waypoints",
+                got: pts.len(),
+                needed: 2,
+            });
         }
         let n = pts[0].len();
         if pts
             .iter()
             .any(|p| p.len() != n || p.iter().any(|x| !x.is_finite()))
         {
-            return Err(RobotError::Numerical(
-                "waypoints must be finite and of one length".into(),
-            ));
+            return Err(RobotError::BadArgument {
+                what: "waypoints",
+                value: f64::NAN,
+                why: "every waypoint must be finite and have one length",
+            });
         }
         let mut knots = vec![0.0];
         for w in pts.windows(2) {

@@ -120,10 +120,26 @@ pub fn parameterize(
     grid: usize,
 ) -> Result<TimedPath, RobotError> {
     let n = v_max.len();
-    if a_max.len() != n || grid < 2 || v_max.iter().chain(a_max).any(|x| !(*x > 0.0)) {
-        return Err(RobotError::Numerical(
-            "parameterize needs positive limits for every joint and a grid of at least 2".into(),
-        ));
+    if a_max.len() != n {
+        return Err(RobotError::Dimension {
+            what: "a_max",
+            got: a_max.len(),
+            expected: n,
+        });
+    }
+    if grid < 2 {
+        return Err(RobotError::BadArgument {
+            what: "grid",
+            value: grid as f64,
+            why: "the parameterisation needs a grid of at least 2 intervals",
+        });
+    }
+    if let Some(x) = v_max.iter().chain(a_max).find(|x| !(**x > 0.0)) {
+        return Err(RobotError::BadArgument {
+            what: "joint velocity or acceleration limit",
+            value: *x,
+            why: "every limit must be positive",
+        });
     }
     let length = spline.length();
     let delta = length / grid as f64;
@@ -144,16 +160,17 @@ pub fn parameterize(
     let mut sets = vec![(0.0, 0.0); grid + 1];
     for i in (0..grid).rev() {
         sets[i] = controllable(&stages[i], a_max, delta, sets[i + 1]).ok_or_else(|| {
-            RobotError::Numerical(format!(
-                "the path cannot be followed within the limits near s = {:.4}",
-                s[i]
-            ))
+            RobotError::Infeasible {
+                s: s[i],
+                why: "no admissible path speed",
+            }
         })?;
     }
     if sets[0].0 > 0.0 {
-        return Err(RobotError::Numerical(
-            "the path cannot start from rest within the limits".into(),
-        ));
+        return Err(RobotError::Infeasible {
+            s: 0.0,
+            why: "the path cannot start from rest",
+        });
     }
     let mut x = vec![0.0; grid + 1];
     let mut u = vec![0.0; grid];
@@ -170,10 +187,10 @@ pub fn parameterize(
     for i in 0..grid {
         let v = sdot[i] + sdot[i + 1];
         if !(v > 0.0) {
-            return Err(RobotError::Numerical(format!(
-                "the parameterisation stalls at s = {:.4}",
-                s[i]
-            )));
+            return Err(RobotError::Infeasible {
+                s: s[i],
+                why: "the path speed stalls at zero",
+            });
         }
         t[i + 1] = t[i] + 2.0 * delta / v;
     }

@@ -1,12 +1,14 @@
 //! Seeded random states for the dynamics oracles, and a tree URDF in another style.
 #![allow(dead_code)]
 
-/// Seeded random states: the crate's own generator plus a vector helper.
-pub struct Rng(trowel_robot::identification::SeededRng);
+use trowel_rng::Draw;
+
+/// Seeded random states: the project's generator plus a vector helper.
+pub struct Rng(trowel_rng::Rng);
 
 impl Rng {
     pub fn new(seed: u64) -> Rng {
-        Rng(trowel_robot::identification::SeededRng::new(seed))
+        Rng(trowel_rng::seeded(seed))
     }
     pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
         self.0.range(lo, hi)

@@ -90,8 +90,13 @@ fn press_reports_what_the_issue_names() {
 fn bad_input_is_one_line_and_a_non_zero_exit() {
     fails_with(
         &["reach", "--thickness-mm", "-1"],
-        "invalid thickness_mm = -1",
+        "thickness_mm = -1 is outside the plausible range [0.05, 20] mm",
     );
+    fails_with(
+        &["press", "--brick-thickness-mm", "1e308"],
+        "brick_thickness_mm = 1e308 is outside the plausible range",
+    );
+    fails_with(&["press", "--force-n", "1e9"], "f_d");
     fails_with(&["reach", "--gap-mm", "3"], "invalid gap_mm = 3");
     fails_with(&["reach", "--vmin-mm-s", "9"], "v_min");
     let out = trowel(&["press", "--method", "sideways"]);
@@ -178,6 +183,6 @@ fn wall_builds_the_corner_and_refuses_bad_layouts() {
     fails_with(&["wall", "--layout", bad.to_str().unwrap()], "overlap");
     fails_with(
         &["wall", "--layout", "/nonexistent/layout.toml"],
-        "scenario file /nonexistent/layout.toml",
+        "cannot read /nonexistent/layout.toml",
     );
 }

@@ -1,0 +1,136 @@
+"""The shapes of trowel's results, as ``TypedDict``s, and the names it accepts, as ``Literal``s.
+
+At run time the results are plain dicts (they pickle, they go into pandas); these types tell a
+type checker and a reader exactly which keys they have. Units are in the key names.
+"""
+
+from __future__ import annotations
+
+from typing import List, Literal, Optional, Tuple, TypedDict
+
+import numpy as np
+import numpy.typing as npt
+
+__all__ = [
+    "Method", "Plant", "Stage", "IdentificationMethod", "PressSummary", "PressRun", "StepOutput",
+    "CellStats", "CampaignPress", "CampaignResult", "BaseParameters", "Excitation", "Identification",
+]
+
+Array = npt.NDArray[np.float64]
+
+#: A press strategy.
+Method = Literal["constant", "feedforward", "feedback"]
+#: A simulated plant: the 1-D axis of Fig. 9, or the 6-DOF arm.
+Plant = Literal["axis", "arm"]
+#: Where a press is after a tick.
+Stage = Literal["approach", "playback", "case1", "case2", "done", "safe_stop"]
+#: How `Robot.identify` fits.
+IdentificationMethod = Literal["least_squares", "physically_consistent"]
+
+
+class PressSummary(TypedDict):
+    """What one press achieved."""
+
+    method: Method
+    f_d_n: float
+    thickness_mm: float
+    f_max_n: float
+    position_error_mm: float
+    final_velocity_mm_s: float
+    duration_s: float
+    faults: List[str]
+    unreachable: Optional[Tuple[float, float]]
+    completed: bool
+
+
+class PressRun(TypedDict):
+    """A simulated press: its summary and one array entry per control tick (SI units)."""
+
+    summary: PressSummary
+    t: Array
+    x: Array
+    v: Array
+    x_ref: Array
+    v_ref: Array
+    f_true: Array
+    f_measured: Array
+    f_hat: Array
+
+
+class StepOutput(TypedDict):
+    """One control tick of a `PressController` (Eq. 15, 16, 22; SI units)."""
+
+    x_ref: float
+    v_ref: float
+    a_ref: float
+    stage: Stage
+    f_hat: Optional[float]
+    x_b: Optional[float]
+    delta_x: float
+    fault: Optional[str]
+    unreachable: Optional[Tuple[float, float]]
+
+
+class CellStats(TypedDict):
+    """One (method, force) row of a campaign: the Table 3 statistics."""
+
+    method: Method
+    f_d_n: float
+    runs: int
+    unreachable: int
+    faults: int
+    f_max_mean_n: float
+    f_max_std_n: float
+    rel_error_mean_pct: float
+    position_error_mean_mm: float
+    position_error_max_mm: float
+
+
+class CampaignPress(TypedDict):
+    """One press of a campaign."""
+
+    brick: int
+    reachable: bool
+    summary: PressSummary
+
+
+class CampaignResult(TypedDict):
+    """A campaign: its table and every press."""
+
+    cells: List[CellStats]
+    presses: List[CampaignPress]
+
+
+class BaseParameters(TypedDict):
+    """Numerical base parameters: β = π[independent] + K π[dependent]."""
+
+    independent: List[int]
+    dependent: List[int]
+    rank: int
+    condition: float
+    k: Array
+
+
+class Excitation(TypedDict):
+    """A Fourier excitation (Eq. 26) sampled over one period (rows per instant)."""
+
+    t: Array
+    q: Array
+    v: Array
+    a: Array
+    condition: float
+    a_coeffs: Array
+    b_coeffs: Array
+
+
+class _IdentificationBase(TypedDict):
+    independent: List[int]
+    beta: Array
+    rmse: List[float]
+
+
+class Identification(_IdentificationBase, total=False):
+    """An identification: base parameters ``beta`` on ``independent`` columns, per-joint RMSE
+    (N·m), and for the physically consistent fit the full parameters ``pi``."""
+
+    pi: Array

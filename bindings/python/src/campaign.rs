@@ -1,0 +1,87 @@
+//! Campaigns from Python: the Rust campaign runs on its own thread while this one keeps the
+//! interpreter responsive, calling the progress callback and checking for Ctrl-C, so either can
+//! stop it and their exception reaches the caller.
+
+use crate::convert::{self, to_py};
+use crate::errors::sim;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use std::ops::ControlFlow;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::time::Duration;
+use trowel_sim::{CampaignSpec, Method};
+
+/// How often the waiting thread wakes to report progress and check signals.
+const POLL: Duration = Duration::from_millis(20);
+
+/// A campaign (Table 3): every method and force on `runs` bricks. Returns ``cells`` and
+/// ``presses``. `progress(done, total)` is called from the calling thread as presses finish;
+/// an exception it raises, or Ctrl-C, stops the campaign and propagates.
+#[pyfunction]
+#[pyo3(signature = (methods, forces, runs, progress=None, config=None, **scenario))]
+pub fn campaign<'py>(
+    py: Python<'py>,
+    methods: Vec<String>,
+    forces: Vec<f64>,
+    runs: usize,
+    progress: Option<Py<PyAny>>,
+    config: Option<&str>,
+    scenario: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let cfg = convert::config(config, scenario)?;
+    let spec = CampaignSpec {
+        methods: methods
+            .iter()
+            .map(|m| m.parse::<Method>())
+            .collect::<Result<_, _>>()
+            .map_err(sim)?,
+        forces_n: forces,
+        runs,
+    };
+    spec.validate().map_err(sim)?;
+    let total = spec.presses();
+    let done = AtomicUsize::new(0);
+    let stop = AtomicBool::new(false);
+    let on_press = |n: usize, _: usize| {
+        done.fetch_max(n, Ordering::Relaxed);
+        if stop.load(Ordering::Relaxed) {
+            ControlFlow::Break(())
+        } else {
+            ControlFlow::Continue(())
+        }
+    };
+    let mut raised: Option<PyErr> = None;
+    let result = std::thread::scope(|scope| {
+        let worker = scope.spawn(|| trowel_sim::run_campaign(&cfg, &spec, false, &on_press));
+        let mut reported = 0;
+        while !worker.is_finished() {
+            py.detach(|| std::thread::sleep(POLL));
+            if raised.is_none() {
+                let n = done.load(Ordering::Relaxed);
+                let outcome = py.check_signals().and_then(|_| match &progress {
+                    Some(cb) if n != reported => cb.call1(py, (n, total)).map(|_| ()),
+                    _ => Ok(()),
+                });
+                reported = n;
+                if let Err(e) = outcome {
+                    raised = Some(e);
+                    stop.store(true, Ordering::Relaxed);
+                }
+            }
+        }
+        worker.join()
+    });
+    if let Some(e) = raised {
+        return Err(e);
+    }
+    let result = result
+        .map_err(|_| pyo3::exceptions::PyRuntimeError::new_err("the campaign thread panicked"))?
+        .map_err(sim)?;
+    if let Some(cb) = &progress {
+        cb.call1(py, (total, total))?;
+    }
+    let d = PyDict::new(py);
+    d.set_item("cells", to_py(py, &result.cells)?)?;
+    d.set_item("presses", to_py(py, &result.presses)?)?;
+    Ok(d)
+}

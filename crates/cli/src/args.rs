@@ -1,0 +1,196 @@
+//! The command line's shape: subcommands, their flags (paper units, with the unit in the
+//! name) and how flags override a scenario. Defaults that belong to the simulator are not
+//! repeated here: an absent flag means "the scenario's value" or "the main job's".
+
+use clap::{Args, Parser, Subcommand};
+use std::path::PathBuf;
+use trowel_sim::{Method, PlantKind, Scenario, SimError, SweepKind};
+
+#[derive(Parser)]
+#[command(
+    name = "trowel",
+    version,
+    about = "Force-position control of robotic bricklaying with wet mortar (Zhou et al. 2025)"
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Subcommand)]
+pub enum Command {
+    /// Reachable peak-force range [F_low, F_high] of the nominal press (Eq. 6, 7, 10).
+    #[command(allow_negative_numbers = true)]
+    Reach(Common),
+    /// The feedforward profile whose peak force is F_d (Eq. 11, 12).
+    #[command(allow_negative_numbers = true)]
+    Feedforward {
+        #[command(flatten)]
+        common: Common,
+        /// Desired peak force, N.
+        #[arg(long)]
+        force_n: f64,
+    },
+    /// One simulated press of brick `--brick` of the scenario.
+    #[command(allow_negative_numbers = true)]
+    Press(PressArgs),
+    /// Many bricks x methods x forces: the Table 3 / Fig. 13 comparison.
+    #[command(allow_negative_numbers = true)]
+    Campaign(CampaignArgs),
+    /// The Fig. 9 families: feedback presses over thicknesses or forces.
+    #[command(allow_negative_numbers = true)]
+    Sweep(SweepArgs),
+    /// Build a wall (Sec. 3.6): pick, dip, plan, press, release for every brick of a layout.
+    #[command(allow_negative_numbers = true)]
+    Wall(WallArgs),
+    /// What a URDF model holds.
+    Urdf {
+        /// The URDF file.
+        file: PathBuf,
+        /// Print one JSON object.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+/// Scenario overrides shared by every command; each sets the scenario key of the same name.
+#[derive(Args, Clone)]
+pub struct Common {
+    /// Scenario file (TOML, keys as in scenarios/paper.toml); flags override it.
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// Nominal mortar thickness the plan uses, mm (paper 2.3).
+    #[arg(long)]
+    pub thickness_mm: Option<f64>,
+    /// Final joint gap, mm (paper 0.5).
+    #[arg(long)]
+    pub gap_mm: Option<f64>,
+    /// Contact velocity v0, mm/s (paper 1).
+    #[arg(long)]
+    pub v0_mm_s: Option<f64>,
+    /// Lowest cruise speed, mm/s (paper 0.2).
+    #[arg(long)]
+    pub vmin_mm_s: Option<f64>,
+    /// Highest speed, mm/s (paper 8).
+    #[arg(long)]
+    pub vmax_mm_s: Option<f64>,
+    /// Maximum acceleration A_m, mm/s² (paper 100).
+    #[arg(long)]
+    pub accel_mm_s2: Option<f64>,
+    /// The controller's mortar a, N·s/mm² (paper 0.305).
+    #[arg(long)]
+    pub mortar_a_n_s_per_mm2: Option<f64>,
+    /// The controller's mortar b, N/mm (paper 3.25).
+    #[arg(long)]
+    pub mortar_b_n_per_mm: Option<f64>,
+    /// Plant: axis or arm (default: the scenario's, arm).
+    #[arg(long)]
+    pub plant: Option<PlantKind>,
+    /// Seed of every draw (default: the scenario's, 1).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Args)]
+pub struct Outputs {
+    /// Write an MCAP log (Foxglove-ready).
+    #[arg(long)]
+    pub mcap: Option<PathBuf>,
+    /// Write a PNG plot.
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+}
+
+#[derive(Args)]
+pub struct PressArgs {
+    #[command(flatten)]
+    pub common: Common,
+    #[command(flatten)]
+    pub out: Outputs,
+    /// Press strategy: constant, feedforward or feedback.
+    #[arg(long, default_value = "feedback")]
+    pub method: Method,
+    /// Desired peak force, N.
+    #[arg(long, default_value_t = 8.0)]
+    pub force_n: f64,
+    /// Which brick of the scenario (its drawn thickness and mortar).
+    #[arg(long, default_value_t = 0)]
+    pub brick: u64,
+    /// This brick's mortar thickness instead of the drawn one, mm (the plan keeps the nominal).
+    #[arg(long = "brick-thickness-mm")]
+    pub brick_thickness_mm: Option<f64>,
+}
+
+#[derive(Args)]
+pub struct CampaignArgs {
+    #[command(flatten)]
+    pub common: Common,
+    #[command(flatten)]
+    pub out: Outputs,
+    /// Methods to compare (default: constant,feedforward,feedback).
+    #[arg(long, value_delimiter = ',')]
+    pub methods: Option<Vec<Method>>,
+    /// Desired peak forces, N (default: 7.5,8,8.5,9).
+    #[arg(long, value_delimiter = ',')]
+    pub forces_n: Option<Vec<f64>>,
+    /// Bricks per method and force (default: 20).
+    #[arg(long)]
+    pub runs: Option<usize>,
+    /// Worker threads (default: all cores); results do not depend on it.
+    #[arg(long)]
+    pub threads: Option<usize>,
+}
+
+#[derive(Args)]
+pub struct SweepArgs {
+    /// Which family: thickness (Fig. 9 a) or force (Fig. 9 b).
+    pub kind: SweepKind,
+    #[command(flatten)]
+    pub common: Common,
+    #[command(flatten)]
+    pub out: Outputs,
+}
+
+#[derive(Args)]
+pub struct WallArgs {
+    #[command(flatten)]
+    pub common: Common,
+    #[command(flatten)]
+    pub out: Outputs,
+    /// `corner` (the paper's corner wall, layouts/corner.toml) or a layout TOML file.
+    #[arg(long, default_value = "corner")]
+    pub layout: String,
+    /// Methods to build with, one wall each (default: constant,feedforward,feedback).
+    #[arg(long, value_delimiter = ',')]
+    pub method: Option<Vec<Method>>,
+    /// Desired peak force, N (the paper builds at 9 N).
+    #[arg(long, default_value_t = 9.0)]
+    pub force_n: f64,
+}
+
+/// The scenario: the file (or the defaults) with the flags on top.
+pub fn scenario(c: &Common) -> Result<Scenario, SimError> {
+    let mut s = match &c.config {
+        Some(p) => Scenario::from_toml_file(p)?,
+        None => Scenario::default(),
+    };
+    let set = |slot: &mut f64, v: Option<f64>| {
+        if let Some(x) = v {
+            *slot = x;
+        }
+    };
+    set(&mut s.thickness_mm, c.thickness_mm);
+    set(&mut s.gap_mm, c.gap_mm);
+    set(&mut s.v0_mm_s, c.v0_mm_s);
+    set(&mut s.vmin_mm_s, c.vmin_mm_s);
+    set(&mut s.vmax_mm_s, c.vmax_mm_s);
+    set(&mut s.accel_mm_s2, c.accel_mm_s2);
+    set(&mut s.mortar_a_n_s_per_mm2, c.mortar_a_n_s_per_mm2);
+    set(&mut s.mortar_b_n_per_mm, c.mortar_b_n_per_mm);
+    s.plant = c.plant.unwrap_or(s.plant);
+    s.seed = c.seed.unwrap_or(s.seed);
+    Ok(s)
+}

@@ -1,0 +1,125 @@
+//! `trowel`: the bricklaying simulator's command line, a shell over `trowel-sim` that parses,
+//! calls and renders. Paper defaults everywhere, unit-suffixed flags, `--json` for one
+//! machine-readable object. `main` is the only place an outcome becomes an exit code: 0 on
+//! success, 2 with one `error: ...` line on bad input or failure.
+
+mod args;
+mod render;
+
+use args::{scenario, CampaignArgs, Cli, Command, PressArgs, SweepArgs, WallArgs};
+use clap::Parser;
+use std::process::ExitCode;
+use trowel_sim::report::{CampaignReport, FeedforwardReport, ReachReport, SweepReport, UrdfReport};
+use trowel_sim::wall::{build_wall, Layout, WallSettings};
+use trowel_sim::{CampaignSpec, Method, PlantKind, SimError};
+
+fn press(a: &PressArgs) -> Result<(), SimError> {
+    let mut s = scenario(&a.common)?;
+    s.brick_thickness_mm = a.brick_thickness_mm.or(s.brick_thickness_mm);
+    let cfg = s.to_si()?;
+    let outputs = render::Outputs::open(&a.out.mcap, &a.out.plot)?;
+    let brick = cfg.brick(a.brick)?;
+    let run = trowel_sim::run_press(&cfg, a.method, a.force_n, &brick, outputs.any())?;
+    outputs.press(&cfg, &run, a.force_n, brick.thickness)?;
+    render::press(&run.summary, a.common.json);
+    Ok(())
+}
+
+fn campaign(a: &CampaignArgs) -> Result<(), SimError> {
+    let cfg = scenario(&a.common)?.to_si()?;
+    let paper = CampaignSpec::paper();
+    let spec = CampaignSpec {
+        methods: a.methods.clone().unwrap_or(paper.methods),
+        forces_n: a.forces_n.clone().unwrap_or(paper.forces_n),
+        runs: a.runs.unwrap_or(paper.runs),
+    };
+    spec.validate()?;
+    let outputs = render::Outputs::open(&a.out.mcap, &a.out.plot)?;
+    let bar = render::progress(spec.presses() as u64, !a.common.json);
+    let progress = |done: usize, _total: usize| {
+        bar.set_position(done as u64);
+        std::ops::ControlFlow::Continue(())
+    };
+    let run = || trowel_sim::run_campaign(&cfg, &spec, outputs.mcap_wanted(), &progress);
+    let result = match a.threads {
+        Some(n) => rayon::ThreadPoolBuilder::new()
+            .num_threads(n.max(1))
+            .build()
+            .map_err(|e| SimError::Output {
+                path: "threads".into(),
+                reason: e.to_string(),
+            })?
+            .install(run)?,
+        None => run()?,
+    };
+    bar.finish_and_clear();
+    outputs.campaign(&cfg, &spec, &result)?;
+    render::campaign(
+        &CampaignReport {
+            plant: cfg.plant(),
+            runs: spec.runs,
+            seed: cfg.seed(),
+            cells: result.cells,
+        },
+        a.common.json,
+    );
+    Ok(())
+}
+
+fn sweep(a: &SweepArgs) -> Result<(), SimError> {
+    let cfg = scenario(&a.common)?.to_si()?;
+    let outputs = render::Outputs::open(&a.out.mcap, &a.out.plot)?;
+    let sweep = trowel_sim::Sweep::of(a.kind, &cfg);
+    let runs = trowel_sim::run_sweep(&cfg, &sweep)?;
+    outputs.sweep(&sweep, &runs)?;
+    render::sweep(&SweepReport::of(a.kind, &runs), a.common.json);
+    Ok(())
+}
+
+fn wall(a: &WallArgs) -> Result<(), SimError> {
+    let mut s = scenario(&a.common)?;
+    s.plant = PlantKind::Arm;
+    let cfg = s.to_si()?;
+    let layout = Layout::load(&a.layout, cfg.mortar().gap)?;
+    let outputs = render::Outputs::open(&a.out.mcap, &a.out.plot)?;
+    let methods = a.method.clone().unwrap_or(Method::ALL.to_vec());
+    let settings = WallSettings::paper();
+    let walls = methods
+        .iter()
+        .map(|&m| build_wall(&cfg, &layout, m, a.force_n, &settings))
+        .collect::<Result<Vec<_>, _>>()?;
+    outputs.walls(&layout, &walls)?;
+    render::walls(&layout, &walls, a.common.json);
+    Ok(())
+}
+
+fn run(cli: &Cli) -> Result<(), SimError> {
+    match &cli.command {
+        Command::Reach(c) => {
+            render::reach(&ReachReport::of(&scenario(c)?.to_si()?)?, c.json);
+        }
+        Command::Feedforward { common, force_n } => {
+            let cfg = scenario(common)?.to_si()?;
+            render::feedforward(&FeedforwardReport::of(&cfg, *force_n)?, common.json);
+        }
+        Command::Press(a) => press(a)?,
+        Command::Campaign(a) => campaign(a)?,
+        Command::Sweep(a) => sweep(a)?,
+        Command::Wall(a) => wall(a)?,
+        Command::Urdf { file, json } => {
+            let model = trowel_robot::Model::from_urdf_file(file)?;
+            render::urdf(&UrdfReport::of(&model), *json);
+        }
+    }
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    match run(&Cli::parse()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(2)
+        }
+    }
+}

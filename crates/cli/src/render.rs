@@ -1,0 +1,368 @@
+//! Rendering: the tables a person reads, the JSON a program reads, the progress bar, and the
+//! MCAP and PNG outputs. Every number printed comes from a report type of `trowel-sim`.
+
+use indicatif::{ProgressBar, ProgressStyle};
+use serde::Serialize;
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use trowel_sim::campaign::CampaignResult;
+use trowel_sim::log::{LogRate, McapLog};
+use trowel_sim::plot::{plot_campaign, plot_presses, plot_wall_forces, Series};
+use trowel_sim::report::{
+    CampaignReport, FeedforwardReport, ReachReport, SweepReport, UrdfReport, WallReport,
+};
+use trowel_sim::sweep::{Sweep, SweepRun};
+use trowel_sim::wall::{Layout, WallBuild};
+use trowel_sim::{CampaignSpec, PlantKind, PressRun, PressSummary, SimConfig, SimError};
+
+fn json<T: Serialize>(value: &T) {
+    println!("{}", serde_json::to_string(value).unwrap_or_default());
+}
+
+fn key_values(rows: &[(&str, String)]) {
+    let w = rows.iter().map(|r| r.0.len()).max().unwrap_or(0);
+    for (k, v) in rows {
+        println!("{k:<w$}  {v}");
+    }
+}
+
+/// A progress bar on a terminal, hidden when piped or when JSON is asked for.
+pub fn progress(total: u64, visible: bool) -> ProgressBar {
+    let bar = if visible && std::io::stderr().is_terminal() {
+        ProgressBar::new(total)
+    } else {
+        ProgressBar::hidden()
+    };
+    bar.set_style(
+        ProgressStyle::with_template(
+            "{bar:40} {pos}/{len} presses  {per_sec}  {elapsed} (eta {eta})",
+        )
+        .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    bar
+}
+
+/// The files a command writes, opened before any simulation so a bad path fails first.
+pub struct Outputs {
+    mcap: Option<McapLog>,
+    plot: Option<PathBuf>,
+}
+
+impl Outputs {
+    /// Opens the MCAP log (as `NAME.partial`) and checks that the plot can be written.
+    pub fn open(mcap: &Option<PathBuf>, plot: &Option<PathBuf>) -> Result<Outputs, SimError> {
+        if let Some(p) = plot {
+            let probe = p.with_extension("partial.png");
+            std::fs::File::create(&probe).map_err(|e| SimError::Output {
+                path: p.display().to_string(),
+                reason: e.to_string(),
+            })?;
+            let _ = std::fs::remove_file(probe);
+        }
+        Ok(Outputs {
+            mcap: mcap.as_ref().map(|p| McapLog::create(p)).transpose()?,
+            plot: plot.clone(),
+        })
+    }
+
+    /// Whether any output needs time series.
+    pub fn any(&self) -> bool {
+        self.mcap.is_some() || self.plot.is_some()
+    }
+
+    /// Whether an MCAP log is written.
+    pub fn mcap_wanted(&self) -> bool {
+        self.mcap.is_some()
+    }
+
+    fn arm_model(cfg: &SimConfig) -> Result<Option<trowel_robot::Model>, SimError> {
+        Ok(match cfg.plant() {
+            PlantKind::Arm => Some(trowel_robot::arm::model_with_brick()?.0),
+            PlantKind::Axis => None,
+        })
+    }
+
+    /// A single press: every tick logged, and its force and velocity plotted.
+    pub fn press(
+        self,
+        cfg: &SimConfig,
+        run: &PressRun,
+        f_d: f64,
+        thickness: f64,
+    ) -> Result<(), SimError> {
+        if let Some(mut log) = self.mcap {
+            let model = Self::arm_model(cfg)?;
+            log.write_press(
+                0,
+                &run.trace,
+                &run.summary,
+                model.as_ref(),
+                LogRate::SINGLE_PRESS,
+            )?;
+            log.finish()?;
+        }
+        if let Some(p) = &self.plot {
+            let m = run.summary.method;
+            let title = format!("{m} press, F_d = {f_d} N, mortar {:.3} mm", thickness * 1e3);
+            let series = [Series {
+                label: m.name().into(),
+                trace: &run.trace,
+                f_d,
+            }];
+            plot_presses(p, &title, &series)?;
+        }
+        Ok(())
+    }
+
+    /// A campaign: every press on one timeline, and the peak-force distributions.
+    pub fn campaign(
+        self,
+        cfg: &SimConfig,
+        spec: &CampaignSpec,
+        result: &CampaignResult,
+    ) -> Result<(), SimError> {
+        if let Some(mut log) = self.mcap {
+            let model = Self::arm_model(cfg)?;
+            for p in &result.presses {
+                log.write_press(
+                    p.brick,
+                    &p.trace,
+                    &p.summary,
+                    model.as_ref(),
+                    LogRate::CAMPAIGN,
+                )?;
+            }
+            log.finish()?;
+        }
+        if let Some(p) = &self.plot {
+            plot_campaign(p, &result.presses, &spec.methods, &spec.forces_n)?;
+        }
+        Ok(())
+    }
+
+    /// A sweep: its presses one after another, and the Fig. 9 plot.
+    pub fn sweep(self, sweep: &Sweep, runs: &[SweepRun]) -> Result<(), SimError> {
+        if let Some(mut log) = self.mcap {
+            for (k, r) in runs.iter().enumerate() {
+                log.write_press(
+                    k as u64,
+                    &r.run.trace,
+                    &r.run.summary,
+                    None,
+                    LogRate::SINGLE_PRESS,
+                )?;
+            }
+            log.finish()?;
+        }
+        if let Some(p) = &self.plot {
+            let series: Vec<Series> = runs
+                .iter()
+                .map(|r| Series {
+                    label: format!("F_d {} N, {:.1} mm", r.point.f_d_n, r.point.thickness * 1e3),
+                    trace: &r.run.trace,
+                    f_d: r.point.f_d_n,
+                })
+                .collect();
+            plot_presses(p, &sweep.title, &series)?;
+        }
+        Ok(())
+    }
+
+    /// Walls: every build in one log, and the per-brick force maps (Fig. 18).
+    pub fn walls(self, layout: &Layout, walls: &[WallBuild]) -> Result<(), SimError> {
+        let size = [layout.size.x, layout.size.y, layout.size.z];
+        if let Some(mut log) = self.mcap {
+            let model = trowel_robot::arm::model_with_brick()?.0;
+            for w in walls {
+                for (i, b) in w.bricks.iter().enumerate() {
+                    let laid: Vec<_> = w.bricks[..=i].iter().map(|b| &b.result).collect();
+                    log.write_wall_brick(&model, b, &laid, size)?;
+                }
+            }
+            log.finish()?;
+        }
+        if let Some(p) = &self.plot {
+            let maps: Vec<(String, Vec<_>)> = walls
+                .iter()
+                .map(|w| {
+                    let results = w.bricks.iter().map(|b| b.result.clone()).collect();
+                    (w.summary.method.name().to_string(), results)
+                })
+                .collect();
+            plot_wall_forces(p, &maps, size)?;
+        }
+        Ok(())
+    }
+}
+
+/// `trowel reach`.
+pub fn reach(r: &ReachReport, as_json: bool) {
+    if as_json {
+        return json(r);
+    }
+    key_values(&[
+        ("f_low_n", format!("{:.4}", r.f_low_n)),
+        ("f_high_n", format!("{:.4}", r.f_high_n)),
+        ("v_s_low_mm_s", format!("{:.4}", r.v_s_low_mm_s)),
+        ("v_s_high_mm_s", format!("{:.4}", r.v_s_high_mm_s)),
+    ]);
+}
+
+/// `trowel feedforward`.
+pub fn feedforward(r: &FeedforwardReport, as_json: bool) {
+    if as_json {
+        return json(r);
+    }
+    key_values(&[
+        ("v_s_mm_s", format!("{:.6}", r.v_s_mm_s)),
+        ("cruise_s", format!("{:.6}", r.cruise_s)),
+        ("duration_s", format!("{:.6}", r.duration_s)),
+        ("f_hat_n", format!("{:.6}", r.f_hat_n)),
+    ]);
+}
+
+/// `trowel press`.
+pub fn press(s: &PressSummary, as_json: bool) {
+    if as_json {
+        return json(s);
+    }
+    let faults = if s.faults.is_empty() {
+        "none".to_string()
+    } else {
+        s.faults.join("; ")
+    };
+    let unreachable = s.unreachable.map_or("no".into(), |(l, h)| {
+        format!("F_d outside [{l:.3}, {h:.3}] N")
+    });
+    key_values(&[
+        ("method", s.method.name().into()),
+        ("thickness_mm", format!("{:.4}", s.thickness_mm)),
+        ("f_max_n", format!("{:.4}", s.f_max_n)),
+        ("position_error_mm", format!("{:.5}", s.position_error_mm)),
+        (
+            "final_velocity_mm_s",
+            format!("{:.5}", s.final_velocity_mm_s),
+        ),
+        ("duration_s", format!("{:.3}", s.duration_s)),
+        ("faults", faults),
+        ("unreachable", unreachable),
+    ]);
+}
+
+/// `trowel campaign`: the Table 3 comparison.
+pub fn campaign(r: &CampaignReport, as_json: bool) {
+    if as_json {
+        return json(r);
+    }
+    println!(
+        "{:<12} {:>6} {:>6} {:>7} {:>12} {:>12} {:>12} {:>15} {:>14}",
+        "method",
+        "F_d_N",
+        "runs",
+        "unreach",
+        "F_max_mean_N",
+        "F_max_std_N",
+        "rel_err_%",
+        "pos_err_mean_mm",
+        "pos_err_max_mm"
+    );
+    for c in &r.cells {
+        println!(
+            "{:<12} {:>6.2} {:>6} {:>7} {:>12.4} {:>12.4} {:>12.3} {:>15.5} {:>14.5}",
+            c.method.name(),
+            c.f_d_n,
+            c.runs,
+            c.unreachable,
+            c.f_max_mean_n,
+            c.f_max_std_n,
+            c.rel_error_mean_pct,
+            c.position_error_mean_mm,
+            c.position_error_max_mm
+        );
+    }
+    let faults: usize = r.cells.iter().map(|c| c.faults).sum();
+    if faults > 0 {
+        println!("{faults} presses ended in a fault and are excluded");
+    }
+}
+
+/// `trowel sweep`.
+pub fn sweep(r: &SweepReport, as_json: bool) {
+    if as_json {
+        return json(r);
+    }
+    println!(
+        "{:>8} {:>14} {:>10} {:>18} {:>10}",
+        "F_d_N", "thickness_mm", "f_max_n", "position_error_mm", "duration_s"
+    );
+    for row in &r.runs {
+        let s = &row.summary;
+        println!(
+            "{:>8.2} {:>14.2} {:>10.4} {:>18.6} {:>10.3}",
+            row.f_d_n, row.thickness_mm, s.f_max_n, s.position_error_mm, s.duration_s
+        );
+    }
+}
+
+/// `trowel wall`: Tables 5-6.
+pub fn walls(layout: &Layout, walls: &[WallBuild], as_json: bool) {
+    let report = WallReport {
+        layout: layout.name.clone(),
+        bricks: layout.bricks.len(),
+        walls: walls.iter().map(|w| w.summary.clone()).collect(),
+    };
+    if as_json {
+        return json(&report);
+    }
+    println!(
+        "{:<12} {:>7} {:>22} {:>14} {:>14} {:>13} {:>10}",
+        "method",
+        "bricks",
+        "shape_max_dev_mm",
+        "shape_rmse_mm",
+        "F_max_mean_N",
+        "F_max_std_N",
+        "travel_s"
+    );
+    for w in &report.walls {
+        println!(
+            "{:<12} {:>7} {:>22.4} {:>14.4} {:>14.4} {:>13.4} {:>10.2}",
+            w.method.name(),
+            w.bricks,
+            w.shape_max_deviation_mm,
+            w.shape_rmse_mm,
+            w.f_max_mean_n,
+            w.f_max_std_n,
+            w.travel_s
+        );
+    }
+}
+
+/// `trowel urdf`.
+pub fn urdf(r: &UrdfReport, as_json: bool) {
+    if as_json {
+        return json(r);
+    }
+    println!(
+        "robot {}: {} DOF, moving mass {:.3} kg",
+        r.name, r.dof, r.total_mass_kg
+    );
+    println!(
+        "{:<18} {:<11} {:<18} {:>9} {:>9} {:>9} {:>9}",
+        "joint", "type", "moves", "lower", "upper", "vel", "effort"
+    );
+    let num = |x: Option<f64>| x.map_or("inf".to_string(), |v| format!("{v:.4}"));
+    for j in &r.joints {
+        println!(
+            "{:<18} {:<11} {:<18} {:>9} {:>9} {:>9} {:>9}",
+            j.name,
+            j.kind,
+            j.link,
+            num(j.lower),
+            num(j.upper),
+            num(j.velocity),
+            num(j.effort)
+        );
+    }
+    println!("frames: {}", r.frames.join(", "));
+}

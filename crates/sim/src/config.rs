@@ -1,0 +1,348 @@
+//! The validated simulation configuration in SI units. Only [`crate::scenario::Scenario::to_si`]
+//! builds one, so every simulator function trusts its fields and converts nothing.
+
+use crate::SimError;
+use trowel_fpc::{PressConfig, PressParams};
+use trowel_mortar::Identified;
+use trowel_profile::{PressLimits, Travel};
+use trowel_rng::{Draw, Rng, RngCore};
+
+/// Which plant presses the brick.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum PlantKind {
+    /// Perfect velocity tracking along the press axis (reproduces Fig. 9).
+    Axis,
+    /// The 6-DOF arm integrated with ABA under joint control.
+    Arm,
+}
+
+impl PlantKind {
+    /// Every plant, in the order the CLI lists them.
+    pub const ALL: [PlantKind; 2] = [PlantKind::Axis, PlantKind::Arm];
+
+    /// The name used in scenario files, flags and logs.
+    pub fn name(self) -> &'static str {
+        match self {
+            PlantKind::Axis => "axis",
+            PlantKind::Arm => "arm",
+        }
+    }
+}
+
+impl std::str::FromStr for PlantKind {
+    type Err = SimError;
+    fn from_str(s: &str) -> Result<Self, SimError> {
+        PlantKind::ALL
+            .into_iter()
+            .find(|p| p.name() == s)
+            .ok_or_else(|| SimError::UnknownName {
+                what: "plant",
+                given: s.to_string(),
+                known: "axis, arm",
+            })
+    }
+}
+
+/// How the mortar thickness under each brick is drawn, m.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ThicknessDraw {
+    /// Every brick has this thickness.
+    Fixed(f64),
+    /// Uniform in [min, max].
+    Uniform {
+        /// Lower end, m.
+        min: f64,
+        /// Upper end, m.
+        max: f64,
+    },
+    /// Normal, redrawn until it falls in [min, max] (a truncated normal, so no pile-up at the
+    /// bounds).
+    Normal {
+        /// Mean, m.
+        mean: f64,
+        /// Standard deviation, m.
+        std: f64,
+        /// Physical lower bound, m.
+        min: f64,
+        /// Physical upper bound, m.
+        max: f64,
+    },
+}
+
+/// Redraws of a truncated normal before falling back to a uniform draw in its bounds: with the
+/// bounds validated to hold the mean, each redraw succeeds with probability above 1/2.
+const TRUNCATED_NORMAL_TRIES: usize = 64;
+
+impl ThicknessDraw {
+    /// One brick's thickness, m.
+    pub fn draw(&self, rng: &mut Rng) -> f64 {
+        match *self {
+            ThicknessDraw::Fixed(t) => t,
+            ThicknessDraw::Uniform { min, max } => rng.range(min, max),
+            ThicknessDraw::Normal {
+                mean,
+                std,
+                min,
+                max,
+            } => (0..TRUNCATED_NORMAL_TRIES)
+                .map(|_| mean + std * rng.gauss())
+                .find(|t| (min..=max).contains(t))
+                .unwrap_or_else(|| rng.range(min, max)),
+        }
+    }
+
+    /// The thinnest mortar this draw can give, m.
+    pub fn min(&self) -> f64 {
+        match *self {
+            ThicknessDraw::Fixed(t) => t,
+            ThicknessDraw::Uniform { min, .. } | ThicknessDraw::Normal { min, .. } => min,
+        }
+    }
+}
+
+/// The mortar under the bricks, and what the controller believes about it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MortarConfig {
+    /// The controller's identified model (Eq. 28).
+    pub model: Identified<f64>,
+    /// Nominal thickness the feedforward plan uses, m.
+    pub nominal_thickness: f64,
+    /// Final joint gap, m.
+    pub gap: f64,
+    /// Distance above first contact where a press starts, m.
+    pub clearance: f64,
+    /// Per-brick thickness.
+    pub thickness: ThicknessDraw,
+    /// The plant's a and b each differ from the model's by a uniform factor in
+    /// [1 − mismatch, 1 + mismatch], drawn per brick.
+    pub mismatch: f64,
+}
+
+/// The kinds of injectable load-cell fault.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum FaultKind {
+    /// No new readings: the driver's watchdog reports NaN after three periods.
+    Dropout,
+    /// One wild reading.
+    Spike,
+    /// A NaN reading.
+    Nan,
+    /// A bias that grows linearly.
+    Drift,
+}
+
+/// A load-cell fault in SI units.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SensorFault {
+    /// What happens.
+    pub kind: FaultKind,
+    /// When it starts, s after the press starts.
+    pub at: f64,
+    /// How long it lasts, s (dropout and drift).
+    pub duration: f64,
+    /// Size: N for a spike, N/s for a drift.
+    pub magnitude: f64,
+}
+
+/// The wrist load cell and its driver.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SensorConfig {
+    /// Resolution, N (0: unquantised).
+    pub resolution: f64,
+    /// Noise standard deviation, N.
+    pub noise: f64,
+    /// Bias, N (removed by the zero calibration before each press).
+    pub bias: f64,
+    /// Sample rate, Hz.
+    pub rate_hz: f64,
+    /// Injected faults.
+    pub faults: Vec<SensorFault>,
+}
+
+/// The arm plant's integration and model error.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ArmConfig {
+    /// Integration substep, s.
+    pub substep: f64,
+    /// Relative error of every body and friction coefficient of the feedforward model.
+    pub model_error: f64,
+    /// Time the arm holds the target after a press before the final position is read, s.
+    pub settle: f64,
+}
+
+/// Everything a simulated press needs, validated, in SI units.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimConfig {
+    pub(crate) mortar: MortarConfig,
+    pub(crate) press: PressConfig<f64>,
+    pub(crate) constant_speed: f64,
+    pub(crate) sensor: SensorConfig,
+    pub(crate) arm: ArmConfig,
+    pub(crate) max_time: f64,
+    pub(crate) plant: PlantKind,
+    pub(crate) seed: u64,
+}
+
+/// One brick of a campaign: what is pressed, into what.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BrickSpec {
+    /// Index within a campaign (0 for a single press).
+    pub index: u64,
+    /// Mortar thickness under it, m.
+    pub thickness: f64,
+    /// The plant's mortar (differs from the controller's model by the mismatch).
+    pub mortar: Identified<f64>,
+    /// Seed of its own streams (sensor noise, arm model perturbation, calibration).
+    pub seed: u64,
+}
+
+/// The independent random streams of one brick, by purpose.
+#[derive(Debug, Clone, Copy)]
+pub enum BrickStream {
+    /// Load-cell noise during the press.
+    LoadCell = 1,
+    /// The feedforward model's perturbation of the arm.
+    ArmModel = 2,
+    /// Load-cell noise during the static payload calibration.
+    Calibration = 3,
+    /// Gripping and basket placement errors (wall building).
+    Placement = 4,
+}
+
+impl BrickSpec {
+    /// The generator for one purpose of this brick.
+    pub fn stream(&self, purpose: BrickStream) -> Rng {
+        trowel_rng::stream(self.seed, purpose as u64)
+    }
+}
+
+impl SimConfig {
+    /// The plant the presses run on.
+    pub fn plant(&self) -> PlantKind {
+        self.plant
+    }
+
+    /// The seed of every draw.
+    pub fn seed(&self) -> u64 {
+        self.seed
+    }
+
+    /// The mortar configuration.
+    pub fn mortar(&self) -> &MortarConfig {
+        &self.mortar
+    }
+
+    /// The press-controller configuration (its `f_d` is the paper's default; presses set their
+    /// own).
+    pub fn press(&self) -> &PressConfig<f64> {
+        &self.press
+    }
+
+    /// The load cell.
+    pub fn sensor(&self) -> &SensorConfig {
+        &self.sensor
+    }
+
+    /// The arm plant's settings.
+    pub fn arm(&self) -> &ArmConfig {
+        &self.arm
+    }
+
+    /// Longest press before it is cut off, s.
+    pub fn max_time(&self) -> f64 {
+        self.max_time
+    }
+
+    /// Speed of the constant-velocity baseline, m/s.
+    pub fn constant_speed(&self) -> f64 {
+        self.constant_speed
+    }
+
+    /// Control period δt, s.
+    pub fn dt(&self) -> f64 {
+        self.press.dt
+    }
+
+    /// The profile limits (v0, v_min, v_max, A_m).
+    pub fn limits(&self) -> PressLimits<f64> {
+        PressLimits {
+            v0: self.press.v0,
+            v_min: self.press.v_min,
+            v_max: self.press.v_max,
+            a_m: self.press.a_m,
+        }
+    }
+
+    /// The travel from first contact over the nominal thickness to the gap.
+    pub fn nominal_travel(&self) -> Result<Travel<f64>, SimError> {
+        Ok(Travel::from_contact(
+            self.mortar.nominal_thickness,
+            self.mortar.gap,
+        )?)
+    }
+
+    /// The controller's parameters for desired peak force `f_d` (N), validated.
+    pub fn press_params(&self, f_d: f64) -> Result<PressParams<f64>, SimError> {
+        Ok(PressParams::new(PressConfig { f_d, ..self.press })?)
+    }
+
+    /// The same configuration on another plant.
+    pub fn with_plant(&self, plant: PlantKind) -> SimConfig {
+        SimConfig {
+            plant,
+            ..self.clone()
+        }
+    }
+
+    /// Brick `index` of a campaign: its thickness and plant mortar drawn from its own stream,
+    /// so it depends on nothing but the seed and the index.
+    pub fn brick(&self, index: u64) -> Result<BrickSpec, SimError> {
+        let mut rng = trowel_rng::stream(self.seed, index);
+        let seed = rng.next_u64();
+        let thickness = self.mortar.thickness.draw(&mut rng);
+        let mortar = self.draw_plant_mortar(&mut rng)?;
+        Ok(BrickSpec {
+            index,
+            thickness,
+            mortar,
+            seed,
+        })
+    }
+
+    /// Brick `index` with `thickness` (m) instead of its drawn one, checked like a scenario's
+    /// thickness (plausible, and above the gap).
+    pub fn brick_with_thickness(&self, index: u64, thickness: f64) -> Result<BrickSpec, SimError> {
+        let (low_mm, high_mm) = crate::scenario::plausible::THICKNESS_MM;
+        let low = (low_mm * 1e-3).max(self.mortar.gap);
+        let high = high_mm * 1e-3;
+        if !(thickness.is_finite() && thickness > low && thickness <= high) {
+            return Err(SimError::Implausible {
+                field: "thickness",
+                value: thickness,
+                low,
+                high,
+                unit: " m (above the gap)",
+            });
+        }
+        Ok(BrickSpec {
+            thickness,
+            ..self.brick(index)?
+        })
+    }
+
+    /// A plant mortar: the controller's model with a and b scaled within the mismatch.
+    pub fn draw_plant_mortar(&self, rng: &mut Rng) -> Result<Identified<f64>, SimError> {
+        let m = self.mortar.model;
+        if self.mortar.mismatch == 0.0 {
+            return Ok(m);
+        }
+        let k = self.mortar.mismatch;
+        let (sa, sb) = (
+            1.0 + k * rng.range(-1.0, 1.0),
+            1.0 + k * rng.range(-1.0, 1.0),
+        );
+        Ok(Identified::new(m.a() * sa, m.b() * sb)?)
+    }
+}

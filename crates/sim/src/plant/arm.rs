@@ -1,0 +1,275 @@
+//! The shipped arm pressing the brick along the tool axis, integrated with ABA at a substep
+//! under the 1 kHz P-PI joint controller, whose feedforward comes from a perturbed
+//! ("identified") copy of the model. Nothing here assumes the arm's number of joints.
+
+use super::PlantState;
+use crate::config::{BrickSpec, BrickStream, SimConfig};
+use crate::sensor::{calibrate_payload, LoadCell};
+use crate::SimError;
+use nalgebra::Vector3;
+use trowel_fpc::Command;
+use trowel_mortar::plant::{MortarPlant, Rate};
+use trowel_mortar::Identified;
+use trowel_rng::Draw;
+use trowel_robot::control::{JointController, JointReference, PpiGains};
+use trowel_robot::ik::PressLine;
+use trowel_robot::spatial::{Force, Se3};
+use trowel_robot::{
+    aba, arm, forward_kinematics, frame_jacobian, frame_placement, friction, model_parameters,
+    with_parameters, Data, FrameId, JacobianFrame, Model,
+};
+
+/// Coulomb friction is smoothed as tanh(q̇/ε) in the plant, ε in rad/s: small enough to act at
+/// press speeds, large enough for explicit integration at 0.1 ms on the lightest wrist joint.
+pub const FRICTION_SMOOTHING: f64 = 0.05;
+
+/// Velocity and position loop bandwidths of the joint cascade, rad/s (`PpiGains::from_bandwidths`).
+pub const JOINT_BANDWIDTHS: (f64, f64) = (120.0, 30.0);
+
+/// Tilts of the wrist joint for the static payload calibration, rad, and samples per pose.
+const CALIBRATION_TILTS: [f64; 5] = [-0.6, -0.3, 0.0, 0.3, 0.6];
+const CALIBRATION_SAMPLES: usize = 50;
+
+/// Where the brick is placed by default: 0.42 m in front of the base, 0.12 m up, tool down.
+pub fn target_pose() -> Se3 {
+    Se3::new(
+        *nalgebra::Rotation3::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI).matrix(),
+        Vector3::new(0.42, 0.027, 0.12),
+    )
+}
+
+/// The arm press plant and its joint controller.
+#[derive(Debug, Clone)]
+pub struct ArmPlant {
+    truth: Model,
+    data: Data,
+    brick: FrameId,
+    last_body: usize,
+    brick_in_body: Se3,
+    line: PressLine,
+    controller: JointController,
+    mortar: Rate<Identified<f64>, f64>,
+    x_contact: f64,
+    axis: Vector3<f64>,
+    p_target: Vector3<f64>,
+    substeps: usize,
+    h: f64,
+    q: Vec<f64>,
+    v: Vec<f64>,
+    refs: [Vec<f64>; 3],
+    applied: Vec<f64>,
+    axis_row: Vec<f64>,
+    f_ext: Vec<Force>,
+    state: PlantState,
+    /// Payload mass below the load cell from the static-pose calibration, kg.
+    pub payload_mass: f64,
+}
+
+impl ArmPlant {
+    /// The arm holding `brick` above its mortar, pressing onto the placement `target` (brick
+    /// centre at the end of the press, tool axis along the press direction). Its feedforward
+    /// model has every body and friction coefficient off by up to `cfg`'s model error, drawn
+    /// from the brick's own stream; its load cell's payload comes from a static calibration.
+    pub fn new(cfg: &SimConfig, brick: &BrickSpec, target: Se3) -> Result<Self, SimError> {
+        let (truth, brick_frame) = arm::model_with_brick()?;
+        let n = truth.nv();
+        let mut rng = brick.stream(BrickStream::ArmModel);
+        let pi = model_parameters(&truth);
+        let mut perturbed = pi.clone();
+        let body_params = 10 * truth.nbodies();
+        for b in 0..truth.nbodies() {
+            let f = 1.0 + cfg.arm.model_error * rng.range(-1.0, 1.0);
+            for k in 0..10 {
+                perturbed[10 * b + k] = pi[10 * b + k] * f;
+            }
+        }
+        for k in body_params..pi.len() {
+            perturbed[k] = pi[k] * (1.0 + cfg.arm.model_error * rng.range(-1.0, 1.0));
+        }
+        let identified = with_parameters(&truth, perturbed.as_slice())?;
+        let axis = target.rotation * Vector3::z();
+        let line = PressLine::new(&truth, brick_frame, target, axis, &arm::Q_PRESS)?;
+        let mut data = Data::new(&truth);
+        let q_target = joints_at(&line, &truth, 0.0)?;
+        let (omega_v, omega_p) = JOINT_BANDWIDTHS;
+        let gains = PpiGains::from_bandwidths(&truth, &q_target, omega_v, omega_p)?;
+        let controller = JointController::new(&truth, gains, Some(identified))?
+            .with_friction_smoothing(FRICTION_SMOOTHING);
+        let last_body = truth.frames[brick_frame].parent.unwrap_or(n - 1);
+        let brick_in_body = truth.frames[brick_frame].placement;
+        let payload_mass = calibrate_tool(cfg, brick, &truth, &mut data, &q_target)?;
+        let dt = cfg.dt();
+        let substeps = (dt / cfg.arm.substep).round().max(1.0) as usize;
+        let x_contact = -(brick.thickness - cfg.mortar.gap);
+        // The press starts at rest above the mortar; the press loop holds it there while the
+        // load cell is zeroed.
+        let x0 = x_contact - cfg.mortar.clearance;
+        let q0 = joints_at(&line, &truth, x0)?;
+        Ok(ArmPlant {
+            data,
+            brick: brick_frame,
+            last_body,
+            brick_in_body,
+            line,
+            controller,
+            mortar: Rate::new(brick.mortar),
+            x_contact,
+            axis,
+            p_target: target.translation,
+            substeps,
+            h: dt / substeps as f64,
+            q: q0,
+            v: vec![0.0; n],
+            refs: [vec![0.0; n], vec![0.0; n], vec![0.0; n]],
+            applied: vec![0.0; n],
+            axis_row: vec![0.0; n],
+            f_ext: vec![Force::zero(); truth.nbodies()],
+            state: PlantState {
+                x: x0,
+                ..PlantState::default()
+            },
+            payload_mass,
+            truth,
+        })
+    }
+
+    /// The joint configuration at the end of the press (the press line's target).
+    pub fn target_joints(&self) -> Result<Vec<f64>, SimError> {
+        joints_at(&self.line, &self.truth, 0.0)
+    }
+
+    /// Joint positions and velocities.
+    pub fn joints(&self) -> (&[f64], &[f64]) {
+        (&self.q, &self.v)
+    }
+
+    /// The true model (for logging frames).
+    pub fn model(&self) -> &Model {
+        &self.truth
+    }
+
+    /// The current state.
+    pub fn state(&self) -> PlantState {
+        self.state
+    }
+
+    /// One control tick: press reference -> IK -> P-PI with τ_ff = τ_r + Jᵀ F_e (Eq. 27, F_e
+    /// the measured contact force `f_measured`) -> ABA substeps with contact as Jᵀ F.
+    pub fn tick(&mut self, cmd: &Command<f64>, f_measured: f64, dt: f64) -> Result<(), SimError> {
+        let n = self.q.len();
+        let [q_r, v_r, a_r] = &mut self.refs;
+        self.line.reference(
+            &self.truth,
+            (cmd.x_ref, cmd.v_ref, cmd.a_ref),
+            (q_r, v_r, a_r),
+        )?;
+        // The contact wrench on the brick, as a body force on the last body (body frame).
+        forward_kinematics(&self.truth, &mut self.data, q_r)?;
+        let r = self.data.kinematics.o_m_i[self.last_body].rotation;
+        let f_body = r.transpose() * (-self.axis * f_measured.max(0.0));
+        self.f_ext[self.last_body] = Force {
+            linear: f_body,
+            angular: self.brick_in_body.translation.cross(&f_body),
+        };
+        let reference = JointReference {
+            q: q_r,
+            v: v_r,
+            a: a_r,
+        };
+        let tau = self
+            .controller
+            .step(&self.q, &self.v, &reference, Some(&self.f_ext), dt)?;
+        let h = self.h;
+        for _ in 0..self.substeps {
+            // The press-axis row of the brick Jacobian: x-velocity per joint velocity.
+            {
+                let j = frame_jacobian(
+                    &self.truth,
+                    &mut self.data,
+                    &self.q,
+                    self.brick,
+                    JacobianFrame::World,
+                )?;
+                for (i, r) in self.axis_row.iter_mut().enumerate() {
+                    *r =
+                        self.axis.x * j[(0, i)] + self.axis.y * j[(1, i)] + self.axis.z * j[(2, i)];
+                }
+            }
+            let row = &self.axis_row;
+            let xdot: f64 = (0..n).map(|i| row[i] * self.v[i]).sum();
+            let p = frame_placement(&self.truth, &self.data, self.brick)?.translation;
+            let x = self.axis.dot(&(p - self.p_target));
+            let f = self.mortar.step(x - self.x_contact, xdot, h);
+            // Contact pushes the brick back along −axis: Jᵀ F with F = −f axis at the brick.
+            for i in 0..n {
+                self.applied[i] = tau[i] - row[i] * f;
+            }
+            let fr = friction(&self.truth, &mut self.data, &self.v, FRICTION_SMOOTHING)?;
+            for i in 0..n {
+                self.applied[i] -= fr[i];
+            }
+            let acc = aba(&self.truth, &mut self.data, &self.q, &self.v, &self.applied)?;
+            // Press-axis acceleration J q̈ (the J̇ q̇ term is negligible at press speeds).
+            let a_x: f64 = (0..n).map(|i| row[i] * acc[i]).sum();
+            for i in 0..n {
+                self.v[i] += acc[i] * h;
+                self.q[i] += self.v[i] * h;
+            }
+            self.state = PlantState {
+                x,
+                v: xdot,
+                a: a_x,
+                f_contact: f,
+            };
+        }
+        Ok(())
+    }
+}
+
+/// The joints that put the brick at press-axis position `x` (m) on `line`.
+fn joints_at(line: &PressLine, model: &Model, x: f64) -> Result<Vec<f64>, SimError> {
+    let mut l = line.clone();
+    let n = model.nv();
+    let (mut q, mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    l.reference(model, (x, 0.0, 0.0), (&mut q, &mut qd, &mut qdd))?;
+    Ok(q)
+}
+
+/// The static-pose payload calibration of the load cell (tool tilted by the wrist), returning
+/// the mass below the cell; an error if the poses cannot separate mass from bias.
+fn calibrate_tool(
+    cfg: &SimConfig,
+    brick: &BrickSpec,
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+) -> Result<f64, SimError> {
+    let cell = model.frame_id("load_cell")?;
+    let true_mass = arm::payload_below_cell();
+    let quiet = crate::config::SensorConfig {
+        faults: Vec::new(),
+        ..cfg.sensor.clone()
+    };
+    let mut sensor = LoadCell::new(&quiet, brick.stream(BrickStream::Calibration));
+    let mut poses = Vec::new();
+    for (k, tilt) in CALIBRATION_TILTS.iter().enumerate() {
+        let mut qt = q.to_vec();
+        qt[arm::TILT_JOINT] += tilt;
+        forward_kinematics(model, data, &qt)?;
+        let axis = frame_placement(model, data, cell)?.rotation * Vector3::z();
+        let g_along = model.gravity.dot(&axis);
+        // Static: the cell carries the tool's weight, read as compression positive along the axis.
+        let mut sum = 0.0;
+        for i in 0..CALIBRATION_SAMPLES {
+            sum += sensor.read(k as f64 + i as f64 * 1e-3, -true_mass * g_along);
+        }
+        poses.push((g_along, sum / CALIBRATION_SAMPLES as f64));
+    }
+    calibrate_payload(&poses)
+        .map(|(m, _)| m)
+        .ok_or(SimError::Scenario {
+            field: "sensor",
+            value: 0.0,
+            why: "payload calibration poses are degenerate",
+        })
+}

@@ -1,0 +1,25 @@
+//! The two press plants. Both measure x along the press axis from the target (x_d = 0, first
+//! contact at −(thickness − gap)) and integrate the plant's own mortar in the rate form of
+//! Eq. (30).
+
+mod arm;
+mod axis;
+
+pub use arm::{target_pose, ArmPlant, FRICTION_SMOOTHING, JOINT_BANDWIDTHS};
+pub use axis::AxisPlant;
+
+/// Gravity along the press axis (pointing down), m/s².
+pub const G_ALONG_AXIS: f64 = 9.81;
+
+/// The plant's state after a tick.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct PlantState {
+    /// Brick position on the press axis, m.
+    pub x: f64,
+    /// Brick velocity on the press axis, m/s.
+    pub v: f64,
+    /// Brick acceleration on the press axis, m/s².
+    pub a: f64,
+    /// True contact force, N.
+    pub f_contact: f64,
+}
