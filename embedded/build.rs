@@ -1,0 +1,12 @@
+//! Puts `memory.x` (the STM32F405's flash and RAM) where cortex-m-rt's `link.x` finds it.
+//! Only the thumbv7em link uses it; host builds of the library ignore it.
+
+use std::{env, fs, path::PathBuf};
+
+fn main() {
+    let out = PathBuf::from(env::var_os("OUT_DIR").expect("cargo sets OUT_DIR"));
+    fs::write(out.join("memory.x"), include_bytes!("memory.x")).expect("OUT_DIR is writable");
+    println!("cargo:rustc-link-search={}", out.display());
+    println!("cargo:rerun-if-changed=memory.x");
+    println!("cargo:rerun-if-changed=build.rs");
+}

@@ -1,0 +1,169 @@
+//! The measurement programme, run once per strategy: the press, its per-tick counts, the
+//! per-class counts, the hostile-input worst case and the stack high-water marks.
+//!
+//! It is written against [`Board`] (a counter plus stack painting), so the firmware runs it
+//! with SysTick under `-icount` and the host reference runs the very same code with
+//! [`NoCounter`], where every count is zero but every press result is real.
+
+use crate::classes::{Class, Probe, Sample, POOL};
+use crate::count::{count_step, step_once, Counter, NoCounter};
+use crate::hostile;
+use crate::press::{press, PressRecord, StrategyVisitor};
+use crate::report::{Report, StackUse, StrategyReport};
+use trowel_fpc::axis::PressSummary;
+use trowel_fpc::{Measurement, PressState, PressStrategy};
+
+/// Hostile inputs drawn per strategy (the 10⁴).
+pub const HOSTILE_INPUTS: u32 = 10_000;
+/// Seed of the hostile draws.
+pub const HOSTILE_SEED: u64 = 0x7207_e1f0_2025_0011;
+
+/// What a board offers the measurement: an instruction counter and a stack gauge.
+pub trait Board: Counter {
+    /// Runs `f` and returns its result, the bytes of stack it used below the caller's stack
+    /// pointer, and the bytes that were painted for the measurement.
+    fn stack_of<R>(&self, f: impl FnOnce() -> R) -> (R, u32, u32);
+}
+
+impl Board for NoCounter {
+    fn stack_of<R>(&self, f: impl FnOnce() -> R) -> (R, u32, u32) {
+        (f(), 0, 0)
+    }
+}
+
+/// Instructions of the float kernels the control step calls out of line on a Cortex-M4F.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Kernels {
+    /// `tanh` (libm's `tanhf`, through `expm1f`) at 0.3: the tanh law of Table 1.
+    pub tanh: u32,
+    /// `sqrt` (libm's `sqrtf`; the FPU's VSQRT is not used): v_fit and the trapezoid peak.
+    pub sqrt: u32,
+    /// `f32::max` (`fmaxf`; FPv4 has no VMAXNM): the guard's clamps.
+    pub max: u32,
+    /// One f32 division (VDIV, inline), for comparison.
+    pub div: u32,
+}
+
+/// Counts each kernel once on an opaque argument.
+pub fn kernels<C: Counter>(counter: &C) -> Kernels {
+    use core::hint::black_box;
+    use num_traits::Float;
+    let (x, y) = (black_box(0.3f32), black_box(3.2e-5f32));
+    Kernels {
+        tanh: counter.count(&mut || {
+            black_box(Float::tanh(black_box(x)));
+        }),
+        sqrt: counter.count(&mut || {
+            black_box(Float::sqrt(black_box(y)));
+        }),
+        max: counter.count(&mut || {
+            black_box(Float::max(black_box(x), black_box(y)));
+        }),
+        div: counter.count(&mut || {
+            black_box(black_box(x) / black_box(y));
+        }),
+    }
+}
+
+/// Whether two press summaries agree bit for bit in what the report keeps.
+fn same(a: &PressSummary<f32>, b: &PressSummary<f32>) -> bool {
+    a.f_max.to_bits() == b.f_max.to_bits()
+        && a.position_error.to_bits() == b.position_error.to_bits()
+        && a.ticks == b.ticks
+        && a.stage == b.stage
+}
+
+/// Room for the states the hostile draws start from: the probe's pool, one per class, the
+/// final state and a safe stop.
+const STATES: usize = POOL + Class::COUNT + 2;
+
+/// A [`StrategyVisitor`] that measures every strategy it is shown into a [`Report`].
+pub struct Measure<'a, B> {
+    board: &'a B,
+    hostile_inputs: u32,
+    next: usize,
+    /// What has been measured so far.
+    pub report: Report,
+}
+
+impl<'a, B: Board> Measure<'a, B> {
+    /// Measures on `board`, drawing `hostile_inputs` hostile inputs per strategy.
+    pub fn new(board: &'a B, hostile_inputs: u32) -> Self {
+        Self {
+            board,
+            hostile_inputs,
+            next: 0,
+            report: Report::default(),
+        }
+    }
+}
+
+impl<B: Board> StrategyVisitor for Measure<'_, B> {
+    fn visit<S: PressStrategy<f32>>(&mut self, name: &'static str, strategy: &S) {
+        let board = self.board;
+        // The press itself, uninstrumented: its result and its stack.
+        let (summary, press_stack, painted) = board.stack_of(|| press(strategy));
+        // The same press through the probe: per-tick counts and the states along the way.
+        let probe = Probe::new(strategy, board);
+        let probed = press(&probe);
+        let mut record = PressRecord::new(name, &summary);
+        (record.tick_max, record.tick_total) = probe.tick_counts();
+        let mut r = StrategyReport::new(record);
+        r.probe_agrees = same(&summary, &probed);
+
+        // The fault class as benches/src/lib.rs makes it: a NaN position on the initial state.
+        let fault: Sample = (
+            strategy.initial_state(),
+            Measurement {
+                x: f32::NAN,
+                f_c: 1.0,
+                dt: strategy.params().config().dt,
+            },
+        );
+        let mut states = [strategy.initial_state(); STATES];
+        let mut len = 0;
+        let mut push = |s: PressState<f32>| {
+            if let Some(slot) = states.get_mut(len) {
+                *slot = s;
+                len += 1;
+            }
+        };
+        probe.pool().for_each(&mut push);
+        for (class, slot) in Class::ALL.iter().zip(r.classes.iter_mut()) {
+            let sample = match class {
+                Class::Fault => Some(fault),
+                _ => probe.first(*class),
+            };
+            if let Some((mut state, m)) = sample {
+                push(state);
+                *slot = Some(count_step(board, strategy, &mut state, &m).1);
+            }
+        }
+        if let Some(last) = probe.last() {
+            push(last);
+        }
+        let (mut stopping, m) = fault;
+        step_once(strategy, &mut stopping, &m);
+        push(stopping);
+
+        let (hostile, hostile_stack, _) = board.stack_of(|| {
+            hostile::worst(
+                strategy,
+                states.get(..len).unwrap_or(&[]),
+                self.hostile_inputs,
+                HOSTILE_SEED,
+                board,
+            )
+        });
+        r.hostile = hostile;
+        r.stack = StackUse {
+            press: press_stack,
+            hostile: hostile_stack,
+            painted,
+        };
+        if let Some(slot) = self.report.strategies.get_mut(self.next) {
+            *slot = Some(r);
+        }
+        self.next += 1;
+    }
+}

@@ -1,0 +1,119 @@
+//! The Fig. 9 press that the firmware and the host reference both run, defined once.
+//!
+//! F_d = 8 N into 2.5 mm of the paper's mortar on the 1-D axis plant (perfect velocity
+//! tracking, rate-form mortar), at the paper's settings and a 1 kHz loop, in f32. The press
+//! loop is `trowel_fpc::axis::run_axis_press`, the one the f64 tests of Fig. 9 use. Strategies
+//! are handed to a [`StrategyVisitor`], so a new strategy is one more `visit` line in
+//! [`fig9_strategies`] and every measurement picks it up.
+
+use core::hint::black_box;
+use trowel_fpc::axis::{run_axis_press, AxisScenario, PressSummary};
+use trowel_fpc::{
+    ConstantVelocity, Feedback, FeedforwardPlayback, ParamError, PressConfig, PressParams,
+    PressStrategy, Real, Stage,
+};
+use trowel_mortar::plant::Rate;
+use trowel_mortar::Identified;
+
+/// Desired peak force of the press, N (Fig. 9 (a)).
+pub const F_D_N: f64 = 8.0;
+/// Mortar thickness under the brick, mm (one of Fig. 9 (a)'s 2.3-2.7 mm).
+pub const THICKNESS_MM: f64 = 2.5;
+/// Room in a report for this many strategies (three today, the adaptive one to come).
+pub const MAX_STRATEGIES: usize = 4;
+
+/// The axis scenario: [`THICKNESS_MM`] of mortar, the paper's 0.5 mm gap and 0.2 mm approach.
+pub fn scenario() -> AxisScenario<f32> {
+    // Opaque to the optimiser, so the firmware's panic proof covers every thickness.
+    AxisScenario::with_thickness(black_box(f32::lit(THICKNESS_MM * 1e-3)))
+}
+
+/// The paper's simulation settings (Sec. 3.4.2) with F_d = [`F_D_N`], validated.
+pub fn params() -> Result<PressParams<f32>, ParamError> {
+    let cfg = PressConfig {
+        f_d: f32::lit(F_D_N),
+        ..PressConfig::paper()
+    };
+    PressParams::new(black_box(cfg))
+}
+
+/// Receives each strategy of the press in turn, whatever its concrete type.
+pub trait StrategyVisitor {
+    /// Called once per strategy, in report order.
+    fn visit<S: PressStrategy<f32>>(&mut self, name: &'static str, strategy: &S);
+}
+
+/// Builds the strategies of Fig. 9 / Table 3 and hands each to `visitor`: the 1 mm/s baseline,
+/// feedforward playback planned for the nominal 2.3 mm (so it overshoots at 2.5 mm, as in the
+/// paper), and the force-position feedback controller (Table 1, Eq. 13-22).
+pub fn fig9_strategies<V: StrategyVisitor>(visitor: &mut V) -> Result<(), ParamError> {
+    let params = params()?;
+    let mortar = Identified::<f32>::paper();
+    let nominal = AxisScenario::<f32>::paper();
+    visitor.visit("constant", &ConstantVelocity::at_v0(params));
+    visitor.visit(
+        "feedforward",
+        &FeedforwardPlayback::new(params, &mortar, nominal.thickness, nominal.gap)?,
+    );
+    visitor.visit("feedback", &Feedback::new(params, mortar));
+    Ok(())
+}
+
+/// One press on the axis plant of [`scenario`], with the paper's mortar as the plant.
+pub fn press<S: PressStrategy<f32>>(strategy: &S) -> PressSummary<f32> {
+    let mut plant = Rate::new(Identified::<f32>::paper());
+    run_axis_press(strategy, &mut plant, &scenario(), |_| {})
+}
+
+/// What the report keeps of one press.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PressRecord {
+    /// The strategy's name.
+    pub name: &'static str,
+    /// Peak contact force F_max, N.
+    pub f_max: f32,
+    /// Final position minus x_d, m.
+    pub position_error: f32,
+    /// Control ticks (1 ms each) until rest.
+    pub ticks: u32,
+    /// Stage at the end (Done for a press that finished).
+    pub stage: Stage,
+    /// Whether a fault stopped the press.
+    pub faulted: bool,
+    /// Whether F_d was reported unreachable at activation.
+    pub unreachable: bool,
+    /// Most instructions one tick's `step` took (0 where nothing counts).
+    pub tick_max: u32,
+    /// Instructions of all ticks' `step` together.
+    pub tick_total: u32,
+}
+
+impl PressRecord {
+    /// The record of `summary`, before any instruction counts.
+    pub fn new(name: &'static str, summary: &PressSummary<f32>) -> Self {
+        Self {
+            name,
+            f_max: summary.f_max,
+            position_error: summary.position_error,
+            ticks: summary.ticks,
+            stage: summary.stage,
+            faulted: summary.fault.is_some(),
+            unreachable: summary.unreachable.is_some(),
+            tick_max: 0,
+            tick_total: 0,
+        }
+    }
+}
+
+/// The short name of a stage, as the report writes it.
+pub fn stage_name(stage: Stage) -> &'static str {
+    use trowel_fpc::Case;
+    match stage {
+        Stage::Approach => "approach",
+        Stage::Playback => "playback",
+        Stage::Regulating(Case::Case1) => "case1",
+        Stage::Regulating(Case::Case2) => "case2",
+        Stage::Done => "done",
+        Stage::SafeStop => "safe_stop",
+    }
+}
