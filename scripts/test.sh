@@ -48,8 +48,10 @@ PROPTEST_CASES="${PROPTEST_CASES:-100000}" cargo test --profile ci --locked -p t
 
 step "no_std core for thumbv7em-none-eabihf"
 cargo build --release --locked --target thumbv7em-none-eabihf -p trowel-mortar -p trowel-profile -p trowel-fpc
-(cd embedded && cargo build --release --locked --target thumbv7em-none-eabihf)
-(cd embedded && cargo clippy --release --locked --target thumbv7em-none-eabihf -- -D warnings)
+# >>> issue 11: the core as Cortex-M4F firmware under QEMU (run, counted, bit-compared with the
+# host) and the C ABI with its C example. Replaces the link-only build of embedded/.
+./scripts/test-firmware.sh
+# <<< issue 11
 
 step "benchmarks compile (they are run by hand: see docs/BENCHMARKS.md)"
 cargo bench --workspace --locked --no-run --profile ci

@@ -1,0 +1,51 @@
+#!/usr/bin/env bash
+# The microcontroller and C checks of scripts/test.sh (issue 11), callable alone:
+#   ./scripts/test-firmware.sh
+# 1. the firmware (embedded/): fmt, clippy for thumbv7em and for the host reference, the
+#    portable library's unit tests, then scripts/firmware.sh --check under QEMU with a timeout
+#    (firmware and host f32 presses bit for bit, timer calibration, worst step <= 1500
+#    instructions, flash < 32 KiB, stack < 2 KiB);
+# 2. the C ABI (bindings/c): the staticlib built with `no-panic` (the link of the C example
+#    fails if any entry point can unwind), the C example compiled with the system cc and
+#    compared byte for byte with the Rust run of the same press.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+step() { printf '\n==> %s\n' "$*"; }
+
+step "firmware: qemu-system-arm"
+if ! command -v qemu-system-arm >/dev/null; then
+  if command -v apt-get >/dev/null && [ "$(id -u)" = 0 ]; then
+    echo "installing qemu-system-arm for the Cortex-M4F firmware"
+    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq qemu-system-arm >/dev/null
+  else
+    echo "qemu-system-arm is missing and cannot be installed here: install it (e.g. sudo apt-get install qemu-system-arm)" >&2
+    exit 1
+  fi
+fi
+qemu-system-arm --version | head -n 1
+command -v rustup >/dev/null && { rustup target list --installed | grep -q '^thumbv7em-none-eabihf$' || rustup target add thumbv7em-none-eabihf; }
+HOST="$(rustc -vV | sed -n 's/^host: //p')"
+
+step "firmware: fmt, clippy (thumbv7em and host), library tests"
+(cd embedded && cargo fmt -- --check)
+(cd embedded && cargo clippy --release --locked --target thumbv7em-none-eabihf -- -D warnings)
+(cd embedded && cargo clippy --release --locked --target "$HOST" --lib --examples -- -D warnings)
+(cd embedded && cargo test --release --locked --target "$HOST" --lib)
+
+step "firmware: run under QEMU (netduinoplus2, -icount) and check against the host f32 run"
+mkdir -p target
+./scripts/firmware.sh --check >target/firmware.json
+cat target/firmware.json
+
+step "C ABI: staticlib with no-panic, the C example (cc -Wall -Wextra -Werror -std=c11) against Rust"
+cargo build --release --locked -p trowel-c --features no-panic --lib --example fig9_reference
+TARGET_DIR="${CARGO_TARGET_DIR:-$PWD/target}"
+cc -Wall -Wextra -Werror -std=c11 -O2 -Ibindings/c/include bindings/c/examples/fig9_press.c \
+  "$TARGET_DIR/release/libtrowel_c.a" -Wl,--gc-sections -lm -lpthread -ldl -o target/fig9_press
+target/fig9_press >target/fig9_press.c.txt
+"$TARGET_DIR/release/examples/fig9_reference" >target/fig9_press.rust.txt
+diff target/fig9_press.c.txt target/fig9_press.rust.txt ||
+  { echo "the C example and the Rust run of the Fig. 9 press differ" >&2; exit 1; }
+cat target/fig9_press.c.txt
+echo "C example and Rust agree bit for bit"
