@@ -39,12 +39,12 @@ mkdir -p target
 cat target/firmware.json
 
 step "C ABI: staticlib with no-panic, the C example (cc -Wall -Wextra -Werror -std=c11) against Rust"
-cargo build --release --locked -p trowel-c --features no-panic --lib --example fig9_reference
+cargo build --release --locked -p trowel-c --features no-panic --lib --bin fig9_reference
 TARGET_DIR="${CARGO_TARGET_DIR:-$PWD/target}"
 cc -Wall -Wextra -Werror -std=c11 -O2 -Ibindings/c/include bindings/c/examples/fig9_press.c \
   "$TARGET_DIR/release/libtrowel_c.a" -Wl,--gc-sections -lm -lpthread -ldl -o target/fig9_press
 target/fig9_press >target/fig9_press.c.txt
-"$TARGET_DIR/release/examples/fig9_reference" >target/fig9_press.rust.txt
+"$TARGET_DIR/release/fig9_reference" >target/fig9_press.rust.txt
 diff target/fig9_press.c.txt target/fig9_press.rust.txt ||
   { echo "the C example and the Rust run of the Fig. 9 press differ" >&2; exit 1; }
 cat target/fig9_press.c.txt

@@ -5,7 +5,7 @@
  * axis plant (perfect velocity tracking, rate-form mortar dF = (a v + b) dp, Eq. 30) is written
  * here in C, mirroring trowel_fpc::axis::run_axis_press. scripts/test-firmware.sh compiles it
  * with `cc -Wall -Wextra -Werror -std=c11` against the staticlib and compares its output with
- * the Rust run of the same press (examples/fig9_reference.rs): they must agree bit for bit. */
+ * the Rust run of the same press (src/bin/fig9_reference.rs): they must agree bit for bit. */
 #include <inttypes.h>
 #include <stdio.h>
 #include <string.h>

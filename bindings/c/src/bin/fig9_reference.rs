@@ -1,7 +1,8 @@
 //! The Rust side of the C example's test: the same Fig. 9 press (F_d = 8 N, 2.5 mm, f64)
 //! through `trowel_fpc::axis::run_axis_press`, printed in the format of
 //! `examples/fig9_press.c`, so `scripts/test-firmware.sh` can compare the two outputs byte for
-//! byte (`cargo run -p trowel-c --example fig9_reference`).
+//! byte (`cargo run -p trowel-c --bin fig9_reference`). A binary, not an example, so building
+//! it does not compile the dev-dependencies (cbindgen).
 
 use trowel_fpc::axis::{run_axis_press, AxisScenario};
 use trowel_fpc::{Feedback, PressConfig, PressParams, Stage};
