@@ -15,7 +15,7 @@ use trowel_sim::{CampaignSpec, Method};
 const POLL: Duration = Duration::from_millis(20);
 
 /// A campaign (Table 3): every method and force on `runs` bricks. Returns ``cells`` and
-/// ``presses``. `progress(done, total)` is called from the calling thread as presses finish;
+/// ``presses`` (and the ``scenario`` it ran on). `progress(done, total)` is called from the calling thread as presses finish;
 /// an exception it raises, or Ctrl-C, stops the campaign and propagates.
 #[pyfunction]
 #[pyo3(signature = (methods, forces, runs, progress=None, config=None, **scenario))]
@@ -81,6 +81,7 @@ pub fn campaign<'py>(
         cb.call1(py, (total, total))?;
     }
     let d = PyDict::new(py);
+    d.set_item("scenario", config.unwrap_or("default"))?;
     d.set_item("cells", to_py(py, &result.cells)?)?;
     d.set_item("presses", to_py(py, &result.presses)?)?;
     Ok(d)

@@ -49,10 +49,11 @@ pub fn matrix(x: &Matrix<'_>, cols: usize, what: &str) -> PyResult<Array2<f64>> 
     Ok(a.to_owned())
 }
 
-/// The scenario: the paper's (or `config`'s TOML file) with the keyword overrides on top.
+/// The scenario: the paper's, or `config` (a shipped scenario's name or a TOML file), with the
+/// keyword overrides on top.
 pub fn scenario(config: Option<&str>, overrides: Option<&Bound<'_, PyDict>>) -> PyResult<Scenario> {
     let base = match config {
-        Some(path) => Scenario::from_toml_file(std::path::Path::new(path)).map_err(sim)?,
+        Some(name_or_path) => Scenario::load(name_or_path).map_err(sim)?,
         None => Scenario::default(),
     };
     let mut map = serde_json::Map::new();

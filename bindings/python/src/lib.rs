@@ -33,10 +33,9 @@ fn _trowel(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(campaign::campaign, m)?)?;
     m.add_class::<robot::Robot>()?;
     m.add("PAPER", press::paper(py)?)?;
-    m.add(
-        "MAIN_JOB",
-        convert::to_py(py, &trowel_sim::CampaignSpec::paper())?,
-    )?;
+    let main_job = convert::to_py(py, &trowel_sim::CampaignSpec::paper())?;
+    main_job.set_item("scenario", trowel_sim::scenario::MAIN_JOB_SCENARIO)?;
+    m.add("MAIN_JOB", main_job)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("HAS_SDP", cfg!(feature = "sdp"))?;
     Ok(())

@@ -7,10 +7,11 @@ use crate::mortar::IdentifiedMortar;
 use numpy::{IntoPyArray, PyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use trowel_fpc::{Measurement, PressState, PressStrategy};
+use trowel_fpc::{Measurement, PressStrategy};
 use trowel_mortar::Identified;
 use trowel_profile::{PressLimits, TrapezoidProfile, Travel};
 use trowel_sim::press::StageName;
+use trowel_sim::strategy::StrategyState;
 use trowel_sim::{Method, Scenario, Strategy};
 
 /// [F_low, F_high] (Eq. 7) for a travel of thickness − gap, SI units.
@@ -126,7 +127,7 @@ pub fn feedforward(
 #[pyclass(module = "trowel._trowel")]
 pub struct PressController {
     strategy: Strategy,
-    state: PressState<f64>,
+    state: StrategyState,
     scenario: Scenario,
     force: f64,
 }
@@ -178,7 +179,7 @@ impl PressController {
     }
     #[getter]
     fn stage(&self) -> &'static str {
-        StageName::from(self.state.stage).as_str()
+        StageName::from(self.state.as_ref().stage).as_str()
     }
     /// Rebuilds a controller, and the state of its running press, from a pickle.
     #[staticmethod]

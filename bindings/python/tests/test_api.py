@@ -249,10 +249,12 @@ def test_a_progress_callbacks_exception_and_ctrl_c_stop_a_campaign():
 
 def test_campaign_returns_the_table_and_reports_progress():
     seen = []
-    res = trowel.campaign(["feedback", "constant"], [8.0], runs=4, progress=lambda d, t: seen.append((d, t)), plant="axis")
+    # The realistic scenario (the default): the adaptive regulator's bound of issue 10 is 0.5 %.
+    res = trowel.campaign(["adaptive", "constant"], [8.0], runs=4, progress=lambda d, t: seen.append((d, t)), plant="axis")
+    assert res["scenario"] == "realistic"
     cells = {c["method"]: c for c in res["cells"]}
-    assert cells["feedback"]["rel_error_mean_pct"] < 1.0
-    assert cells["constant"]["f_max_std_n"] > 3 * cells["feedback"]["f_max_std_n"]
+    assert cells["adaptive"]["rel_error_mean_pct"] < 0.5
+    assert cells["constant"]["f_max_std_n"] > 3 * cells["adaptive"]["f_max_std_n"]
     assert seen[-1] == (8, 8) and len(res["presses"]) == 8
 
 

@@ -56,9 +56,11 @@ pub enum Command {
 /// Scenario overrides shared by every command; each sets the scenario key of the same name.
 #[derive(Args, Clone)]
 pub struct Common {
-    /// Scenario file (TOML, keys as in scenarios/paper.toml); flags override it.
+    /// Scenario: a shipped one by name (paper, paper_experiment, realistic, faults) or a TOML
+    /// file (keys in scenarios/README.md); flags override it. Default: the paper's simulation
+    /// settings; for `campaign` and `sweep mismatch`, realistic.
     #[arg(long)]
-    pub config: Option<PathBuf>,
+    pub config: Option<String>,
     /// Nominal mortar thickness the plan uses, mm (paper 2.3).
     #[arg(long)]
     pub thickness_mm: Option<f64>,
@@ -146,8 +148,18 @@ pub struct CampaignArgs {
 
 #[derive(Args)]
 pub struct SweepArgs {
-    /// Which family: thickness (Fig. 9 a) or force (Fig. 9 b).
+    /// Which family: thickness (Fig. 9 a), force (Fig. 9 b) or mismatch (campaigns over the
+    /// mortar mismatch, 0-30 %).
     pub kind: SweepKind,
+    /// Methods (default: feedback for thickness and force; all four for mismatch).
+    #[arg(long, value_delimiter = ',')]
+    pub methods: Option<Vec<Method>>,
+    /// Desired peak force of the mismatch sweep, N (default 8).
+    #[arg(long)]
+    pub force_n: Option<f64>,
+    /// Bricks per method and mismatch level (default 20).
+    #[arg(long)]
+    pub runs: Option<usize>,
     #[command(flatten)]
     pub common: Common,
     #[command(flatten)]
@@ -171,11 +183,18 @@ pub struct WallArgs {
     pub force_n: f64,
 }
 
-/// The scenario: the file (or the defaults) with the flags on top.
+/// The scenario: `--config` (or the paper's settings) with the flags on top.
 pub fn scenario(c: &Common) -> Result<Scenario, SimError> {
-    let mut s = match &c.config {
-        Some(p) => Scenario::from_toml_file(p)?,
-        None => Scenario::default(),
+    scenario_or(c, None)
+}
+
+/// The scenario: `--config`, else the shipped `default_name` (or the paper's settings), with
+/// the flags on top.
+pub fn scenario_or(c: &Common, default_name: Option<&str>) -> Result<Scenario, SimError> {
+    let mut s = match (&c.config, default_name) {
+        (Some(p), _) => Scenario::load(p)?,
+        (None, Some(name)) => Scenario::named(name)?,
+        (None, None) => Scenario::default(),
     };
     let set = |slot: &mut f64, v: Option<f64>| {
         if let Some(x) = v {
@@ -193,4 +212,9 @@ pub fn scenario(c: &Common) -> Result<Scenario, SimError> {
     s.plant = c.plant.unwrap_or(s.plant);
     s.seed = c.seed.unwrap_or(s.seed);
     Ok(s)
+}
+
+/// The name a report gives the scenario it ran on.
+pub fn scenario_name(c: &Common, default_name: &str) -> String {
+    c.config.clone().unwrap_or_else(|| default_name.to_string())
 }

@@ -6,12 +6,21 @@
 mod args;
 mod render;
 
-use args::{scenario, CampaignArgs, Cli, Command, PressArgs, SweepArgs, WallArgs};
+use args::{
+    scenario, scenario_name, scenario_or, CampaignArgs, Cli, Command, PressArgs, SweepArgs,
+    WallArgs,
+};
 use clap::Parser;
 use std::process::ExitCode;
-use trowel_sim::report::{CampaignReport, FeedforwardReport, ReachReport, SweepReport, UrdfReport};
+use trowel_sim::report::{
+    CampaignReport, FeedforwardReport, MismatchReport, ReachReport, SweepReport, UrdfReport,
+    PAPER_TABLE3,
+};
 use trowel_sim::wall::{build_wall, Layout, WallSettings};
-use trowel_sim::{CampaignSpec, Method, PlantKind, SimError};
+use trowel_sim::{CampaignSpec, Method, MismatchSweep, PlantKind, SimError, SweepKind};
+
+/// The scenario the main job (campaigns and the mismatch sweep) runs on without `--config`.
+const STUDY_SCENARIO: &str = trowel_sim::scenario::MAIN_JOB_SCENARIO;
 
 fn press(a: &PressArgs) -> Result<(), SimError> {
     let mut s = scenario(&a.common)?;
@@ -26,7 +35,7 @@ fn press(a: &PressArgs) -> Result<(), SimError> {
 }
 
 fn campaign(a: &CampaignArgs) -> Result<(), SimError> {
-    let cfg = scenario(&a.common)?.to_si()?;
+    let cfg = scenario_or(&a.common, Some(STUDY_SCENARIO))?.to_si()?;
     let paper = CampaignSpec::paper();
     let spec = CampaignSpec {
         methods: a.methods.clone().unwrap_or(paper.methods),
@@ -56,10 +65,12 @@ fn campaign(a: &CampaignArgs) -> Result<(), SimError> {
     outputs.campaign(&cfg, &spec, &result)?;
     render::campaign(
         &CampaignReport {
+            scenario: scenario_name(&a.common, STUDY_SCENARIO),
             plant: cfg.plant(),
             runs: spec.runs,
             seed: cfg.seed(),
             cells: result.cells,
+            paper_table3: PAPER_TABLE3.to_vec(),
         },
         a.common.json,
     );
@@ -67,12 +78,62 @@ fn campaign(a: &CampaignArgs) -> Result<(), SimError> {
 }
 
 fn sweep(a: &SweepArgs) -> Result<(), SimError> {
+    if a.kind == SweepKind::Mismatch {
+        return mismatch_sweep(a);
+    }
     let cfg = scenario(&a.common)?.to_si()?;
     let outputs = render::Outputs::open(&a.out.mcap, &a.out.plot)?;
-    let sweep = trowel_sim::Sweep::of(a.kind, &cfg);
-    let runs = trowel_sim::run_sweep(&cfg, &sweep)?;
-    outputs.sweep(&sweep, &runs)?;
+    let family = trowel_sim::Sweep::of(a.kind, &cfg).ok_or(SimError::UnknownName {
+        what: "press family",
+        given: a.kind.name().into(),
+        known: "thickness, force",
+    })?;
+    let methods = a.methods.clone().unwrap_or(vec![family.method]);
+    let mut runs = Vec::new();
+    for method in methods {
+        let sweep = trowel_sim::Sweep {
+            method,
+            ..family.clone()
+        };
+        runs.extend(trowel_sim::run_sweep(&cfg, &sweep)?);
+    }
+    outputs.sweep(&family, &runs)?;
     render::sweep(&SweepReport::of(a.kind, &runs), a.common.json);
+    Ok(())
+}
+
+fn mismatch_sweep(a: &SweepArgs) -> Result<(), SimError> {
+    let cfg = scenario_or(&a.common, Some(STUDY_SCENARIO))?.to_si()?;
+    let paper = MismatchSweep::paper();
+    let sweep = MismatchSweep {
+        campaign: CampaignSpec {
+            methods: a.methods.clone().unwrap_or(paper.campaign.methods),
+            forces_n: a.force_n.map_or(paper.campaign.forces_n, |f| vec![f]),
+            runs: a.runs.unwrap_or(paper.campaign.runs),
+        },
+        ..paper
+    };
+    sweep.campaign.validate()?;
+    let outputs = render::Outputs::open(&None, &a.out.plot)?;
+    let bar = render::progress(
+        (sweep.campaign.presses() * sweep.levels.len()) as u64,
+        !a.common.json,
+    );
+    let progress = |done: usize, _: usize| {
+        bar.set_position(done as u64);
+        std::ops::ControlFlow::Continue(())
+    };
+    let levels = trowel_sim::run_mismatch_sweep(&cfg, &sweep, &progress)?;
+    bar.finish_and_clear();
+    let report = MismatchReport {
+        scenario: scenario_name(&a.common, STUDY_SCENARIO),
+        plant: cfg.plant(),
+        f_d_n: sweep.campaign.forces_n[0],
+        runs: sweep.campaign.runs,
+        levels,
+    };
+    outputs.mismatch(&report)?;
+    render::mismatch(&report, a.common.json);
     Ok(())
 }
 

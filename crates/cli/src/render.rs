@@ -7,13 +7,14 @@ use std::io::IsTerminal;
 use std::path::PathBuf;
 use trowel_sim::campaign::CampaignResult;
 use trowel_sim::log::{LogRate, McapLog};
-use trowel_sim::plot::{plot_campaign, plot_presses, plot_wall_forces, Series};
+use trowel_sim::plot::{plot_campaign, plot_mismatch, plot_presses, plot_wall_forces, Series};
 use trowel_sim::report::{
-    CampaignReport, FeedforwardReport, ReachReport, SweepReport, UrdfReport, WallReport,
+    CampaignReport, FeedforwardReport, MismatchReport, ReachReport, SweepReport, UrdfReport,
+    WallReport,
 };
 use trowel_sim::sweep::{Sweep, SweepRun};
 use trowel_sim::wall::{Layout, WallBuild};
-use trowel_sim::{CampaignSpec, PlantKind, PressRun, PressSummary, SimConfig, SimError};
+use trowel_sim::{CampaignSpec, Method, PlantKind, PressRun, PressSummary, SimConfig, SimError};
 
 fn json<T: Serialize>(value: &T) {
     println!("{}", serde_json::to_string(value).unwrap_or_default());
@@ -158,12 +159,25 @@ impl Outputs {
             let series: Vec<Series> = runs
                 .iter()
                 .map(|r| Series {
-                    label: format!("F_d {} N, {:.1} mm", r.point.f_d_n, r.point.thickness * 1e3),
+                    label: format!(
+                        "{} F_d {} N, {:.1} mm",
+                        r.run.summary.method,
+                        r.point.f_d_n,
+                        r.point.thickness * 1e3
+                    ),
                     trace: &r.run.trace,
                     f_d: r.point.f_d_n,
                 })
                 .collect();
             plot_presses(p, &sweep.title, &series)?;
+        }
+        Ok(())
+    }
+
+    /// A mismatch sweep: error and spread against the mismatch.
+    pub fn mismatch(self, report: &MismatchReport) -> Result<(), SimError> {
+        if let Some(p) = &self.plot {
+            plot_mismatch(p, report)?;
         }
         Ok(())
     }
@@ -249,13 +263,20 @@ pub fn press(s: &PressSummary, as_json: bool) {
     ]);
 }
 
-/// `trowel campaign`: the Table 3 comparison.
+/// `trowel campaign`: the Table 3 comparison, with the paper's numbers beside its rows.
 pub fn campaign(r: &CampaignReport, as_json: bool) {
     if as_json {
         return json(r);
     }
     println!(
-        "{:<12} {:>6} {:>6} {:>7} {:>12} {:>12} {:>12} {:>15} {:>14}",
+        "scenario {}, {} plant, {} bricks per row, seed {}; paper = Table 3 (real robot and mortar)",
+        r.scenario,
+        r.plant.name(),
+        r.runs,
+        r.seed
+    );
+    println!(
+        "{:<12} {:>6} {:>6} {:>7} {:>12} {:>12} {:>10} {:>15} {:>14} {:>11} {:>11}",
         "method",
         "F_d_N",
         "runs",
@@ -264,11 +285,14 @@ pub fn campaign(r: &CampaignReport, as_json: bool) {
         "F_max_std_N",
         "rel_err_%",
         "pos_err_mean_mm",
-        "pos_err_max_mm"
+        "pos_err_max_mm",
+        "paper_err_%",
+        "paper_std_N"
     );
     for c in &r.cells {
+        let paper = trowel_sim::report::paper_entry(c.method, c.f_d_n);
         println!(
-            "{:<12} {:>6.2} {:>6} {:>7} {:>12.4} {:>12.4} {:>12.3} {:>15.5} {:>14.5}",
+            "{:<12} {:>6.2} {:>6} {:>7} {:>12.4} {:>12.4} {:>10.3} {:>15.5} {:>14.5} {:>11} {:>11}",
             c.method.name(),
             c.f_d_n,
             c.runs,
@@ -277,12 +301,49 @@ pub fn campaign(r: &CampaignReport, as_json: bool) {
             c.f_max_std_n,
             c.rel_error_mean_pct,
             c.position_error_mean_mm,
-            c.position_error_max_mm
+            c.position_error_max_mm,
+            paper.map_or("".into(), |p| format!("{:.2}", p.rel_error_pct)),
+            paper.map_or("".into(), |p| format!("{:.4}", p.f_max_std_n)),
         );
+    }
+    if r.cells.iter().any(|c| c.method == Method::Constant) {
+        let (mean, std) = trowel_sim::report::PAPER_CONSTANT_BASELINE;
+        println!("paper, constant 1 mm/s: F_max_mean_N {mean:.4}, F_max_std_N {std:.4}");
     }
     let faults: usize = r.cells.iter().map(|c| c.faults).sum();
     if faults > 0 {
         println!("{faults} presses ended in a fault and are excluded");
+    }
+}
+
+/// `trowel sweep mismatch`: error and spread against the mortar mismatch.
+pub fn mismatch(r: &MismatchReport, as_json: bool) {
+    if as_json {
+        return json(r);
+    }
+    println!(
+        "scenario {}, {} plant, F_d {} N, {} bricks per cell",
+        r.scenario,
+        r.plant.name(),
+        r.f_d_n,
+        r.runs
+    );
+    println!(
+        "{:>10} {:<12} {:>7} {:>12} {:>12} {:>10}",
+        "mismatch_%", "method", "unreach", "F_max_mean_N", "F_max_std_N", "rel_err_%"
+    );
+    for level in &r.levels {
+        for c in &level.cells {
+            println!(
+                "{:>10.1} {:<12} {:>7} {:>12.4} {:>12.4} {:>10.3}",
+                level.mismatch_pct,
+                c.method.name(),
+                c.unreachable,
+                c.f_max_mean_n,
+                c.f_max_std_n,
+                c.rel_error_mean_pct
+            );
+        }
     }
 }
 
@@ -292,14 +353,19 @@ pub fn sweep(r: &SweepReport, as_json: bool) {
         return json(r);
     }
     println!(
-        "{:>8} {:>14} {:>10} {:>18} {:>10}",
-        "F_d_N", "thickness_mm", "f_max_n", "position_error_mm", "duration_s"
+        "{:<12} {:>8} {:>14} {:>10} {:>18} {:>10}",
+        "method", "F_d_N", "thickness_mm", "f_max_n", "position_error_mm", "duration_s"
     );
     for row in &r.runs {
         let s = &row.summary;
         println!(
-            "{:>8.2} {:>14.2} {:>10.4} {:>18.6} {:>10.3}",
-            row.f_d_n, row.thickness_mm, s.f_max_n, s.position_error_mm, s.duration_s
+            "{:<12} {:>8.2} {:>14.2} {:>10.4} {:>18.6} {:>10.3}",
+            s.method.name(),
+            row.f_d_n,
+            row.thickness_mm,
+            s.f_max_n,
+            s.position_error_mm,
+            s.duration_s
         );
     }
 }

@@ -98,7 +98,7 @@ where
         .to_f64_lossless()
         .clamp(0.0, u32::MAX as f64) as u32;
     let mut ticks = 0;
-    let mut stage = state.stage;
+    let mut stage = state.as_ref().stage;
     while ticks < max_ticks {
         let out = strategy.step(&mut state, &Measurement { x, f_c: f, dt });
         x = out.command.x_ref;
@@ -132,7 +132,7 @@ where
         duration: t - t_contact.unwrap_or(t),
         ticks,
         stage,
-        fault: state.fault,
-        unreachable: state.unreachable,
+        fault: state.as_ref().fault,
+        unreachable: state.as_ref().unreachable,
     }
 }

@@ -45,6 +45,12 @@ impl<T: Real> ConstantVelocity<T> {
 }
 
 impl<T: Real> PressStrategy<T> for ConstantVelocity<T> {
+    type State = PressState<T>;
+
+    fn initial_state(&self) -> PressState<T> {
+        PressState::approaching(self.params.config().v0)
+    }
+
     fn params(&self) -> &PressParams<T> {
         &self.params
     }

@@ -1,11 +1,12 @@
 //! The force-position feedback controller: Table 1 and Eq. (13-22).
 
 use crate::guard::Wish;
+use crate::predict::{Increments, Predict};
 use crate::{
     Case, Measurement, Output, PressParams, PressState, PressStrategy, Real, Stage, Unreachable,
 };
 use trowel_mortar::MortarModel;
-use trowel_profile::{f_hat_phase, reachability, Phase, PressLimits, Travel};
+use trowel_profile::{reachability, Phase, PressLimits, Travel};
 
 /// Force-position control (Sec. 2.3): approach at v0; once F_c exceeds the activation force,
 /// every tick estimates the peak force F_hat over the case's remaining profile (Eq. 18) and
@@ -36,36 +37,41 @@ impl<T: Real, M: MortarModel<T>> Feedback<T, M> {
     /// Activation: place the brick on the model from the force reading and report when F_d is
     /// outside what is reachable from here.
     fn activate(&self, state: &mut PressState<T>, m: &Measurement<T>) {
-        let cfg = self.params.config();
-        state.x_act = m.x;
-        state.p_act = self.model.penetration(m.f_c, state.v).unwrap_or(T::zero());
-        state.case1_latch = true;
-        let limits = PressLimits {
-            v0: state.v.max(T::min_positive_value()),
-            ..self.params.limits()
-        };
-        let travel = Travel {
-            p_start: state.p_act,
-            distance: (cfg.x_d - m.x).max(T::zero()),
-            f_start: m.f_c,
-        };
-        state.unreachable = match reachability(&self.model, &limits, &travel) {
-            Ok(reach) if reach.contains(cfg.f_d) => None,
-            Ok(reach) => Some(Unreachable {
-                desired: cfg.f_d,
-                low: reach.low,
-                high: reach.high,
-            }),
-            Err(_) => Some(Unreachable {
-                desired: cfg.f_d,
-                low: T::nan(),
-                high: T::nan(),
-            }),
-        };
+        activate(&self.params, &self.model, state, m);
     }
 }
 
+/// Activation (Table 1's start): the brick placed on `model` from the force reading, and a
+/// report when F_d is outside what the A_m trapezoid from here can reach (Eq. 7, 10).
+pub(crate) fn activate<T: Real, M: MortarModel<T>>(
+    params: &PressParams<T>,
+    model: &M,
+    state: &mut PressState<T>,
+    m: &Measurement<T>,
+) {
+    let cfg = params.config();
+    state.x_act = m.x;
+    state.p_act = model.penetration(m.f_c, state.v).unwrap_or(T::zero());
+    state.case1_latch = true;
+    let limits = PressLimits {
+        v0: state.v.max(T::min_positive_value()),
+        ..params.limits()
+    };
+    let travel = Travel {
+        p_start: state.p_act,
+        distance: (cfg.x_d - m.x).max(T::zero()),
+        f_start: m.f_c,
+    };
+    state.unreachable = Unreachable::verdict(cfg.f_d, reachability(model, &limits, &travel));
+}
+
 impl<T: Real, M: MortarModel<T>> PressStrategy<T> for Feedback<T, M> {
+    type State = PressState<T>;
+
+    fn initial_state(&self) -> PressState<T> {
+        PressState::approaching(self.params.config().v0)
+    }
+
     fn params(&self) -> &PressParams<T> {
         &self.params
     }
@@ -77,14 +83,7 @@ impl<T: Real, M: MortarModel<T>> PressStrategy<T> for Feedback<T, M> {
         let cfg = self.params.config();
         if state.stage == Stage::Approach {
             if !(m.f_c > cfg.f_activation) {
-                let wish = Wish {
-                    stage: Stage::Approach,
-                    v: cfg.v0,
-                    v_floor: T::zero(),
-                    f_hat: None,
-                    x_b: None,
-                };
-                return self.params.finish(state, m, wish);
+                return self.params.finish(state, m, Wish::approach(cfg.v0));
             }
             // The activation tick only places the brick on the model and checks reachability,
             // holding v_c; regulation starts on the next tick. That costs 1 ms of reaction and
@@ -101,66 +100,128 @@ impl<T: Real, M: MortarModel<T>> PressStrategy<T> for Feedback<T, M> {
             out.unreachable = state.unreachable;
             return out;
         }
-        let two = T::lit(2.0);
-        let delta_x = cfg.x_d - m.x;
-        // A zero speed would make the cruise time infinite; the smallest positive one keeps the
-        // phase lengths finite and the integrals exact in the limit.
-        let v = state.v.max(T::min_positive_value());
-        let p_c = state.p_act + (m.x - state.x_act);
-        let (inv_a_r, inv_k_f) = (self.params.inv_a_r, self.params.inv_k_f);
-        let x_b = v * v * inv_a_r * T::lit(0.5);
-        let wish = if !(delta_x > T::zero()) {
-            Wish {
-                stage: Stage::Regulating(Case::Case2),
-                v: T::zero(),
-                v_floor: T::zero(),
-                f_hat: Some(m.f_c),
-                x_b: Some(x_b),
-            }
-        } else if x_b <= delta_x && state.case1_latch {
-            // Case 1 (Fig. 3a): cruise at v_c for Δx − x_b, then brake at A_r.
-            let cruise = Phase {
-                p0: p_c,
-                v0: v,
-                accel: T::zero(),
-                duration: (delta_x - x_b) / v,
-            };
-            let brake = Phase {
-                p0: p_c + delta_x - x_b,
-                v0: v,
-                accel: -cfg.a_r,
-                duration: v / cfg.a_r,
-            };
-            let f_hat =
-                m.f_c + f_hat_phase(&self.model, &cruise) + f_hat_phase(&self.model, &brake);
-            let a_n = -cfg.a_r * ((f_hat - cfg.f_d) * inv_k_f).tanh();
-            Wish {
-                stage: Stage::Regulating(Case::Case1),
-                v: state.v + a_n * m.dt,
-                v_floor: cfg.v_min,
-                f_hat: Some(f_hat),
-                x_b: Some(x_b),
-            }
-        } else {
-            // Case 2 (Fig. 3b): brake at A_0 = −v_c²/(2Δx) (Eq. 21); the latch never returns to Case 1.
-            state.case1_latch = false;
-            let a_0 = -v * v / (two * delta_x);
-            let brake = Phase {
-                p0: p_c,
-                v0: v,
-                accel: a_0,
-                duration: two * delta_x / v,
-            };
-            let f_hat = m.f_c + f_hat_phase(&self.model, &brake);
-            let a_n = a_0 + (-cfg.a_m - a_0) * ((f_hat - cfg.f_d) * inv_k_f).tanh();
-            Wish {
-                stage: Stage::Regulating(Case::Case2),
-                v: state.v + a_n * m.dt,
-                v_floor: cfg.v_creep,
-                f_hat: Some(f_hat),
-                x_b: Some(x_b),
-            }
-        };
+        let wish = regulate(
+            &self.params,
+            state,
+            m,
+            &Estimate {
+                force: m.f_c,
+                peak: None,
+                predict: &Increments(&self.model),
+                speed_up: cfg.a_r,
+                inv_k_f: self.params.inv_k_f,
+            },
+        );
         self.params.finish(state, m, wish)
+    }
+}
+
+/// What the regulator of Table 1 works from in one tick.
+pub(crate) struct Estimate<'a, T: Real, P: Predict<T>> {
+    /// The contact force now: the reading (the paper) or the estimator's (adaptive).
+    pub force: P::Force,
+    /// The highest force of the press so far, N, when the peak must not be exceeded again.
+    pub peak: Option<T>,
+    /// How the force over the remaining profile is predicted.
+    pub predict: &'a P,
+    /// Largest acceleration of Case 1 when F_hat is below F_d, m/s² (A_r in the paper).
+    pub speed_up: T,
+    /// 1/k_f of the tanh law, 1/N.
+    pub inv_k_f: T,
+}
+
+/// One tick of Table 1 after activation: F_hat (Eq. 18) over the case's remaining profile, and
+/// A_n from the tanh law of the case.
+pub(crate) fn regulate<T: Real, P: Predict<T>>(
+    params: &PressParams<T>,
+    state: &mut PressState<T>,
+    m: &Measurement<T>,
+    e: &Estimate<'_, T, P>,
+) -> Wish<T> {
+    let cfg = params.config();
+    let two = T::lit(2.0);
+    let delta_x = cfg.x_d - m.x;
+    // A zero speed would make the cruise time infinite; the smallest positive one keeps the
+    // phase lengths finite and the integrals exact in the limit.
+    let v = state.v.max(T::min_positive_value());
+    let p_c = state.p_act + (m.x - state.x_act);
+    let (inv_a_r, inv_k_f) = (params.inv_a_r, e.inv_k_f);
+    let x_b = v * v * inv_a_r * T::lit(0.5);
+    if !(delta_x > T::zero()) {
+        Wish {
+            stage: Stage::Regulating(Case::Case2),
+            v: T::zero(),
+            v_floor: T::zero(),
+            f_hat: Some(e.predict.total(&e.force)),
+            x_b: Some(x_b),
+        }
+    } else if x_b <= delta_x && state.case1_latch {
+        // Case 1 (Fig. 3a): cruise at v_c for Δx − x_b, then brake at A_r.
+        let cruise = Phase {
+            p0: p_c,
+            v0: v,
+            accel: T::zero(),
+            duration: (delta_x - x_b) / v,
+        };
+        let brake = Phase {
+            p0: p_c + delta_x - x_b,
+            v0: v,
+            accel: -cfg.a_r,
+            duration: v / cfg.a_r,
+        };
+        let after_cruise = e.predict.advance(&cruise, e.force);
+        let after_brake = e.predict.advance(&brake, after_cruise);
+        // With relaxation the force can fall while the brick brakes slowly: the higher end.
+        let f_hat = peak_aware(
+            e,
+            e.predict
+                .total(&after_cruise)
+                .max(e.predict.total(&after_brake)),
+        );
+        let t = ((f_hat - cfg.f_d) * inv_k_f).tanh();
+        // Table 1 with the sign that slows down when F_hat > F_d; below F_d it may speed up
+        // at up to `speed_up`.
+        let a_n = if t > T::zero() {
+            -cfg.a_r * t
+        } else {
+            -e.speed_up * t
+        };
+        Wish {
+            stage: Stage::Regulating(Case::Case1),
+            v: state.v + a_n * m.dt,
+            v_floor: cfg.v_min,
+            f_hat: Some(f_hat),
+            x_b: Some(x_b),
+        }
+    } else {
+        // Case 2 (Fig. 3b): brake at A_0 = −v_c²/(2Δx) (Eq. 21); the latch never returns to Case 1.
+        state.case1_latch = false;
+        let a_0 = -v * v / (two * delta_x);
+        let brake = Phase {
+            p0: p_c,
+            v0: v,
+            accel: a_0,
+            duration: two * delta_x / v,
+        };
+        let f_hat = peak_aware(e, e.predict.total(&e.predict.advance(&brake, e.force)));
+        let a_n = a_0 + (-cfg.a_m - a_0) * ((f_hat - cfg.f_d) * inv_k_f).tanh();
+        Wish {
+            stage: Stage::Regulating(Case::Case2),
+            v: state.v + a_n * m.dt,
+            v_floor: cfg.v_creep,
+            f_hat: Some(f_hat),
+            x_b: Some(x_b),
+        }
+    }
+}
+
+/// The peak force the press will reach: the estimate at the end of the remaining profile, or
+/// the press's peak so far when that is higher (a relaxing mortar falls below its peak, and
+/// the regulator must not read the fall as room to push again).
+#[inline]
+fn peak_aware<T: Real, P: Predict<T>>(e: &Estimate<'_, T, P>, predicted: T) -> T {
+    match e.peak {
+        Some(p) if p > predicted => p,
+        _ => predicted,
     }
 }

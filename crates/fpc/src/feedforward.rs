@@ -3,9 +3,10 @@
 use crate::guard::Wish;
 use crate::{
     Command, Measurement, Output, ParamError, PressParams, PressState, PressStrategy, Real, Stage,
+    Unreachable,
 };
 use trowel_mortar::MortarModel;
-use trowel_profile::{feedforward, Feedforward, Travel};
+use trowel_profile::{feedforward, reachability, Feedforward, Travel};
 
 /// Approaches at v0 to the nominal contact point x_0 = x_d − (thickness − gap), then plays the
 /// trapezoid solved for F_d. It is open loop in force: when the real mortar is thicker or
@@ -15,6 +16,7 @@ pub struct FeedforwardPlayback<T> {
     params: PressParams<T>,
     plan: Feedforward<T>,
     x_0: T,
+    unreachable: Option<Unreachable<T>>,
 }
 
 impl<T: Real> FeedforwardPlayback<T> {
@@ -32,6 +34,36 @@ impl<T: Real> FeedforwardPlayback<T> {
             x_0: params.config().x_d - travel.distance,
             params,
             plan,
+            unreachable: None,
+        })
+    }
+
+    /// As [`Self::new`], but when F_d is outside the nominal reachable range (Eq. 10) it plans
+    /// the nearest end of that range and reports F_d as unreachable when playback starts, so
+    /// a campaign still presses and counts the brick.
+    pub fn nearest<M: MortarModel<T>>(
+        params: PressParams<T>,
+        model: &M,
+        thickness: T,
+        gap: T,
+    ) -> Result<Self, ParamError> {
+        let travel = Travel::from_contact(thickness, gap)?;
+        let reach = reachability(model, &params.limits(), &travel)?;
+        let f_d = params.config().f_d;
+        if reach.contains(f_d) {
+            return Self::new(params, model, thickness, gap);
+        }
+        let nearest = f_d.max(reach.low).min(reach.high);
+        let plan = feedforward(model, &params.limits(), &travel, nearest)?;
+        Ok(Self {
+            x_0: params.config().x_d - travel.distance,
+            params,
+            plan,
+            unreachable: Some(Unreachable {
+                desired: f_d,
+                low: reach.low,
+                high: reach.high,
+            }),
         })
     }
 
@@ -47,6 +79,12 @@ impl<T: Real> FeedforwardPlayback<T> {
 }
 
 impl<T: Real> PressStrategy<T> for FeedforwardPlayback<T> {
+    type State = PressState<T>;
+
+    fn initial_state(&self) -> PressState<T> {
+        PressState::approaching(self.params.config().v0)
+    }
+
     fn params(&self) -> &PressParams<T> {
         &self.params
     }
@@ -58,17 +96,11 @@ impl<T: Real> PressStrategy<T> for FeedforwardPlayback<T> {
         let cfg = self.params.config();
         if state.stage == Stage::Approach {
             if m.x < self.x_0 {
-                let wish = Wish {
-                    stage: Stage::Approach,
-                    v: cfg.v0,
-                    v_floor: T::zero(),
-                    f_hat: None,
-                    x_b: None,
-                };
-                return self.params.finish(state, m, wish);
+                return self.params.finish(state, m, Wish::approach(cfg.v0));
             }
             // The approach runs at v0, the profile's own start speed: join it where x_c is.
             state.t = (m.x - self.x_0) / cfg.v0;
+            state.unreachable = self.unreachable;
         }
         state.t = state.t + m.dt;
         let profile = &self.plan.profile;
@@ -78,8 +110,14 @@ impl<T: Real> PressStrategy<T> for FeedforwardPlayback<T> {
             v_ref: s.v,
             a_ref: s.a,
         };
-        self.params
-            .playback(state, m, command, state.t >= profile.duration())
+        let joined = state.stage == Stage::Approach;
+        let mut out = self
+            .params
+            .playback(state, m, command, state.t >= profile.duration());
+        if joined {
+            out.unreachable = self.unreachable;
+        }
+        out
     }
 }
 

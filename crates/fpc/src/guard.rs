@@ -17,8 +17,21 @@ pub(crate) struct Wish<T> {
     pub x_b: Option<T>,
 }
 
+impl<T: Real> Wish<T> {
+    /// Keep approaching at `v0`: no regulation, no diagnostics.
+    pub fn approach(v0: T) -> Self {
+        Self {
+            stage: Stage::Approach,
+            v: v0,
+            v_floor: T::zero(),
+            f_hat: None,
+            x_b: None,
+        }
+    }
+}
+
 impl<T: Real> PressParams<T> {
-    fn screen(&self, m: &Measurement<T>) -> Option<Fault> {
+    fn screen(&self, m: &Measurement<T>, check_force: bool) -> Option<Fault> {
         let cfg = self.config();
         if !(m.dt > T::zero() && m.dt <= cfg.dt * T::lit(10.0)) {
             return Some(Fault::BadDt(m.dt.to_f64_lossless()));
@@ -29,7 +42,7 @@ impl<T: Real> PressParams<T> {
         if !m.f_c.is_finite() {
             return Some(Fault::NonFinite(Signal::Force));
         }
-        if m.f_c > cfg.f_abort {
+        if check_force && m.f_c > cfg.f_abort {
             return Some(Fault::OverForce {
                 force: m.f_c.to_f64_lossless(),
                 limit: cfg.f_abort.to_f64_lossless(),
@@ -45,7 +58,18 @@ impl<T: Real> PressParams<T> {
         state: &mut PressState<T>,
         m: &Measurement<T>,
     ) -> Result<(), Output<T>> {
-        if let Some(fault) = self.screen(m) {
+        self.pre_step_with(state, m, true)
+    }
+
+    /// [`Self::pre_step`], with the over-force abort left to the strategy when `check_force`
+    /// is false (the adaptive strategy debounces it).
+    pub(crate) fn pre_step_with(
+        &self,
+        state: &mut PressState<T>,
+        m: &Measurement<T>,
+        check_force: bool,
+    ) -> Result<(), Output<T>> {
+        if let Some(fault) = self.screen(m, check_force) {
             if state.fault.is_none() {
                 state.fault = Some(fault);
             }
@@ -65,6 +89,21 @@ impl<T: Real> PressParams<T> {
             }
             _ => Ok(()),
         }
+    }
+
+    /// Latches `fault` and brakes to a safe stop: what a strategy's own check (a debounced
+    /// abort) calls.
+    pub(crate) fn abort(
+        &self,
+        state: &mut PressState<T>,
+        m: &Measurement<T>,
+        fault: Fault,
+    ) -> Output<T> {
+        if state.fault.is_none() {
+            state.fault = Some(fault);
+        }
+        state.stage = Stage::SafeStop;
+        self.safe_stop(state, m)
     }
 
     /// Brakes at A_m from the last commanded velocity to rest, from the last finite position.

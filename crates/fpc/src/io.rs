@@ -121,6 +121,26 @@ pub struct Unreachable<T> {
     pub high: T,
 }
 
+impl<T: Real> Unreachable<T> {
+    /// The verdict on F_d = `desired` from a reachable range (Eq. 10): `None` inside it, the
+    /// range outside it, and NaN ends when no range exists (the press cannot stop in time).
+    pub fn verdict<E>(desired: T, reach: Result<trowel_profile::Reach<T>, E>) -> Option<Self> {
+        match reach {
+            Ok(r) if r.contains(desired) => None,
+            Ok(r) => Some(Self {
+                desired,
+                low: r.low,
+                high: r.high,
+            }),
+            Err(_) => Some(Self {
+                desired,
+                low: T::nan(),
+                high: T::nan(),
+            }),
+        }
+    }
+}
+
 /// Everything one tick decided, for the joint controller and for the log.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Output<T> {
@@ -165,6 +185,18 @@ pub struct PressState<T> {
     pub unreachable: Option<Unreachable<T>>,
     /// The reference held once the press is done, m.
     pub x_hold: T,
+}
+
+impl<T> AsRef<PressState<T>> for PressState<T> {
+    fn as_ref(&self) -> &PressState<T> {
+        self
+    }
+}
+
+impl<T> AsMut<PressState<T>> for PressState<T> {
+    fn as_mut(&mut self) -> &mut PressState<T> {
+        self
+    }
 }
 
 impl<T: Real> PressState<T> {

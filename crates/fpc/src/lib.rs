@@ -16,9 +16,9 @@
 //! assert!(out.command.v_ref > 0.0);
 //! ```
 //!
-//! Three strategies implement [`PressStrategy`]: [`ConstantVelocity`] (the 1 mm/s baseline),
-//! [`FeedforwardPlayback`] of a solved profile (Eq. 11-12), and the force-position [`Feedback`]
-//! controller. They share one guard (`guard.rs`): velocity and acceleration clamps, the landing
+//! Four strategies implement [`PressStrategy`]: [`ConstantVelocity`] (the 1 mm/s baseline),
+//! [`FeedforwardPlayback`] of a solved profile (Eq. 11-12), the force-position [`Feedback`]
+//! controller, and [`Adaptive`], the same regulator on an online mortar estimate. They share one guard (`guard.rs`): velocity and acceleration clamps, the landing
 //! on x_d without overshoot, the over-force abort and the safe stop on faults.
 //!
 //! Axis convention: x grows in the pressing direction, so the distance left is Δx = x_d − x_c
@@ -30,14 +30,19 @@
 #[cfg(test)]
 extern crate std;
 
+mod adaptive;
 pub mod axis;
 mod constant;
+pub mod estimator;
 mod feedback;
 mod feedforward;
+pub mod filter;
 mod guard;
 mod io;
 mod params;
+mod predict;
 
+pub use adaptive::{Adaptive, AdaptiveConfig, AdaptiveState};
 pub use constant::ConstantVelocity;
 pub use feedback::Feedback;
 pub use feedforward::FeedforwardPlayback;
@@ -47,12 +52,13 @@ pub use trowel_mortar::{MortarModel, Real};
 
 /// A press strategy: immutable validated parameters in `self`, small `Copy` state outside.
 pub trait PressStrategy<T: Real> {
+    /// What the strategy carries from tick to tick: [`PressState`] itself, or a state that
+    /// contains it (the adaptive strategy's estimator), readable through `AsRef`.
+    type State: Copy + core::fmt::Debug + AsRef<PressState<T>> + AsMut<PressState<T>>;
     /// The state before the first tick: approaching at v0, not in contact.
-    fn initial_state(&self) -> PressState<T> {
-        PressState::approaching(self.params().config().v0)
-    }
+    fn initial_state(&self) -> Self::State;
     /// One control tick (O(1), no allocation, no panic): reads `m`, advances `state`.
-    fn step(&self, state: &mut PressState<T>, m: &Measurement<T>) -> Output<T>;
+    fn step(&self, state: &mut Self::State, m: &Measurement<T>) -> Output<T>;
     /// The validated parameters (target x_d, limits, period) this strategy runs with.
     fn params(&self) -> &PressParams<T>;
 }

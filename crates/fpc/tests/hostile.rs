@@ -6,8 +6,8 @@
 
 use proptest::prelude::*;
 use trowel_fpc::{
-    ConstantVelocity, Feedback, FeedforwardPlayback, Measurement, PressConfig, PressParams,
-    PressStrategy, Real, Stage,
+    Adaptive, AdaptiveConfig, ConstantVelocity, Feedback, FeedforwardPlayback, Measurement,
+    PressConfig, PressParams, PressStrategy, Real, Stage,
 };
 use trowel_mortar::Identified;
 
@@ -57,7 +57,8 @@ fn check<T: Real>(
         "v_ref {:?} outside [0, v_max]",
         c.v_ref
     );
-    let slack = T::one() + T::lit(1e-9);
+    // f32 rounds (v − v_prev)/δt at a few ulps; f64 holds to 1e-9.
+    let slack = T::one() + T::lit(1e-9).max(T::epsilon() * T::lit(64.0));
     prop_assert!(
         c.a_ref.abs() <= cfg.a_m * slack,
         "a_ref {:?} beyond A_m for {m:?}",
@@ -66,7 +67,8 @@ fn check<T: Real>(
     let dt_ok = m.dt > T::zero() && m.dt <= cfg.dt * T::lit(10.0);
     let dt = if dt_ok { m.dt } else { cfg.dt };
     prop_assert!(
-        (c.v_ref - v_prev).abs() <= cfg.a_m * dt * slack + T::lit(1e-15),
+        (c.v_ref - v_prev).abs()
+            <= cfg.a_m * dt * slack + T::lit(1e-15) + v_prev.abs() * T::epsilon() * T::lit(4.0),
         "velocity jump {v_prev:?} -> {:?}",
         c.v_ref
     );
@@ -76,6 +78,10 @@ fn check<T: Real>(
     if out.fault.is_some() {
         prop_assert_eq!(out.stage, Stage::SafeStop);
     }
+    prop_assert!(
+        out.f_hat.is_none_or(|f| f.is_finite()) && out.x_b.is_none_or(|x| x.is_finite()),
+        "non-finite diagnostics {out:?} for {m:?}"
+    );
     Ok(())
 }
 
@@ -83,11 +89,68 @@ fn run<S: PressStrategy<f64>>(s: &S, seq: &[Measurement<f64>]) -> Result<(), Tes
     let cfg = s.params().config();
     let mut state = s.initial_state();
     for m in seq {
-        let v_prev = state.v;
+        let v_prev = state.as_ref().v;
         let out = s.step(&mut state, m);
         check(cfg, v_prev, m, &out)?;
-        prop_assert_eq!(state.v, out.command.v_ref);
+        prop_assert_eq!(state.as_ref().v, out.command.v_ref);
     }
+    Ok(())
+}
+
+/// The adaptive strategy told of a 100 Hz load cell behind a 50 Hz filter and 2 ms of delay.
+fn adaptive<T: Real>(guard: bool) -> Adaptive<T> {
+    let params = PressParams::new(PressConfig {
+        overshoot_guard: guard,
+        ..PressConfig::paper()
+    })
+    .unwrap();
+    let cfg = AdaptiveConfig {
+        sensor_delay: T::lit(2e-3),
+        sensor_filter_hz: T::lit(50.0),
+        sensor_rate_hz: T::lit(100.0),
+        ..AdaptiveConfig::for_period(T::lit(1e-3))
+    };
+    Adaptive::new(params, Identified::paper(), cfg).unwrap()
+}
+
+/// A whole press on a rate-form plant whose mortar is `scale` times the model, with a hostile
+/// reading replacing the true one on every tick in `bad` (and noise on the others): every tick
+/// within the limits, and the press ends at rest (done, or a safe stop after a fault).
+fn whole_press<T: Real, S: PressStrategy<T>>(
+    s: &S,
+    scale: (f64, f64),
+    thickness: f64,
+    bad: &[(usize, f64)],
+) -> Result<(), TestCaseError> {
+    let cfg = *s.params().config();
+    let mut state = s.initial_state();
+    let (a, b) = (3.05e5 * scale.0, 3.25e3 * scale.1);
+    let x_contact = -(thickness - 0.5e-3);
+    let (mut x, mut f, mut v) = (x_contact - 0.2e-3, 0.0f64, 0.0f64);
+    for k in 0..40_000 {
+        let reading = bad
+            .iter()
+            .find(|(at, _)| *at == k)
+            .map_or(f + 0.01 * ((k * 7919 % 13) as f64 - 6.0) / 6.0, |(_, r)| *r);
+        let m = Measurement {
+            x: T::lit(x),
+            f_c: T::lit(reading),
+            dt: cfg.dt,
+        };
+        let v_prev = state.as_ref().v;
+        let out = s.step(&mut state, &m);
+        check(&cfg, v_prev, &m, &out)?;
+        let x_new = out.command.x_ref.to_f64_lossless();
+        v = out.command.v_ref.to_f64_lossless();
+        if x_new > x_contact {
+            f += (a * v + b) * (x_new - x.max(x_contact));
+        }
+        x = x_new;
+        if matches!(out.stage, Stage::Done | Stage::SafeStop) && v == 0.0 {
+            return Ok(());
+        }
+    }
+    prop_assert!(false, "the press did not end: v = {v}, x = {x}");
     Ok(())
 }
 
@@ -117,6 +180,24 @@ proptest! {
     #[test]
     fn constant_survives_hostile_sequences(seq in prop::collection::vec(measurement(), 1..40)) {
         run(&ConstantVelocity::at_v0(params(true)), &seq)?;
+    }
+
+    #[test]
+    fn adaptive_survives_hostile_sequences(seq in prop::collection::vec(measurement(), 1..40), guard in any::<bool>()) {
+        run(&adaptive::<f64>(guard), &seq)?;
+    }
+
+    /// Whole presses, not only first ticks: random mortar (±40 %) and thickness, hostile
+    /// readings at random ticks, in f64 and f32, for the adaptive strategy and the paper's.
+    #[test]
+    fn whole_presses_stay_within_the_limits(
+        sa in 0.6..1.4f64, sb in 0.6..1.4f64, thickness in 1.0e-3..4.0e-3f64,
+        bad in prop::collection::vec((0usize..4000, hostile_f64()), 0..6),
+        guard in any::<bool>(),
+    ) {
+        whole_press(&adaptive::<f64>(guard), (sa, sb), thickness, &bad)?;
+        whole_press(&adaptive::<f32>(guard), (sa, sb), thickness, &bad)?;
+        whole_press(&Feedback::new(params(guard), Identified::paper()), (sa, sb), thickness, &bad)?;
     }
 
     /// A plausible press (contact force rising with penetration) interrupted by one hostile

@@ -218,6 +218,44 @@ fn cholesky_solve<T: Real, const N: usize>(a: &mut [[T; N]; N], mut b: [T; N]) -
     Some(b)
 }
 
+/// One recursive least-squares step with forgetting on (θ, P) in place: the gain
+/// k = P φ / (λ + φᵀ P φ), θ ← θ + k (y − φᵀ θ), P ← (P − P φ φᵀ P / (λ + φᵀ P φ)) / λ, with
+/// `inv_lambda` = 1/λ given so the step multiplies instead of dividing. Returns the prior
+/// residual y − φᵀ θ. The caller checks that φ and y are finite; P stays symmetric.
+#[inline]
+pub fn rls_step<T: Real, const N: usize>(
+    theta: &mut [T; N],
+    p: &mut [[T; N]; N],
+    inv_lambda: T,
+    phi: &[T; N],
+    y: T,
+) -> T {
+    let mut pphi = [T::zero(); N];
+    for i in 0..N {
+        for j in 0..N {
+            pphi[i] = pphi[i] + p[i][j] * phi[j];
+        }
+    }
+    let mut denom = T::one() / inv_lambda;
+    let mut pred = T::zero();
+    for i in 0..N {
+        denom = denom + phi[i] * pphi[i];
+        pred = pred + phi[i] * theta[i];
+    }
+    let inv_denom = T::one() / denom;
+    let residual = y - pred;
+    for i in 0..N {
+        theta[i] = theta[i] + pphi[i] * inv_denom * residual;
+    }
+    for i in 0..N {
+        let scaled = pphi[i] * inv_denom;
+        for j in 0..N {
+            p[i][j] = (p[i][j] - scaled * pphi[j]) * inv_lambda;
+        }
+    }
+    residual
+}
+
 /// Recursive least squares with exponential forgetting λ: an online estimate that weighs a
 /// sample k steps old by λᵏ, so it follows mortar that stiffens as it sets.
 #[derive(Debug, Clone, Copy)]
@@ -251,30 +289,13 @@ impl<T: Real, const N: usize> RecursiveLeastSquares<T, N> {
         if !y.is_finite() || phi.iter().any(|x| !x.is_finite()) {
             return None;
         }
-        let mut pphi = [T::zero(); N];
-        for i in 0..N {
-            for j in 0..N {
-                pphi[i] = pphi[i] + self.p[i][j] * phi[j];
-            }
-        }
-        let mut denom = self.lambda;
-        let mut pred = T::zero();
-        for i in 0..N {
-            denom = denom + phi[i] * pphi[i];
-            pred = pred + phi[i] * self.theta[i];
-        }
-        let residual = y - pred;
-        for i in 0..N {
-            let k = pphi[i] / denom;
-            self.theta[i] = self.theta[i] + k * residual;
-        }
-        // P ← (P − P φ φᵀ P / denom) / λ, symmetric by construction.
-        for i in 0..N {
-            for j in 0..N {
-                self.p[i][j] = (self.p[i][j] - pphi[i] * pphi[j] / denom) / self.lambda;
-            }
-        }
-        Some(residual)
+        Some(rls_step(
+            &mut self.theta,
+            &mut self.p,
+            T::one() / self.lambda,
+            &phi,
+            y,
+        ))
     }
 
     /// Restores an estimator from a saved state ([`Self::theta`], [`Self::covariance`],

@@ -3,10 +3,11 @@
 //! * [`Algebraic`]: F = g(p, v) at every instant; a velocity drop lowers the force at once.
 //! * [`Rate`]: dF = (∂g/∂p) dp, the form the paper's simulation assumes (Eq. 30): force only
 //!   grows while the brick advances, so the peak force is the final force.
-//! * [`Relaxing`]: the rate form while the brick moves, and stress relaxation toward a fraction
-//!   of the load once it stops, as wet mortar does under a held brick.
+//! * [`Relaxing`]: a standard linear solid on the rate form: part of the force relaxes with a
+//!   time constant all the time, so the peak comes at or before the end of the motion and a held
+//!   brick sees its load fall toward an equilibrium, as wet mortar shows.
 
-use crate::models::{finite, non_negative, positive};
+use crate::models::{finite, positive};
 use crate::{ModelError, MortarModel, Real};
 
 /// A mortar plant that a simulator advances by substeps.
@@ -100,20 +101,35 @@ impl<T: Real, M: MortarModel<T>> MortarPlant<T> for Rate<M, T> {
     }
 }
 
-/// The rate form while moving; at rest the force relaxes as F = F_stop (ρ + (1 − ρ) e^{−t/τ}).
+/// A standard linear solid built on a model's rate form: the force relaxes all the time, not
+/// only at rest, so a press's peak force comes before or at the end of the motion, as wet mortar
+/// shows under a brick that has stopped.
+///
+/// The stiffness ∂g/∂p splits into an elastic part k_e = ∂g/∂p(p, 0) and a rate part
+/// k_v = ∂g/∂p(p, v) − k_e (for F = (a v + b) p: k_e = b, k_v = a v). An equilibrium spring
+/// keeps a fraction ρ of the elastic part; a Maxwell arm carries the rest and relaxes with time
+/// constant τ:
+///
+/// ```text
+/// dF_eq = ρ k_e dp            dF_m = ((1 − ρ) k_e + k_v) dp − F_m / τ dt       F = F_eq + F_m
+/// ```
+///
+/// For τ → ∞ this is the rate form of Eq. (30). Each substep is integrated exactly for a
+/// constant velocity over it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Relaxing<M, T> {
-    rate: Rate<M, T>,
+    model: M,
     tau: T,
     ratio: T,
-    v_rest: T,
-    floor: T,
+    f_eq: T,
+    f_m: T,
+    p_prev: T,
 }
 
 impl<T: Real, M: MortarModel<T>> Relaxing<M, T> {
-    /// `tau` (s) > 0 is the relaxation time constant, `ratio` in [0, 1] the fraction of the
-    /// load that remains for ever, and the brick counts as at rest below `v_rest` (m/s).
-    pub fn new(model: M, tau: T, ratio: T, v_rest: T) -> Result<Self, ModelError> {
+    /// `tau` (s) > 0 is the relaxation time of the Maxwell arm and `ratio` ρ in [0, 1] the
+    /// fraction of the elastic stiffness that never relaxes.
+    pub fn new(model: M, tau: T, ratio: T) -> Result<Self, ModelError> {
         let ratio = finite("ratio", ratio)?;
         if !(ratio >= T::zero() && ratio <= T::one()) {
             return Err(ModelError::OutOfRange {
@@ -124,34 +140,65 @@ impl<T: Real, M: MortarModel<T>> Relaxing<M, T> {
             });
         }
         Ok(Self {
-            rate: Rate::new(model),
+            model,
             tau: positive("tau", tau)?,
             ratio,
-            v_rest: non_negative("v_rest", v_rest)?,
-            floor: T::zero(),
+            f_eq: T::zero(),
+            f_m: T::zero(),
+            p_prev: T::zero(),
         })
+    }
+
+    /// The model whose rates the springs follow.
+    pub fn model(&self) -> &M {
+        &self.model
+    }
+
+    /// Relaxation time τ, s.
+    pub fn tau(&self) -> T {
+        self.tau
+    }
+
+    /// Fraction ρ of the elastic stiffness that never relaxes.
+    pub fn ratio(&self) -> T {
+        self.ratio
     }
 }
 
 impl<T: Real, M: MortarModel<T>> MortarPlant<T> for Relaxing<M, T> {
     fn step(&mut self, p: T, v: T, dt: T) -> T {
-        if v.abs() > self.v_rest {
-            self.rate.advance(p, v);
-            self.floor = self.ratio * self.rate.force;
-        } else {
-            // Exact exponential decay of the relaxing part over this substep.
-            let decay = (-dt / self.tau).exp();
-            self.rate.force = self.floor + (self.rate.force - self.floor) * decay;
-            self.rate.p_prev = p.max(T::zero());
+        let p_new = p.max(T::zero());
+        if p_new <= T::zero() {
+            self.f_eq = T::zero();
+            self.f_m = T::zero();
+            self.p_prev = T::zero();
+            return T::zero();
         }
-        self.rate.force
+        let dp = p_new - self.p_prev;
+        let mid = (self.p_prev + p_new) / T::lit(2.0);
+        let k_e = self.model.dfdp(mid, T::zero());
+        let k_v = self.model.dfdp(mid, v) - k_e;
+        let k_m = (T::one() - self.ratio) * k_e + k_v;
+        self.f_eq = (self.f_eq + self.ratio * k_e * dp).max(T::zero());
+        // dF_m/dt = k_m ṗ − F_m/τ with ṗ = dp/dt constant over the substep, solved exactly:
+        // F_m(dt) = F_m e^{−dt/τ} + k_m ṗ τ (1 − e^{−dt/τ}).
+        if dt > T::zero() {
+            // 1 − e^{−dt/τ} through exp_m1: exact even when dt ≪ τ.
+            let gain = -(-dt / self.tau).exp_m1();
+            self.f_m = self.f_m * (T::one() - gain) + k_m * (dp / dt) * self.tau * gain;
+        } else {
+            self.f_m = self.f_m + k_m * dp;
+        }
+        self.p_prev = p_new;
+        self.force()
     }
     fn force(&self) -> T {
-        self.rate.force
+        (self.f_eq + self.f_m).max(T::zero())
     }
     fn reset(&mut self) {
-        self.rate.reset();
-        self.floor = T::zero();
+        self.f_eq = T::zero();
+        self.f_m = T::zero();
+        self.p_prev = T::zero();
     }
 }
 
@@ -190,20 +237,46 @@ mod tests {
     }
 
     #[test]
-    fn relaxation_follows_the_exponential() {
+    fn the_standard_linear_solid_follows_its_closed_form() {
+        // Pressing at constant v from rest: F_eq = ρ b v t and F_m = k_m v τ (1 − e^{−t/τ}) with
+        // k_m = (1 − ρ) b + a v (constant for F = (a v + b) p). Then held: F_m decays as e^{−t/τ}.
         let m = Identified::<f64>::paper();
-        let mut plant = Relaxing::new(m, 0.5, 0.6, 1e-6).unwrap();
-        let f0 = plant.step(1.8e-3, 1e-3, 1e-3);
-        let dt = 1e-3;
-        for _ in 0..500 {
-            plant.step(1.8e-3, 0.0, dt);
+        let (tau, rho, v) = (0.8, 0.6, 2e-3);
+        let mut plant = Relaxing::new(m, tau, rho).unwrap();
+        let (dt, steps) = (1e-4, 9000);
+        let mut p = 0.0;
+        for _ in 0..steps {
+            p += v * dt;
+            plant.step(p, v, dt);
         }
-        let expected = f0 * (0.6 + 0.4 * (-1.0f64).exp());
+        let t = steps as f64 * dt;
+        let k_m = (1.0 - rho) * 3.25e3 + 3.05e5 * v;
+        let ramp = rho * 3.25e3 * v * t + k_m * v * tau * (1.0 - (-t / tau).exp());
         assert!(
-            (plant.force() - expected).abs() < 1e-9 * f0,
-            "{} vs {expected}",
+            (plant.force() - ramp).abs() < 1e-9 * ramp,
+            "{} vs {ramp}",
             plant.force()
         );
-        assert!(Relaxing::new(m, 0.5, 1.5, 0.0).is_err());
+        let f_eq = rho * 3.25e3 * v * t;
+        let f_m = ramp - f_eq;
+        for _ in 0..5000 {
+            plant.step(p, 0.0, dt);
+        }
+        let held = f_eq + f_m * (-0.5f64 / tau).exp();
+        assert!(
+            (plant.force() - held).abs() < 1e-9 * held,
+            "{} vs {held}",
+            plant.force()
+        );
+        // τ → ∞ is the rate form of Eq. (30): the peak force is (a v + b) p.
+        let mut stiff = Relaxing::new(m, 1e12, 0.0).unwrap();
+        let mut p = 0.0;
+        for _ in 0..steps {
+            p += v * dt;
+            stiff.step(p, v, dt);
+        }
+        assert!((stiff.force() - (3.05e5 * v + 3.25e3) * p).abs() < 1e-6);
+        assert!(Relaxing::new(m, 0.5, 1.5).is_err());
+        assert!(Relaxing::new(m, 0.0, 0.5).is_err());
     }
 }

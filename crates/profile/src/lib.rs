@@ -29,6 +29,6 @@ pub use f_hat::{f_hat, f_hat_phase, GL_ORDER};
 pub use feedforward::{feedforward, Feedforward, FEEDFORWARD_MAX_ITERATIONS};
 pub use limits::PressLimits;
 pub use phase::{Phase, Sample};
-pub use reach::{reachability, Reach, Travel, PAPER_GAP, PAPER_THICKNESS};
+pub use reach::{reachability, reachability_by, Reach, Travel, PAPER_GAP, PAPER_THICKNESS};
 pub use trapezoid::{Shape, TrapezoidProfile};
 pub use trowel_mortar::{MortarModel, Real};

@@ -95,6 +95,19 @@ pub fn reachability<T: Real, M: MortarModel<T>>(
     limits: &PressLimits<T>,
     travel: &Travel<T>,
 ) -> Result<Reach<T>, ProfileError> {
+    reachability_by(limits, travel, |profile| {
+        travel.f_start + f_hat(model, profile)
+    })
+}
+
+/// [`reachability`] with the peak force of a profile given by `peak` instead of a mortar
+/// model's F_hat: for a controller whose prediction is not a [`MortarModel`] (one that knows
+/// the mortar relaxes). `peak` must be non-decreasing in the cruise speed.
+pub fn reachability_by<T: Real, F: Fn(&TrapezoidProfile<T>) -> T>(
+    limits: &PressLimits<T>,
+    travel: &Travel<T>,
+    peak: F,
+) -> Result<Reach<T>, ProfileError> {
     let v_s_high = limits
         .v_max
         .min(v_fit(limits.v0, limits.a_m, travel.distance));
@@ -102,7 +115,7 @@ pub fn reachability<T: Real, M: MortarModel<T>>(
     let at = |v_s: T| -> Result<T, ProfileError> {
         let profile =
             TrapezoidProfile::build(limits.v0, v_s, limits.a_m, travel.p_start, travel.distance)?;
-        Ok(travel.f_start + f_hat(model, &profile))
+        Ok(peak(&profile))
     };
     Ok(Reach {
         low: at(v_s_low)?,

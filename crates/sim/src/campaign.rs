@@ -3,13 +3,13 @@
 
 use crate::config::SimConfig;
 use crate::press::{run_press, PressSummary, TraceRow};
+use crate::reach::{brick_reach, BrickReach};
 use crate::scenario::Scenario;
 use crate::strategy::Method;
 use crate::SimError;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::ops::ControlFlow;
-use trowel_profile::{reachability, Travel};
 
 /// What a campaign runs: every method at every desired force on the same `runs` bricks.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -23,12 +23,12 @@ pub struct CampaignSpec {
 }
 
 impl CampaignSpec {
-    /// The main job: the three methods of Table 3 at 7.5-9 N on 20 bricks (6 and 7 N lie below
-    /// what 2.7 mm of mortar can reach at the simulation's A_m).
+    /// The main job: every method at the forces of Table 3, 6-9 N, on 20 bricks (run on the
+    /// realistic scenario, `scenarios/realistic.toml`).
     pub fn paper() -> Self {
         Self {
             methods: Method::ALL.to_vec(),
-            forces_n: vec![7.5, 8.0, 8.5, 9.0],
+            forces_n: vec![6.0, 7.0, 8.0, 9.0],
             runs: 20,
         }
     }
@@ -74,7 +74,8 @@ pub struct CellStats {
     pub f_d_n: f64,
     /// Bricks pressed.
     pub runs: usize,
-    /// Bricks whose F_d lies outside their own reachable range (excluded from the statistics).
+    /// Bricks whose F_d lies outside what the method can reach on them (excluded from the
+    /// statistics; always 0 for methods that do not aim per brick).
     pub unreachable: usize,
     /// Presses that ended in a fault (excluded from the statistics).
     pub faults: usize,
@@ -95,8 +96,10 @@ pub struct CellStats {
 pub struct CampaignPress {
     /// Brick index.
     pub brick: u64,
-    /// Whether F_d was reachable for this brick's thickness.
+    /// Whether F_d was within the method's reach on this brick.
     pub reachable: bool,
+    /// The method's reach on this brick, N (none for open-loop methods).
+    pub reach: Option<BrickReach>,
     /// The press.
     pub summary: PressSummary,
     /// Its time series (kept only when asked for).
@@ -126,43 +129,60 @@ pub fn run_campaign(
     let bricks = (0..spec.runs as u64)
         .map(|i| cfg.brick(i))
         .collect::<Result<Vec<_>, _>>()?;
-    let mut jobs = Vec::with_capacity(spec.presses());
-    for &method in &spec.methods {
-        for &f_d in &spec.forces_n {
-            for b in &bricks {
-                jobs.push((method, f_d, *b));
-            }
-        }
-    }
-    let limits = cfg.limits();
-    let total = jobs.len();
+    // One job per (method, brick): its reach is measured once, then every force is pressed, so
+    // cancellation is checked between presses and never waits for a probe phase.
+    let jobs: Vec<(Method, usize)> = spec
+        .methods
+        .iter()
+        .flat_map(|&m| (0..bricks.len()).map(move |i| (m, i)))
+        .collect();
+    let total = spec.presses();
     let done = std::sync::atomic::AtomicUsize::new(0);
     let stop = std::sync::atomic::AtomicBool::new(false);
-    let results: Vec<Result<CampaignPress, SimError>> = jobs
+    let cancelled = || stop.load(std::sync::atomic::Ordering::Relaxed);
+    let results: Vec<Result<Vec<CampaignPress>, SimError>> = jobs
         .par_iter()
-        .map(|(method, f_d, brick)| {
-            if stop.load(std::sync::atomic::Ordering::Relaxed) {
+        .map(|&(method, i)| {
+            if cancelled() {
                 return Err(SimError::Cancelled);
             }
-            let travel = Travel::from_contact(brick.thickness, cfg.mortar.gap)?;
-            let reach = reachability(&cfg.mortar.model, &limits, &travel)?;
-            let run = run_press(cfg, *method, *f_d, brick, keep_traces)?;
-            let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
-            if progress(n, total).is_break() {
-                stop.store(true, std::sync::atomic::Ordering::Relaxed);
+            let brick = &bricks[i];
+            let reach = brick_reach(cfg, method, brick)?;
+            let mut out = Vec::with_capacity(spec.forces_n.len());
+            for &f_d in &spec.forces_n {
+                if cancelled() {
+                    return Err(SimError::Cancelled);
+                }
+                let run = run_press(cfg, method, f_d, brick, keep_traces)?;
+                let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+                if progress(n, total).is_break() {
+                    stop.store(true, std::sync::atomic::Ordering::Relaxed);
+                }
+                out.push(CampaignPress {
+                    brick: brick.index,
+                    reachable: reach.is_none_or(|r| r.contains(f_d)),
+                    reach,
+                    summary: run.summary,
+                    trace: run.trace,
+                });
             }
-            Ok(CampaignPress {
-                brick: brick.index,
-                reachable: reach.contains(*f_d),
-                summary: run.summary,
-                trace: run.trace,
-            })
+            Ok(out)
         })
         .collect();
-    if stop.load(std::sync::atomic::Ordering::Relaxed) {
+    if cancelled() {
         return Err(SimError::Cancelled);
     }
-    let presses: Vec<CampaignPress> = results.into_iter().collect::<Result<_, _>>()?;
+    let by_brick: Vec<Vec<CampaignPress>> = results.into_iter().collect::<Result<_, _>>()?;
+    // Reported in (method, force, brick) order, as the table reads.
+    let n_bricks = bricks.len();
+    let mut slots: Vec<Option<CampaignPress>> = (0..total).map(|_| None).collect();
+    for (job, presses) in by_brick.into_iter().enumerate() {
+        let (k, i) = (job / n_bricks, job % n_bricks);
+        for (j, press) in presses.into_iter().enumerate() {
+            slots[(k * spec.forces_n.len() + j) * n_bricks + i] = Some(press);
+        }
+    }
+    let presses: Vec<CampaignPress> = slots.into_iter().flatten().collect();
     let mut cells = Vec::new();
     for &method in &spec.methods {
         for &f_d in &spec.forces_n {

@@ -1,9 +1,10 @@
 //! The validated simulation configuration in SI units. Only [`crate::scenario::Scenario::to_si`]
 //! builds one, so every simulator function trusts its fields and converts nothing.
 
+pub use crate::plant::PlantMortar;
 use crate::SimError;
 use trowel_fpc::{PressConfig, PressParams};
-use trowel_mortar::Identified;
+use trowel_mortar::{HuntCrossley, Identified};
 use trowel_profile::{PressLimits, Travel};
 use trowel_rng::{Draw, Rng, RngCore};
 
@@ -101,11 +102,36 @@ impl ThicknessDraw {
     }
 }
 
+/// The law the plant's mortar follows; its a and b are the controller's scaled per brick.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum MortarLaw {
+    /// The controller's own law F = (a v + b) p in the rate form (Eq. 30).
+    Identified,
+    /// F = (k + c v) pⁿ, equal to the identified law at penetration `p_ref` for every speed.
+    HuntCrossley {
+        /// The exponent n.
+        n: f64,
+        /// Penetration where the two laws agree, m (the nominal travel).
+        p_ref: f64,
+    },
+    /// A standard linear solid (relaxation time `tau`, s; equilibrium fraction `ratio` of the
+    /// elastic stiffness) whose springs are fitted so that pressing at 1-5 mm/s gives the
+    /// identified law's forces, as the paper's identification presses did.
+    Relaxing {
+        /// Relaxation time τ, s.
+        tau: f64,
+        /// Fraction ρ of the elastic stiffness that never relaxes.
+        ratio: f64,
+    },
+}
+
 /// The mortar under the bricks, and what the controller believes about it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MortarConfig {
     /// The controller's identified model (Eq. 28).
     pub model: Identified<f64>,
+    /// The law the plant's mortar follows.
+    pub law: MortarLaw,
     /// Nominal thickness the feedforward plan uses, m.
     pub nominal_thickness: f64,
     /// Final joint gap, m.
@@ -157,6 +183,10 @@ pub struct SensorConfig {
     pub bias: f64,
     /// Sample rate, Hz.
     pub rate_hz: f64,
+    /// Transport delay of a reading, s.
+    pub delay: f64,
+    /// Cut-off of the anti-aliasing low-pass (second-order Butterworth), Hz (`None`: none).
+    pub filter_hz: Option<f64>,
     /// Injected faults.
     pub faults: Vec<SensorFault>,
 }
@@ -172,14 +202,24 @@ pub struct ArmConfig {
     pub settle: f64,
 }
 
+/// The gripper between the tool and the brick.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GripperConfig {
+    /// Stiffness along the press axis, N/m (`None`: rigid).
+    pub stiffness: Option<f64>,
+}
+
 /// Everything a simulated press needs, validated, in SI units.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SimConfig {
     pub(crate) mortar: MortarConfig,
     pub(crate) press: PressConfig<f64>,
     pub(crate) constant_speed: f64,
+    pub(crate) adaptive_k_f: f64,
+    pub(crate) adaptive_memory: f64,
     pub(crate) sensor: SensorConfig,
     pub(crate) arm: ArmConfig,
+    pub(crate) gripper: GripperConfig,
     pub(crate) max_time: f64,
     pub(crate) plant: PlantKind,
     pub(crate) seed: u64,
@@ -192,8 +232,8 @@ pub struct BrickSpec {
     pub index: u64,
     /// Mortar thickness under it, m.
     pub thickness: f64,
-    /// The plant's mortar (differs from the controller's model by the mismatch).
-    pub mortar: Identified<f64>,
+    /// The plant's mortar: its law and parameters (differ from the controller's model).
+    pub mortar: PlantMortar,
     /// Seed of its own streams (sensor noise, arm model perturbation, calibration).
     pub seed: u64,
 }
@@ -250,6 +290,11 @@ impl SimConfig {
         &self.arm
     }
 
+    /// The gripper.
+    pub fn gripper(&self) -> &GripperConfig {
+        &self.gripper
+    }
+
     /// Longest press before it is cut off, s.
     pub fn max_time(&self) -> f64 {
         self.max_time
@@ -286,6 +331,22 @@ impl SimConfig {
     /// The controller's parameters for desired peak force `f_d` (N), validated.
     pub fn press_params(&self, f_d: f64) -> Result<PressParams<f64>, SimError> {
         Ok(PressParams::new(PressConfig { f_d, ..self.press })?)
+    }
+
+    /// The same configuration with another mortar mismatch (a fraction in [0, 0.9)).
+    pub fn with_mismatch(&self, mismatch: f64) -> Result<SimConfig, SimError> {
+        if !(0.0..0.9).contains(&mismatch) {
+            return Err(SimError::Implausible {
+                field: "mortar_mismatch",
+                value: mismatch,
+                low: 0.0,
+                high: 0.9,
+                unit: "",
+            });
+        }
+        let mut cfg = self.clone();
+        cfg.mortar.mismatch = mismatch;
+        Ok(cfg)
     }
 
     /// The same configuration on another plant.
@@ -332,17 +393,71 @@ impl SimConfig {
         })
     }
 
-    /// A plant mortar: the controller's model with a and b scaled within the mismatch.
-    pub fn draw_plant_mortar(&self, rng: &mut Rng) -> Result<Identified<f64>, SimError> {
+    /// A plant mortar: the scenario's law on the controller's a and b, each scaled by its own
+    /// uniform factor within the mismatch.
+    pub fn draw_plant_mortar(&self, rng: &mut Rng) -> Result<PlantMortar, SimError> {
         let m = self.mortar.model;
-        if self.mortar.mismatch == 0.0 {
-            return Ok(m);
-        }
         let k = self.mortar.mismatch;
-        let (sa, sb) = (
-            1.0 + k * rng.range(-1.0, 1.0),
-            1.0 + k * rng.range(-1.0, 1.0),
-        );
-        Ok(Identified::new(m.a() * sa, m.b() * sb)?)
+        let (sa, sb) = if k == 0.0 {
+            (1.0, 1.0)
+        } else {
+            (
+                1.0 + k * rng.range(-1.0, 1.0),
+                1.0 + k * rng.range(-1.0, 1.0),
+            )
+        };
+        let (a, b) = (m.a() * sa, m.b() * sb);
+        let mortar = match self.mortar.law {
+            MortarLaw::Identified => PlantMortar::Identified { a, b },
+            MortarLaw::HuntCrossley { n, p_ref } => {
+                let hc = HuntCrossley::matched(&Identified::new(a, b)?, n, p_ref)?;
+                PlantMortar::HuntCrossley {
+                    k: hc.k(),
+                    c: hc.c(),
+                    n,
+                }
+            }
+            MortarLaw::Relaxing { tau, ratio } => {
+                let (a, b) = relaxing_fit(
+                    &Identified::new(a, b)?,
+                    tau,
+                    ratio,
+                    self.nominal_travel()?.distance,
+                );
+                PlantMortar::Relaxing { a, b, tau, ratio }
+            }
+        };
+        mortar.plant()?;
+        Ok(mortar)
     }
+}
+
+/// Speeds of the paper's identification presses (Sec. 3.3), m/s.
+const IDENTIFICATION_SPEEDS: [f64; 5] = [1e-3, 2e-3, 3e-3, 4e-3, 5e-3];
+/// Penetrations sampled per identification press.
+const IDENTIFICATION_SAMPLES: usize = 40;
+
+/// The (a, b) of a standard linear solid with relaxation time `tau` and equilibrium fraction
+/// `ratio` whose constant-speed presses over `travel` at 1-5 mm/s match `model`'s forces in
+/// least squares: what identifying F = (a v + b) p on that mortar would have returned. At
+/// constant speed v the solid gives F = b φ_b + a φ_a with (τ' = v τ)
+/// φ_b = ρ p + (1 − ρ) τ' (1 − e^{−p/τ'}) and φ_a = v τ' (1 − e^{−p/τ'}), linear in (a, b).
+pub fn relaxing_fit(model: &Identified<f64>, tau: f64, ratio: f64, travel: f64) -> (f64, f64) {
+    let (mut aa, mut ab, mut bb, mut ya, mut yb) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    for &v in &IDENTIFICATION_SPEEDS {
+        let tv = v * tau;
+        for j in 1..=IDENTIFICATION_SAMPLES {
+            let p = travel * j as f64 / IDENTIFICATION_SAMPLES as f64;
+            let relaxed = tv * -(-p / tv).exp_m1();
+            let (phi_b, phi_a) = (ratio * p + (1.0 - ratio) * relaxed, v * relaxed);
+            let y = (model.a() * v + model.b()) * p;
+            aa += phi_a * phi_a;
+            ab += phi_a * phi_b;
+            bb += phi_b * phi_b;
+            ya += phi_a * y;
+            yb += phi_b * y;
+        }
+    }
+    let det = aa * bb - ab * ab;
+    ((ya * bb - yb * ab) / det, (yb * aa - ya * ab) / det)
 }

@@ -12,12 +12,14 @@
 pub mod campaign;
 pub mod config;
 mod error;
+pub mod hold_test;
 #[cfg(feature = "mcap")]
 pub mod log;
 pub mod plant;
 #[cfg(feature = "plot")]
 pub mod plot;
 pub mod press;
+pub mod reach;
 pub mod report;
 pub mod scenario;
 pub mod sensor;
@@ -31,4 +33,4 @@ pub use error::SimError;
 pub use press::{run_press, run_press_at, PressRun, PressSummary, TraceRow};
 pub use scenario::Scenario;
 pub use strategy::{Method, Strategy};
-pub use sweep::{run_sweep, Sweep, SweepKind};
+pub use sweep::{run_mismatch_sweep, run_sweep, MismatchRow, MismatchSweep, Sweep, SweepKind};

@@ -358,3 +358,97 @@ pub fn plot_wall_forces(
     }
     std::fs::rename(&tmp, path).map_err(|e| err(path, e))
 }
+
+/// The mismatch sweep: mean relative error (%) and peak-force standard deviation (N) of every
+/// method against the mortar mismatch (%), one line per method.
+pub fn plot_mismatch(path: &Path, report: &crate::report::MismatchReport) -> Result<(), SimError> {
+    fonts();
+    let tmp = path.with_extension("partial.png");
+    let methods: Vec<Method> = report
+        .levels
+        .first()
+        .map_or(Vec::new(), |l| l.cells.iter().map(|c| c.method).collect());
+    let x_max = report
+        .levels
+        .iter()
+        .map(|l| l.mismatch_pct)
+        .fold(0.0, f64::max)
+        .max(1.0);
+    {
+        let root = BitMapBackend::new(&tmp, (1200, 900)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| err(path, e))?;
+        let (top, bottom) = root.split_vertically(450);
+        type Panel<'a, A> = (&'a A, &'a str, fn(&crate::CellStats) -> f64);
+        let panels: [Panel<DrawingArea<_, _>>; 2] = [
+            (&top, "mean relative error of the peak force [%]", |c| {
+                c.rel_error_mean_pct
+            }),
+            (&bottom, "standard deviation of the peak force [N]", |c| {
+                c.f_max_std_n
+            }),
+        ];
+        for (area, label, value) in panels {
+            let y_max = report
+                .levels
+                .iter()
+                .flat_map(|l| l.cells.iter().map(value))
+                .filter(|v| v.is_finite())
+                .fold(0.0, f64::max)
+                * 1.1;
+            let mut chart = ChartBuilder::on(area)
+                .caption(
+                    format!(
+                        "{} against the mortar mismatch, F_d = {} N ({} scenario, {} plant)",
+                        label.split(" [").next().unwrap_or(label),
+                        report.f_d_n,
+                        report.scenario,
+                        report.plant.name()
+                    ),
+                    ("sans-serif", 20),
+                )
+                .margin(10)
+                .x_label_area_size(36)
+                .y_label_area_size(60)
+                .build_cartesian_2d(0.0..x_max, 0.0..y_max.max(1e-3))
+                .map_err(|e| err(path, e))?;
+            chart
+                .configure_mesh()
+                .x_desc("mortar mismatch [%]")
+                .y_desc(label)
+                .draw()
+                .map_err(|e| err(path, e))?;
+            for (k, &m) in methods.iter().enumerate() {
+                let c = COLORS[k % COLORS.len()];
+                let points: Vec<(f64, f64)> = report
+                    .levels
+                    .iter()
+                    .filter_map(|l| {
+                        l.cells
+                            .iter()
+                            .find(|x| x.method == m)
+                            .map(|x| (l.mismatch_pct, value(x)))
+                    })
+                    .filter(|(_, y)| y.is_finite())
+                    .collect();
+                chart
+                    .draw_series(LineSeries::new(points.clone(), c.stroke_width(2)))
+                    .map_err(|e| err(path, e))?
+                    .label(m.name())
+                    .legend(move |(x, y)| {
+                        PathElement::new([(x, y), (x + 18, y)], c.stroke_width(2))
+                    });
+                chart
+                    .draw_series(points.iter().map(|&p| Circle::new(p, 4, c.filled())))
+                    .map_err(|e| err(path, e))?;
+            }
+            chart
+                .configure_series_labels()
+                .background_style(WHITE.mix(0.8))
+                .border_style(BLACK)
+                .draw()
+                .map_err(|e| err(path, e))?;
+        }
+        root.present().map_err(|e| err(path, e))?;
+    }
+    std::fs::rename(&tmp, path).map_err(|e| err(path, e))
+}

@@ -1,7 +1,7 @@
 //! One simulated press: load cell -> press strategy -> plant, every control tick.
 
 use crate::config::{BrickSpec, BrickStream, PlantKind, SimConfig};
-use crate::plant::{target_pose, ArmPlant, AxisPlant, PlantState, G_ALONG_AXIS};
+use crate::plant::{target_pose, ArmPlant, AxisPlant, Contact, PlantState, G_ALONG_AXIS};
 use crate::sensor::LoadCell;
 use crate::strategy::{Method, Strategy};
 use crate::SimError;
@@ -87,8 +87,10 @@ impl StageName {
 pub struct TraceRow {
     /// Time since the press started, s.
     pub t: f64,
-    /// Brick position on the press axis, m (target 0).
+    /// Tool position on the press axis, m (target 0): what the controller reads.
     pub x: f64,
+    /// Brick position on the press axis, m: behind the tool by the gripper's deflection.
+    pub x_brick: f64,
     /// Brick velocity, m/s.
     pub v: f64,
     /// Reference position x̃, m.
@@ -121,9 +123,11 @@ pub struct PressSummary {
     pub f_d_n: f64,
     /// Mortar thickness, mm.
     pub thickness_mm: f64,
+    /// The brick's plant mortar: its law and parameters (SI).
+    pub mortar: crate::plant::PlantMortar,
     /// Peak true contact force, N.
     pub f_max_n: f64,
-    /// Final position minus target after settling, mm.
+    /// Final brick position minus target after settling, mm.
     pub position_error_mm: f64,
     /// Final velocity after settling, mm/s.
     pub final_velocity_mm_s: f64,
@@ -173,7 +177,7 @@ pub fn run_press_at(
     let mortar = &cfg.mortar;
     let mut plant = match cfg.plant {
         PlantKind::Axis => Plant::Axis(AxisPlant::new(
-            brick.mortar,
+            Contact::new(brick.mortar.plant()?, cfg.gripper.stiffness),
             brick.thickness,
             mortar.gap,
             mortar.clearance,
@@ -186,7 +190,7 @@ pub fn run_press_at(
         Plant::Arm(p) => p.payload_mass,
         Plant::Axis(_) => true_payload,
     };
-    let mut cell = LoadCell::new(&cfg.sensor, brick.stream(BrickStream::LoadCell));
+    let mut cell = LoadCell::new(&cfg.sensor, brick.stream(BrickStream::LoadCell), dt);
     // Pre-roll at rest above the mortar while the cell is zeroed (gravity of the payload and
     // bias), as before every press on the real robot. Faults are timed from the press start.
     let hold = trowel_fpc::Command {
@@ -204,7 +208,7 @@ pub fn run_press_at(
     }
     let mut state = strategy.initial_state();
     // The brick starts at rest: the strategy ramps to v0 at A_m.
-    state.v = 0.0;
+    state.as_mut().v = 0.0;
     let mut trace = Vec::new();
     let (mut f_max, mut t, mut t_contact, mut t_end) = (0.0f64, 0.0, None, None);
     let mut a_cmd = 0.0;
@@ -240,6 +244,7 @@ pub fn run_press_at(
             trace.push(TraceRow {
                 t,
                 x: ns.x,
+                x_brick: ns.x_brick,
                 v: ns.v,
                 x_ref: out.command.x_ref,
                 v_ref: out.command.v_ref,
@@ -263,6 +268,7 @@ pub fn run_press_at(
         }
     }
     let mut faults = Vec::new();
+    let state = *state.as_ref();
     if let Some(f) = state.fault {
         faults.push(f.to_string());
     }
@@ -275,8 +281,9 @@ pub fn run_press_at(
             method,
             f_d_n: f_d,
             thickness_mm: brick.thickness * 1e3,
+            mortar: brick.mortar,
             f_max_n: f_max,
-            position_error_mm: end.x * 1e3,
+            position_error_mm: end.x_brick * 1e3,
             final_velocity_mm_s: end.v * 1e3,
             duration_s: t_end.unwrap_or(t) - t_contact.unwrap_or(0.0),
             faults,

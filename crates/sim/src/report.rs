@@ -82,9 +82,57 @@ impl FeedforwardReport {
     }
 }
 
+/// One entry of the paper's Table 3 (the real robot on real mortar, Sec. 3.5).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PaperRow {
+    /// Strategy.
+    pub method: crate::Method,
+    /// Desired peak force, N.
+    pub f_d_n: f64,
+    /// Relative error of the actual against the desired peak force, %.
+    pub rel_error_pct: f64,
+    /// Standard deviation of the actual peak force, N.
+    pub f_max_std_n: f64,
+}
+
+const fn paper_row(method: crate::Method, f_d_n: f64, rel: f64, std: f64) -> PaperRow {
+    PaperRow {
+        method,
+        f_d_n,
+        rel_error_pct: rel,
+        f_max_std_n: std,
+    }
+}
+
+/// The paper's Table 3, as printed.
+pub const PAPER_TABLE3: [PaperRow; 8] = [
+    paper_row(crate::Method::Feedforward, 6.0, 16.83, 0.9016),
+    paper_row(crate::Method::Feedforward, 7.0, 21.24, 0.7965),
+    paper_row(crate::Method::Feedforward, 8.0, 18.72, 1.2362),
+    paper_row(crate::Method::Feedforward, 9.0, 13.53, 1.6739),
+    paper_row(crate::Method::Feedback, 6.0, 0.88, 0.0483),
+    paper_row(crate::Method::Feedback, 7.0, 0.62, 0.0588),
+    paper_row(crate::Method::Feedback, 8.0, 0.09, 0.0817),
+    paper_row(crate::Method::Feedback, 9.0, 0.63, 0.0958),
+];
+
+/// The paper's constant 1 mm/s baseline (Sec. 3.5): mean and standard deviation of the peak
+/// force, N.
+pub const PAPER_CONSTANT_BASELINE: (f64, f64) = (8.1333, 1.4946);
+
+/// The paper's Table 3 entry for a method and force, if it has one.
+pub fn paper_entry(method: crate::Method, f_d_n: f64) -> Option<PaperRow> {
+    PAPER_TABLE3
+        .iter()
+        .copied()
+        .find(|r| r.method == method && r.f_d_n == f_d_n)
+}
+
 /// A campaign's table with what it ran on.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct CampaignReport {
+    /// The scenario's name (a shipped one, a file, or `default`).
+    pub scenario: String,
     /// The plant.
     pub plant: PlantKind,
     /// Bricks per (method, force).
@@ -93,6 +141,23 @@ pub struct CampaignReport {
     pub seed: u64,
     /// One row per (method, force).
     pub cells: Vec<CellStats>,
+    /// The paper's Table 3, to compare with.
+    pub paper_table3: Vec<PaperRow>,
+}
+
+/// A mismatch sweep: per level, the campaign's cells.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MismatchReport {
+    /// The scenario's name.
+    pub scenario: String,
+    /// The plant.
+    pub plant: PlantKind,
+    /// Desired peak force, N.
+    pub f_d_n: f64,
+    /// Bricks per method and level.
+    pub runs: usize,
+    /// One entry per mismatch level.
+    pub levels: Vec<crate::MismatchRow>,
 }
 
 /// One press of a sweep, for the table and JSON: where, what it gave, and its time series.

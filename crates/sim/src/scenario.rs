@@ -4,8 +4,8 @@
 //! checked against what a real press could have.
 
 use crate::config::{
-    ArmConfig, FaultKind, MortarConfig, PlantKind, SensorConfig, SensorFault, SimConfig,
-    ThicknessDraw,
+    ArmConfig, FaultKind, GripperConfig, MortarConfig, MortarLaw, PlantKind, SensorConfig,
+    SensorFault, SimConfig, ThicknessDraw,
 };
 use crate::SimError;
 use serde::{Deserialize, Serialize};
@@ -31,6 +31,20 @@ pub enum ThicknessDistribution {
     /// Normal with `thickness_mean_mm` and `thickness_std_mm`, truncated to
     /// [`thickness_min_mm`, `thickness_max_mm`].
     Normal,
+}
+
+/// Which law the plant's mortar follows (`plant_mortar`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PlantMortarKind {
+    /// The controller's own law F = (a v + b) p in the rate form (Eq. 30).
+    Identified,
+    /// F = (k + c v) pⁿ with `hunt_crossley_exponent`, equal to the identified law at the
+    /// nominal travel.
+    HuntCrossley,
+    /// A standard linear solid on the identified law (`relaxation_time_s`,
+    /// `relaxation_equilibrium`): the force relaxes while the brick rests.
+    Relaxing,
 }
 
 /// A sensor fault to inject.
@@ -63,6 +77,14 @@ pub struct Scenario {
     /// The plant's a and b each differ from the controller's by a uniform factor within
     /// ± this fraction, drawn per brick (default 0).
     pub mortar_mismatch: f64,
+    /// The law the plant's mortar follows (default `identified`).
+    pub plant_mortar: PlantMortarKind,
+    /// Exponent n of the Hunt-Crossley plant (default 1.5).
+    pub hunt_crossley_exponent: f64,
+    /// Relaxation time τ of the relaxing plant, s (default 3).
+    pub relaxation_time_s: f64,
+    /// Fraction ρ of the elastic stiffness the relaxing plant never loses (default 0.6).
+    pub relaxation_equilibrium: f64,
     /// Nominal mortar thickness, mm (paper 2.3); the feedforward plan uses it.
     pub thickness_mm: f64,
     /// How each brick's thickness is drawn (default uniform).
@@ -103,6 +125,11 @@ pub struct Scenario {
     pub overshoot_guard: bool,
     /// Constant-velocity baseline speed, mm/s (paper 1, the contact speed).
     pub constant_speed_mm_s: f64,
+    /// Width k_f of the adaptive strategy's tanh law, N (default 0.25; its estimate is smooth
+    /// where the paper's raw reading needs k_f_n).
+    pub adaptive_k_f_n: f64,
+    /// Memory of the adaptive strategy's estimator, s (default 10).
+    pub adaptive_memory_s: f64,
     /// Control rate, Hz (paper 1000).
     pub control_hz: f64,
     /// Arm integration substep, ms (default 0.1).
@@ -115,6 +142,13 @@ pub struct Scenario {
     pub sensor_bias_n: f64,
     /// Load-cell rate, Hz (default 1000; the paper's cell runs at 100).
     pub sensor_rate_hz: f64,
+    /// Transport delay of a reading to the controller, ms (default 0).
+    pub sensor_delay_ms: f64,
+    /// Cut-off of the load cell's anti-aliasing low-pass, Hz (default 0: none).
+    pub sensor_filter_hz: f64,
+    /// Gripper stiffness between the flange and the brick along the press axis, N/mm
+    /// (default 0: rigid).
+    pub gripper_stiffness_n_per_mm: f64,
     /// Injected faults.
     pub faults: Vec<FaultSpec>,
     /// Relative error of the arm model used for feedforward (default 0.05).
@@ -138,6 +172,10 @@ impl Default for Scenario {
             mortar_a_n_s_per_mm2: m.a() / PER_MM2,
             mortar_b_n_per_mm: m.b() / PER_MM,
             mortar_mismatch: 0.0,
+            plant_mortar: PlantMortarKind::Identified,
+            hunt_crossley_exponent: 1.5,
+            relaxation_time_s: 3.0,
+            relaxation_equilibrium: 0.6,
             thickness_mm: axis.thickness / MM,
             thickness_distribution: ThicknessDistribution::Uniform,
             thickness_min_mm: 2.3,
@@ -158,12 +196,17 @@ impl Default for Scenario {
             abort_n: p.f_abort,
             overshoot_guard: p.overshoot_guard,
             constant_speed_mm_s: p.v0 / MM,
+            adaptive_k_f_n: 0.25,
+            adaptive_memory_s: 10.0,
             control_hz: 1.0 / p.dt,
             substep_ms: 0.1,
             sensor_resolution_n: 0.08,
             sensor_noise_n: 0.02,
             sensor_bias_n: 0.3,
             sensor_rate_hz: 1000.0,
+            sensor_delay_ms: 0.0,
+            sensor_filter_hz: 0.0,
+            gripper_stiffness_n_per_mm: 0.0,
             faults: Vec::new(),
             model_error: 0.05,
             settle_s: 0.3,
@@ -223,7 +266,62 @@ fn rule(field: &'static str, value: f64, ok: bool, why: &'static str) -> Result<
     }
 }
 
+/// The scenario the main job (campaigns, the mismatch sweep) runs on unless told otherwise.
+pub const MAIN_JOB_SCENARIO: &str = "realistic";
+
+/// The shipped scenario files, by name (`--config realistic` reads `scenarios/realistic.toml`
+/// as it was built in).
+pub const SHIPPED: [(&str, &str); 4] = [
+    ("paper", include_str!("../../../scenarios/paper.toml")),
+    (
+        "paper_experiment",
+        include_str!("../../../scenarios/paper_experiment.toml"),
+    ),
+    (
+        "realistic",
+        include_str!("../../../scenarios/realistic.toml"),
+    ),
+    ("faults", include_str!("../../../scenarios/faults.toml")),
+];
+
 impl Scenario {
+    /// A shipped scenario by name (`paper`, `paper_experiment`, `realistic`, `faults`).
+    pub fn named(name: &str) -> Result<Scenario, SimError> {
+        let (_, text) =
+            SHIPPED
+                .iter()
+                .find(|(n, _)| *n == name)
+                .ok_or_else(|| SimError::UnknownName {
+                    what: "scenario",
+                    given: name.to_string(),
+                    known: "paper, paper_experiment, realistic, faults, or a TOML file",
+                })?;
+        Scenario::from_toml_str(text).map_err(|e| match e {
+            SimError::Parse { reason, .. } => SimError::Parse {
+                path: format!("scenarios/{name}.toml"),
+                reason,
+            },
+            other => other,
+        })
+    }
+
+    /// A shipped scenario by name, or else a TOML file at that path.
+    pub fn load(name_or_path: &str) -> Result<Scenario, SimError> {
+        if SHIPPED.iter().any(|(n, _)| *n == name_or_path) {
+            Scenario::named(name_or_path)
+        } else {
+            Scenario::from_toml_file(std::path::Path::new(name_or_path))
+        }
+    }
+
+    /// The realistic scenario (`scenarios/realistic.toml`): the paper's experiment settings on a
+    /// plant that differs from the controller's model as real mortar, load cells and grippers
+    /// do. The main job runs on it.
+    pub fn realistic() -> Scenario {
+        // The file is part of the build and checked by a test; an error here is a build defect.
+        Scenario::named("realistic").unwrap_or_default()
+    }
+
     /// Reads a TOML scenario; unknown keys are errors, and the values are checked as by
     /// [`Scenario::to_si`].
     pub fn from_toml_file(path: &std::path::Path) -> Result<Scenario, SimError> {
@@ -312,6 +410,32 @@ impl Scenario {
             mismatch < 0.9,
             "must be below 0.9 (a and b stay positive)",
         )?;
+        let law = match self.plant_mortar {
+            PlantMortarKind::Identified => MortarLaw::Identified,
+            PlantMortarKind::HuntCrossley => MortarLaw::HuntCrossley {
+                n: range(
+                    "hunt_crossley_exponent",
+                    self.hunt_crossley_exponent,
+                    (1.0, 3.0),
+                    "",
+                )?,
+                p_ref: nominal - gap,
+            },
+            PlantMortarKind::Relaxing => MortarLaw::Relaxing {
+                tau: range(
+                    "relaxation_time_s",
+                    self.relaxation_time_s,
+                    (1e-3, 1e4),
+                    " s",
+                )?,
+                ratio: range(
+                    "relaxation_equilibrium",
+                    self.relaxation_equilibrium,
+                    (0.0, 1.0),
+                    "",
+                )?,
+            },
+        };
         let a = range(
             "mortar_a_n_s_per_mm2",
             self.mortar_a_n_s_per_mm2,
@@ -365,6 +489,13 @@ impl Scenario {
             constant_speed <= press.v_max,
             "must not exceed vmax_mm_s",
         )?;
+        let adaptive_k_f = range("adaptive_k_f_n", self.adaptive_k_f_n, FORCE_N, n)?;
+        let adaptive_memory = range(
+            "adaptive_memory_s",
+            self.adaptive_memory_s,
+            (1e-3, 1e4),
+            " s",
+        )?;
         let substep = range("substep_ms", self.substep_ms, (1e-3, 1e3), " ms")? * 1e-3;
         rule(
             "substep_ms",
@@ -378,6 +509,25 @@ impl Scenario {
             rate_hz,
             rate_hz <= control_hz,
             "must not exceed control_hz",
+        )?;
+        let delay = range("sensor_delay_ms", self.sensor_delay_ms, (0.0, 100.0), " ms")? * 1e-3;
+        let filter_hz = range(
+            "sensor_filter_hz",
+            self.sensor_filter_hz,
+            (0.0, RATE_HZ.1),
+            " Hz",
+        )?;
+        rule(
+            "sensor_filter_hz",
+            filter_hz,
+            filter_hz < 0.5 * control_hz,
+            "the anti-aliasing cut-off must lie below half the control rate (0 for none)",
+        )?;
+        let k_g = range(
+            "gripper_stiffness_n_per_mm",
+            self.gripper_stiffness_n_per_mm,
+            (0.0, 1e6),
+            " N/mm",
         )?;
         let max_time = range("max_time_s", self.max_time_s, TIME_S, " s")?;
         rule("max_time_s", max_time, max_time > 0.0, "must be positive")?;
@@ -396,6 +546,7 @@ impl Scenario {
         Ok(SimConfig {
             mortar: MortarConfig {
                 model,
+                law,
                 nominal_thickness: nominal,
                 gap,
                 clearance,
@@ -404,6 +555,8 @@ impl Scenario {
             },
             press,
             constant_speed,
+            adaptive_k_f,
+            adaptive_memory,
             sensor: SensorConfig {
                 resolution: range(
                     "sensor_resolution_n",
@@ -414,12 +567,17 @@ impl Scenario {
                 noise: range("sensor_noise_n", self.sensor_noise_n, (0.0, 100.0), n)?,
                 bias: range("sensor_bias_n", self.sensor_bias_n, (-1e4, 1e4), n)?,
                 rate_hz,
+                delay,
+                filter_hz: Some(filter_hz).filter(|f| *f > 0.0),
                 faults,
             },
             arm: ArmConfig {
                 substep,
                 model_error: range("model_error", self.model_error, (0.0, 0.49), "")?,
                 settle: range("settle_s", self.settle_s, (0.0, 60.0), " s")?,
+            },
+            gripper: GripperConfig {
+                stiffness: Some(k_g * PER_MM).filter(|k| *k > 0.0),
             },
             max_time,
             plant: self.plant,

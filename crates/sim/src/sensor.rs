@@ -1,8 +1,12 @@
-//! The wrist load cell along the press axis (Sec. 3.1): 0.08 N resolution, noise, bias, an
-//! optional 100 Hz rate, injectable faults, zero calibration before contact, payload gravity
-//! calibration from static poses, and inertial compensation F_c = F_e − F_i (Eq. 14).
+//! The wrist load cell along the press axis (Sec. 3.1) as a signal chain: an anti-aliasing
+//! low-pass, an ADC sampling at the cell's rate (0.08 N resolution, noise, bias), a transport
+//! delay to the controller, injectable faults; and the driver's zero calibration before contact,
+//! payload gravity calibration from static poses, and inertial compensation F_c = F_e − F_i
+//! (Eq. 14).
 
 use crate::config::{FaultKind, SensorConfig, SensorFault};
+use std::collections::VecDeque;
+use trowel_fpc::filter::Butterworth2;
 use trowel_rng::{Draw, Rng};
 
 /// The load cell and its driver (watchdog, zero offset).
@@ -14,6 +18,13 @@ pub struct LoadCell {
     period: f64,
     faults: Vec<SensorFault>,
     rng: Rng,
+    /// The analog anti-aliasing filter in front of the ADC, discretised at the plant step;
+    /// it is put at rest on the first input, as a cell that carried its payload before it is read.
+    filter: Option<(Butterworth2<f64>, bool)>,
+    /// ADC outputs (value, sample time) on their way to the driver, one per read.
+    in_transit: VecDeque<(f64, f64)>,
+    delay_reads: usize,
+    delay: f64,
     held: f64,
     last_sample_t: f64,
     zero: f64,
@@ -22,9 +33,10 @@ pub struct LoadCell {
 }
 
 impl LoadCell {
-    /// A cell with `sensor`'s resolution, noise, bias, rate and faults, drawing its noise
-    /// from `rng`.
-    pub fn new(sensor: &SensorConfig, rng: Rng) -> Self {
+    /// A cell with `sensor`'s filter, rate, resolution, noise, bias, delay and faults, drawing
+    /// its noise from `rng`, read every `dt` seconds (the control period).
+    pub fn new(sensor: &SensorConfig, rng: Rng, dt: f64) -> Self {
+        let delay_reads = (sensor.delay / dt).round() as usize;
         Self {
             resolution: sensor.resolution,
             noise: sensor.noise,
@@ -32,6 +44,12 @@ impl LoadCell {
             period: 1.0 / sensor.rate_hz,
             faults: sensor.faults.clone(),
             rng,
+            filter: sensor
+                .filter_hz
+                .map(|f| (Butterworth2::new(f, 1.0 / dt), false)),
+            in_transit: VecDeque::with_capacity(delay_reads + 1),
+            delay_reads,
+            delay: delay_reads as f64 * dt,
             held: f64::NAN,
             last_sample_t: f64::NEG_INFINITY,
             zero: 0.0,
@@ -40,11 +58,22 @@ impl LoadCell {
         }
     }
 
-    /// The raw reading at time `t` of the force `f` (N, compression positive) on the cell:
-    /// sampled at the cell's rate and held in between, quantised, with noise, bias and faults.
-    /// A dropout stops new samples; the driver's watchdog turns a reading older than three
-    /// periods into NaN, which the controller treats as a fault.
+    /// The reading the driver has at time `t` of the force `f` (N, compression positive) on
+    /// the cell: low-passed, sampled at the cell's rate and held in between, quantised, with
+    /// noise and bias, delayed in transit, with faults. A dropout stops new samples; the
+    /// driver's watchdog turns a reading older than three periods into NaN, which the
+    /// controller treats as a fault. Called once per control tick.
     pub fn read(&mut self, t: f64, f: f64) -> f64 {
+        let f = match &mut self.filter {
+            Some((filter, started)) => {
+                if !*started {
+                    filter.settle(f);
+                    *started = true;
+                }
+                filter.step(f)
+            }
+            None => f,
+        };
         let mut drift = 0.0;
         let mut dropped = false;
         for fault in &self.faults {
@@ -66,10 +95,19 @@ impl LoadCell {
             };
             self.last_sample_t = t;
         }
-        if t - self.last_sample_t > 3.0 * self.period + 1e-12 {
+        // The sample the driver sees now left the ADC `delay` ago.
+        self.in_transit.push_back((self.held, self.last_sample_t));
+        let (held, sampled_at) = if self.in_transit.len() > self.delay_reads {
+            self.in_transit
+                .pop_front()
+                .unwrap_or((f64::NAN, f64::NEG_INFINITY))
+        } else {
+            (f64::NAN, f64::NEG_INFINITY)
+        };
+        if t - self.delay - sampled_at > 3.0 * self.period + 1e-12 {
             return f64::NAN;
         }
-        let mut out = self.held;
+        let mut out = held;
         for fault in &self.faults {
             let this_tick = t >= fault.at && t < fault.at + 1e-3 + 1e-12;
             match fault.kind {
@@ -139,7 +177,26 @@ mod tests {
                 ..s
             },
             trowel_rng::seeded(1),
+            1e-3,
         )
+    }
+
+    #[test]
+    fn the_delay_is_a_shift_by_whole_ticks() {
+        // The filter itself is tested with trowel_fpc::filter; here the transport delay.
+        let mut cell = quiet(SensorConfig {
+            delay: 2e-3,
+            resolution: 0.0,
+            ..paper()
+        });
+        let reads: Vec<f64> = (0..5)
+            .map(|k| cell.read(k as f64 * 1e-3, k as f64))
+            .collect();
+        assert!(
+            reads[0].is_nan() && reads[1].is_nan(),
+            "nothing has arrived yet"
+        );
+        assert_eq!(&reads[2..], &[0.0, 1.0, 2.0], "two ticks late");
     }
 
     #[test]
@@ -195,6 +252,7 @@ mod tests {
                 ..paper()
             },
             trowel_rng::seeded(2),
+            1e-3,
         );
         let m = 0.56;
         for k in 0..10 {

@@ -5,8 +5,8 @@ use crate::config::SimConfig;
 use crate::SimError;
 use serde::{Deserialize, Serialize};
 use trowel_fpc::{
-    ConstantVelocity, Feedback, FeedforwardPlayback, Measurement, Output, PressParams, PressState,
-    PressStrategy,
+    Adaptive, AdaptiveConfig, AdaptiveState, ConstantVelocity, Feedback, FeedforwardPlayback,
+    Measurement, Output, PressParams, PressState, PressStrategy,
 };
 use trowel_mortar::Identified;
 
@@ -21,11 +21,24 @@ pub enum Method {
     Feedforward,
     /// The paper's force-position feedback control (Table 1).
     Feedback,
+    /// The same regulator on an online mortar estimate (trowel's adaptive strategy).
+    Adaptive,
 }
 
 impl Method {
     /// Every method, in the order tables list them.
-    pub const ALL: [Method; 3] = [Method::Constant, Method::Feedforward, Method::Feedback];
+    pub const ALL: [Method; 4] = [
+        Method::Constant,
+        Method::Feedforward,
+        Method::Feedback,
+        Method::Adaptive,
+    ];
+
+    /// Whether the method aims at the desired peak force brick by brick (feedback), so a brick
+    /// can be out of its reach; open-loop methods give what the mortar gives.
+    pub fn regulates_force(self) -> bool {
+        matches!(self, Method::Feedback | Method::Adaptive)
+    }
 
     /// The name used in flags, files, logs and Python.
     pub fn name(self) -> &'static str {
@@ -33,6 +46,7 @@ impl Method {
             Method::Constant => "constant",
             Method::Feedforward => "feedforward",
             Method::Feedback => "feedback",
+            Method::Adaptive => "adaptive",
         }
     }
 }
@@ -52,7 +66,7 @@ impl std::str::FromStr for Method {
             .ok_or_else(|| SimError::UnknownName {
                 what: "method",
                 given: s.to_string(),
-                known: "constant, feedforward, feedback",
+                known: "constant, feedforward, feedback, adaptive",
             })
     }
 }
@@ -67,6 +81,38 @@ pub enum Strategy {
     Feedforward(FeedforwardPlayback<f64>),
     /// See [`Method::Feedback`].
     Feedback(Feedback<f64, Identified<f64>>),
+    /// See [`Method::Adaptive`].
+    Adaptive(Adaptive<f64>),
+}
+
+/// The state of a [`Strategy`]: the press, and the estimator when the strategy has one.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+// The estimator's state is a few hundred bytes held once per press; boxing it would cost an
+// allocation per press and the `Copy` the pickling and reset paths rely on.
+#[allow(clippy::large_enum_variant)]
+pub enum StrategyState {
+    /// Constant, feedforward and feedback carry only the press.
+    Press(PressState<f64>),
+    /// The adaptive strategy carries its estimator too.
+    Adaptive(AdaptiveState<f64>),
+}
+
+impl AsRef<PressState<f64>> for StrategyState {
+    fn as_ref(&self) -> &PressState<f64> {
+        match self {
+            StrategyState::Press(s) => s,
+            StrategyState::Adaptive(s) => &s.press,
+        }
+    }
+}
+
+impl AsMut<PressState<f64>> for StrategyState {
+    fn as_mut(&mut self) -> &mut PressState<f64> {
+        match self {
+            StrategyState::Press(s) => s,
+            StrategyState::Adaptive(s) => &mut s.press,
+        }
+    }
 }
 
 impl Strategy {
@@ -80,13 +126,16 @@ impl Strategy {
             Method::Constant => {
                 Strategy::Constant(ConstantVelocity::new(params, cfg.constant_speed())?)
             }
-            Method::Feedforward => Strategy::Feedforward(FeedforwardPlayback::new(
+            Method::Feedforward => Strategy::Feedforward(FeedforwardPlayback::nearest(
                 params,
                 &model,
                 cfg.mortar().nominal_thickness,
                 cfg.mortar().gap,
             )?),
             Method::Feedback => Strategy::Feedback(Feedback::new(params, model)),
+            Method::Adaptive => {
+                Strategy::Adaptive(Adaptive::new(params, model, adaptive_config(cfg)?)?)
+            }
         })
     }
 
@@ -96,24 +145,58 @@ impl Strategy {
             Strategy::Constant(_) => Method::Constant,
             Strategy::Feedforward(_) => Method::Feedforward,
             Strategy::Feedback(_) => Method::Feedback,
+            Strategy::Adaptive(_) => Method::Adaptive,
         }
     }
 }
 
+/// What the adaptive strategy is told: the load cell's rate, filter and delay (the integrator
+/// knows its sensor chain) and its noise; the mortar batch's relaxation from a hold test
+/// ([`crate::hold_test`]); activation and abort debounced over one and a half samples, so a
+/// single wild sample neither activates nor aborts.
+pub fn adaptive_config(cfg: &SimConfig) -> Result<AdaptiveConfig<f64>, SimError> {
+    let sensor = cfg.sensor();
+    let quantisation = sensor.resolution / 12f64.sqrt();
+    let relaxation = crate::hold_test::hold_test(cfg)?;
+    Ok(AdaptiveConfig {
+        noise: (sensor.noise.powi(2) + quantisation.powi(2))
+            .sqrt()
+            .max(0.01),
+        sensor_delay: sensor.delay,
+        sensor_filter_hz: sensor.filter_hz.unwrap_or(0.0),
+        sensor_rate_hz: sensor.rate_hz,
+        debounce: (1.5 / sensor.rate_hz).max(2e-3),
+        relaxation_time: relaxation.map_or(0.0, |r| r.tau),
+        relaxation_equilibrium: relaxation.map_or(1.0, |r| r.equilibrium),
+        k_f: cfg.adaptive_k_f,
+        memory: cfg.adaptive_memory,
+        ..AdaptiveConfig::for_period(cfg.dt())
+    })
+}
+
 impl PressStrategy<f64> for Strategy {
-    fn initial_state(&self) -> PressState<f64> {
+    type State = StrategyState;
+
+    fn initial_state(&self) -> StrategyState {
         match self {
-            Strategy::Constant(s) => s.initial_state(),
-            Strategy::Feedforward(s) => s.initial_state(),
-            Strategy::Feedback(s) => s.initial_state(),
+            Strategy::Constant(s) => StrategyState::Press(s.initial_state()),
+            Strategy::Feedforward(s) => StrategyState::Press(s.initial_state()),
+            Strategy::Feedback(s) => StrategyState::Press(s.initial_state()),
+            Strategy::Adaptive(s) => StrategyState::Adaptive(s.initial_state()),
         }
     }
 
-    fn step(&self, state: &mut PressState<f64>, m: &Measurement<f64>) -> Output<f64> {
-        match self {
-            Strategy::Constant(s) => s.step(state, m),
-            Strategy::Feedforward(s) => s.step(state, m),
-            Strategy::Feedback(s) => s.step(state, m),
+    fn step(&self, state: &mut StrategyState, m: &Measurement<f64>) -> Output<f64> {
+        match (self, &mut *state) {
+            (Strategy::Constant(s), StrategyState::Press(st)) => s.step(st, m),
+            (Strategy::Feedforward(s), StrategyState::Press(st)) => s.step(st, m),
+            (Strategy::Feedback(s), StrategyState::Press(st)) => s.step(st, m),
+            (Strategy::Adaptive(s), StrategyState::Adaptive(st)) => s.step(st, m),
+            // A state from another strategy: start this one's own press rather than guess.
+            _ => {
+                *state = self.initial_state();
+                self.step(state, m)
+            }
         }
     }
 
@@ -122,6 +205,7 @@ impl PressStrategy<f64> for Strategy {
             Strategy::Constant(s) => s.params(),
             Strategy::Feedforward(s) => s.params(),
             Strategy::Feedback(s) => s.params(),
+            Strategy::Adaptive(s) => s.params(),
         }
     }
 }

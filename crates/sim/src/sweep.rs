@@ -15,6 +15,9 @@ pub enum SweepKind {
     Thickness,
     /// Fig. 9 (b): F_d = 6 ... 9 N at the nominal thickness.
     Force,
+    /// Campaigns over the mortar mismatch, 0 to 30 %: how each method's error and spread grow
+    /// as the mortar departs from the model.
+    Mismatch,
 }
 
 impl SweepKind {
@@ -23,6 +26,7 @@ impl SweepKind {
         match self {
             SweepKind::Thickness => "thickness",
             SweepKind::Force => "force",
+            SweepKind::Mismatch => "mismatch",
         }
     }
 }
@@ -33,10 +37,11 @@ impl std::str::FromStr for SweepKind {
         match s {
             "thickness" => Ok(SweepKind::Thickness),
             "force" => Ok(SweepKind::Force),
+            "mismatch" => Ok(SweepKind::Mismatch),
             _ => Err(SimError::UnknownName {
                 what: "sweep",
                 given: s.to_string(),
-                known: "thickness, force",
+                known: "thickness, force, mismatch",
             }),
         }
     }
@@ -97,11 +102,13 @@ impl Sweep {
         }
     }
 
-    /// The family of `kind` for `cfg` (Fig. 9 (b) at its nominal thickness).
-    pub fn of(kind: SweepKind, cfg: &SimConfig) -> Self {
+    /// The press family of `kind` for `cfg` (Fig. 9 (b) at its nominal thickness), or `None`
+    /// for the mismatch sweep, which runs campaigns ([`MismatchSweep`]).
+    pub fn of(kind: SweepKind, cfg: &SimConfig) -> Option<Self> {
         match kind {
-            SweepKind::Thickness => Sweep::fig9a(),
-            SweepKind::Force => Sweep::fig9b(cfg.mortar().nominal_thickness),
+            SweepKind::Thickness => Some(Sweep::fig9a()),
+            SweepKind::Force => Some(Sweep::fig9b(cfg.mortar().nominal_thickness)),
+            SweepKind::Mismatch => None,
         }
     }
 }
@@ -129,6 +136,67 @@ pub fn run_sweep(cfg: &SimConfig, sweep: &Sweep) -> Result<Vec<SweepRun>, SimErr
             };
             let run = run_press(cfg, sweep.method, point.f_d_n, &brick, true)?;
             Ok(SweepRun { point: *point, run })
+        })
+        .collect()
+}
+
+/// Campaigns over the mortar mismatch: every method at one F_d on the same bricks, once per
+/// mismatch level.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MismatchSweep {
+    /// Mismatch levels, fractions.
+    pub levels: Vec<f64>,
+    /// The campaign run at every level.
+    pub campaign: crate::CampaignSpec,
+}
+
+impl MismatchSweep {
+    /// 0 to 30 % in steps of 5 %, all four methods at 8 N on 20 bricks.
+    pub fn paper() -> Self {
+        Self {
+            levels: (0..=6).map(|k| 0.05 * k as f64).collect(),
+            campaign: crate::CampaignSpec {
+                methods: Method::ALL.to_vec(),
+                forces_n: vec![8.0],
+                runs: 20,
+            },
+        }
+    }
+}
+
+/// One level of a mismatch sweep.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MismatchRow {
+    /// The mismatch, %.
+    pub mismatch_pct: f64,
+    /// The campaign's cells at that level.
+    pub cells: Vec<crate::CellStats>,
+}
+
+/// Runs the campaign of `sweep` at every mismatch level of it on `cfg`; `progress` as for a
+/// campaign, counted over the whole sweep.
+pub fn run_mismatch_sweep(
+    cfg: &SimConfig,
+    sweep: &MismatchSweep,
+    progress: &(dyn Fn(usize, usize) -> std::ops::ControlFlow<()> + Sync),
+) -> Result<Vec<MismatchRow>, SimError> {
+    sweep.campaign.validate()?;
+    let per_level = sweep.campaign.presses();
+    let total = per_level * sweep.levels.len();
+    sweep
+        .levels
+        .iter()
+        .enumerate()
+        .map(|(k, &m)| {
+            let level = cfg.with_mismatch(m)?;
+            let offset = k * per_level;
+            let result = crate::run_campaign(&level, &sweep.campaign, false, &|n, _| {
+                progress(offset + n, total)
+            })?;
+            Ok(MismatchRow {
+                mismatch_pct: m * 100.0,
+                cells: result.cells,
+            })
         })
         .collect()
 }

@@ -26,7 +26,7 @@ __all__ = [
 __version__: str
 HAS_SDP: bool
 PAPER: Dict[str, float]
-MAIN_JOB: Dict[str, Union[List[str], List[float], int]]
+MAIN_JOB: Dict[str, Union[List[str], List[float], int, str]]
 
 _Array = npt.NDArray[np.float64]
 _ArrayLike = npt.ArrayLike

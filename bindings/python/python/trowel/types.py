@@ -19,7 +19,7 @@ __all__ = [
 Array = npt.NDArray[np.float64]
 
 #: A press strategy.
-Method = Literal["constant", "feedforward", "feedback"]
+Method = Literal["constant", "feedforward", "feedback", "adaptive"]
 #: A simulated plant: the 1-D axis of Fig. 9, or the 6-DOF arm.
 Plant = Literal["axis", "arm"]
 #: Where a press is after a tick.
@@ -86,17 +86,27 @@ class CellStats(TypedDict):
     position_error_max_mm: float
 
 
+class BrickReach(TypedDict):
+    """The peak forces a method gives on one brick when it aims as low and as high as it can, N."""
+
+    low: float
+    high: float
+
+
 class CampaignPress(TypedDict):
-    """One press of a campaign."""
+    """One press of a campaign; ``reach`` is ``None`` for methods that do not aim at a force."""
 
     brick: int
     reachable: bool
+    reach: Optional[BrickReach]
     summary: PressSummary
 
 
 class CampaignResult(TypedDict):
-    """A campaign: its table and every press."""
+    """A campaign: the scenario it ran on (a shipped name, a path, or ``default``), its table
+    and every press."""
 
+    scenario: str
     cells: List[CellStats]
     presses: List[CampaignPress]
 

@@ -2,14 +2,12 @@
 //! under the 1 kHz P-PI joint controller, whose feedforward comes from a perturbed
 //! ("identified") copy of the model. Nothing here assumes the arm's number of joints.
 
-use super::PlantState;
+use super::{Contact, PlantState};
 use crate::config::{BrickSpec, BrickStream, SimConfig};
 use crate::sensor::{calibrate_payload, LoadCell};
 use crate::SimError;
 use nalgebra::Vector3;
 use trowel_fpc::Command;
-use trowel_mortar::plant::{MortarPlant, Rate};
-use trowel_mortar::Identified;
 use trowel_rng::Draw;
 use trowel_robot::control::{JointController, JointReference, PpiGains};
 use trowel_robot::ik::PressLine;
@@ -26,8 +24,10 @@ pub const FRICTION_SMOOTHING: f64 = 0.05;
 /// Velocity and position loop bandwidths of the joint cascade, rad/s (`PpiGains::from_bandwidths`).
 pub const JOINT_BANDWIDTHS: (f64, f64) = (120.0, 30.0);
 
-/// Tilts of the wrist joint for the static payload calibration, rad, and samples per pose.
+/// Tilts of the wrist joint for the static payload calibration, rad; reads per pose before
+/// averaging starts (the cell's filter and transport settle), and reads averaged.
 const CALIBRATION_TILTS: [f64; 5] = [-0.6, -0.3, 0.0, 0.3, 0.6];
+const CALIBRATION_SETTLE: usize = 100;
 const CALIBRATION_SAMPLES: usize = 50;
 
 /// Where the brick is placed by default: 0.42 m in front of the base, 0.12 m up, tool down.
@@ -48,7 +48,7 @@ pub struct ArmPlant {
     brick_in_body: Se3,
     line: PressLine,
     controller: JointController,
-    mortar: Rate<Identified<f64>, f64>,
+    contact: Contact,
     x_contact: f64,
     axis: Vector3<f64>,
     p_target: Vector3<f64>,
@@ -60,6 +60,7 @@ pub struct ArmPlant {
     applied: Vec<f64>,
     axis_row: Vec<f64>,
     f_ext: Vec<Force>,
+    setpoint: Option<f64>,
     state: PlantState,
     /// Payload mass below the load cell from the static-pose calibration, kg.
     pub payload_mass: f64,
@@ -105,6 +106,7 @@ impl ArmPlant {
         // load cell is zeroed.
         let x0 = x_contact - cfg.mortar.clearance;
         let q0 = joints_at(&line, &truth, x0)?;
+        let contact = Contact::new(brick.mortar.plant()?, cfg.gripper.stiffness);
         Ok(ArmPlant {
             data,
             brick: brick_frame,
@@ -112,7 +114,7 @@ impl ArmPlant {
             brick_in_body,
             line,
             controller,
-            mortar: Rate::new(brick.mortar),
+            contact,
             x_contact,
             axis,
             p_target: target.translation,
@@ -124,8 +126,10 @@ impl ArmPlant {
             applied: vec![0.0; n],
             axis_row: vec![0.0; n],
             f_ext: vec![Force::zero(); truth.nbodies()],
+            setpoint: None,
             state: PlantState {
                 x: x0,
+                x_brick: x0,
                 ..PlantState::default()
             },
             payload_mass,
@@ -158,11 +162,14 @@ impl ArmPlant {
     pub fn tick(&mut self, cmd: &Command<f64>, f_measured: f64, dt: f64) -> Result<(), SimError> {
         let n = self.q.len();
         let [q_r, v_r, a_r] = &mut self.refs;
-        self.line.reference(
-            &self.truth,
-            (cmd.x_ref, cmd.v_ref, cmd.a_ref),
-            (q_r, v_r, a_r),
-        )?;
+        // x̃ (Eq. 22) is where the tool must be at the end of this tick; over the tick the
+        // reference runs from the previous set-point at v_r. Tracking x̃ itself from the tick's
+        // start would lead by v_r δt, and the position gain would add K_p v_r δt to the speed:
+        // the arm would press ~3 % faster than commanded and overshoot F_d.
+        let start = self.setpoint.unwrap_or(self.state.x);
+        self.setpoint = Some(cmd.x_ref);
+        self.line
+            .reference(&self.truth, (start, cmd.v_ref, cmd.a_ref), (q_r, v_r, a_r))?;
         // The contact wrench on the brick, as a body force on the last body (body frame).
         forward_kinematics(&self.truth, &mut self.data, q_r)?;
         let r = self.data.kinematics.o_m_i[self.last_body].rotation;
@@ -199,7 +206,12 @@ impl ArmPlant {
             let xdot: f64 = (0..n).map(|i| row[i] * self.v[i]).sum();
             let p = frame_placement(&self.truth, &self.data, self.brick)?.translation;
             let x = self.axis.dot(&(p - self.p_target));
-            let f = self.mortar.step(x - self.x_contact, xdot, h);
+            let f = self.contact.step(x - self.x_contact, h);
+            let x_brick = if x > self.x_contact {
+                self.x_contact + self.contact.brick_penetration()
+            } else {
+                x
+            };
             // Contact pushes the brick back along −axis: Jᵀ F with F = −f axis at the brick.
             for i in 0..n {
                 self.applied[i] = tau[i] - row[i] * f;
@@ -217,6 +229,7 @@ impl ArmPlant {
             }
             self.state = PlantState {
                 x,
+                x_brick,
                 v: xdot,
                 a: a_x,
                 f_contact: f,
@@ -250,7 +263,8 @@ fn calibrate_tool(
         faults: Vec::new(),
         ..cfg.sensor.clone()
     };
-    let mut sensor = LoadCell::new(&quiet, brick.stream(BrickStream::Calibration));
+    let dt = cfg.dt();
+    let mut sensor = LoadCell::new(&quiet, brick.stream(BrickStream::Calibration), dt);
     let mut poses = Vec::new();
     for (k, tilt) in CALIBRATION_TILTS.iter().enumerate() {
         let mut qt = q.to_vec();
@@ -259,11 +273,15 @@ fn calibrate_tool(
         let axis = frame_placement(model, data, cell)?.rotation * Vector3::z();
         let g_along = model.gravity.dot(&axis);
         // Static: the cell carries the tool's weight, read as compression positive along the axis.
-        let mut sum = 0.0;
-        for i in 0..CALIBRATION_SAMPLES {
-            sum += sensor.read(k as f64 + i as f64 * 1e-3, -true_mass * g_along);
+        let (mut sum, mut count) = (0.0, 0);
+        for i in 0..CALIBRATION_SETTLE + CALIBRATION_SAMPLES {
+            let r = sensor.read(k as f64 + i as f64 * dt, -true_mass * g_along);
+            if i >= CALIBRATION_SETTLE && r.is_finite() {
+                sum += r;
+                count += 1;
+            }
         }
-        poses.push((g_along, sum / CALIBRATION_SAMPLES as f64));
+        poses.push((g_along, sum / count.max(1) as f64));
     }
     calibrate_payload(&poses)
         .map(|(m, _)| m)

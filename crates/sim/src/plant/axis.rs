@@ -1,28 +1,28 @@
 //! Perfect velocity tracking along the press axis: the plant of the paper's Fig. 9, with the
-//! brick's own mortar instead of the controller's.
+//! brick's own mortar and gripper instead of the controller's model.
 
-use super::PlantState;
+use super::{Contact, PlantState};
 use trowel_fpc::Command;
-use trowel_mortar::plant::{MortarPlant, Rate};
-use trowel_mortar::Identified;
 
-/// The brick follows x̃ exactly.
+/// The tool follows x̃ exactly; the brick follows the tool through the gripper.
 #[derive(Debug, Clone)]
 pub struct AxisPlant {
-    mortar: Rate<Identified<f64>, f64>,
+    contact: Contact,
     x_contact: f64,
     state: PlantState,
 }
 
 impl AxisPlant {
     /// A brick at rest `clearance` above mortar of `thickness` (m) with final `gap`.
-    pub fn new(mortar: Identified<f64>, thickness: f64, gap: f64, clearance: f64) -> Self {
+    pub fn new(contact: Contact, thickness: f64, gap: f64, clearance: f64) -> Self {
         let x_contact = -(thickness - gap);
+        let x0 = x_contact - clearance;
         Self {
-            mortar: Rate::new(mortar),
+            contact,
             x_contact,
             state: PlantState {
-                x: x_contact - clearance,
+                x: x0,
+                x_brick: x0,
                 ..PlantState::default()
             },
         }
@@ -33,9 +33,11 @@ impl AxisPlant {
         self.state.a = cmd.a_ref;
         self.state.x = cmd.x_ref;
         self.state.v = cmd.v_ref;
-        self.state.f_contact = self
-            .mortar
-            .step(self.state.x - self.x_contact, self.state.v, dt);
+        self.state.f_contact = self.contact.step(self.state.x - self.x_contact, dt);
+        self.state.x_brick = self.x_contact + self.contact.brick_penetration();
+        if self.state.x < self.x_contact {
+            self.state.x_brick = self.state.x;
+        }
     }
 
     /// The current state.

@@ -4,9 +4,11 @@
 
 mod arm;
 mod axis;
+mod contact;
 
 pub use arm::{target_pose, ArmPlant, FRICTION_SMOOTHING, JOINT_BANDWIDTHS};
 pub use axis::AxisPlant;
+pub use contact::{Contact, MortarState, PlantMortar};
 
 /// Gravity along the press axis (pointing down), m/s².
 pub const G_ALONG_AXIS: f64 = 9.81;
@@ -14,9 +16,11 @@ pub const G_ALONG_AXIS: f64 = 9.81;
 /// The plant's state after a tick.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct PlantState {
-    /// Brick position on the press axis, m.
+    /// Tool position on the press axis, m: what the robot's kinematics report.
     pub x: f64,
-    /// Brick velocity on the press axis, m/s.
+    /// Brick position on the press axis, m: behind the tool by the gripper's deflection.
+    pub x_brick: f64,
+    /// Tool velocity on the press axis, m/s.
     pub v: f64,
     /// Brick acceleration on the press axis, m/s².
     pub a: f64,

@@ -1,0 +1,366 @@
+//! The adaptive force-position controller: the paper's Case 1 / Case 2 regulator (Table 1),
+//! with F_hat computed from a mortar estimate it updates online during the press.
+//!
+//! Where it departs from [`crate::Feedback`], and why:
+//! * F_hat starts from the estimator's force now (`estimator.rs`), not the raw reading: the
+//!   fitted integral law runs ahead of a delayed, filtered, quantised, noisy reading, so a
+//!   100 Hz load cell behind a filter and a bus does not make the press late.
+//! * The remaining profile is integrated with the estimated a and b, not the identified ones:
+//!   mortar that differs from the model does not bias F_hat.
+//! * F_hat is peak-aware: never below the press's estimated peak so far, so a relaxing mortar
+//!   whose force falls while the brick creeps is not read as room to push again.
+//! * Case 1 may speed up at A_m, not only A_r, when F_hat is below F_d: the range it can reach
+//!   grows toward the A_m trapezoid that its activation check assumes.
+//! * Activation and the over-force abort are debounced: the reading must stay past the
+//!   threshold for `debounce` seconds, so one spike neither activates nor aborts.
+
+use crate::estimator::{EstimatorSettings, MortarEstimator, DELAY_TICKS_MAX};
+use crate::feedback::{activate, regulate, Estimate};
+use crate::filter::Butterworth2;
+use crate::guard::Wish;
+use crate::predict::{Predict, SolidLaw};
+use crate::{
+    Case, Fault, Measurement, Output, ParamError, PressParams, PressState, PressStrategy, Real,
+    Stage, Unreachable,
+};
+use trowel_mortar::Identified;
+use trowel_profile::{reachability_by, PressLimits, TrapezoidProfile, Travel};
+
+/// How the adaptive strategy learns and what it is told about its sensor, SI units.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AdaptiveConfig<T> {
+    /// Memory of the estimator, s: a sample `age` old weighs e^{−age/memory} (default 10 s; the
+    /// mortar does not change within a press, forgetting only guards against slow drift).
+    pub memory: T,
+    /// Relative standard deviation of the prior a and b (default 0.3).
+    pub prior_spread: T,
+    /// a and b stay within [prior / bound, prior · bound] (default 3).
+    pub bound: T,
+    /// Relaxation time τ of the mortar batch, s, from a hold test (default 0: no relaxation,
+    /// the paper's model).
+    pub relaxation_time: T,
+    /// Share ρ of the elastic stiffness that the hold test found never relaxes (default 1).
+    pub relaxation_equilibrium: T,
+    /// Width k_f of the tanh law, N (default: the press configuration's). The estimate is
+    /// smooth, so it can regulate more tightly than a raw 0.08 N reading allows.
+    pub k_f: T,
+    /// Standard deviation of a reading, N: noise and quantisation (default 0.05 N).
+    pub noise: T,
+    /// Outlier gate, in standard deviations of the prediction (default 6).
+    pub outlier_gate: T,
+    /// Least motion between two updates, m (default 1 µm): no update without excitation.
+    pub min_excitation: T,
+    /// Transport delay of the reading, s (default 0), at most 15 control periods.
+    pub sensor_delay: T,
+    /// Cut-off of the load cell's anti-aliasing filter, Hz (default 0: none).
+    pub sensor_filter_hz: T,
+    /// Sample rate of the load cell, Hz (default: the control rate).
+    pub sensor_rate_hz: T,
+    /// Time after activation before samples are learned from, s (default 20 ms).
+    pub settle: T,
+    /// How long a reading must stay past the activation or abort threshold, s (default 2 ms).
+    pub debounce: T,
+}
+
+impl<T: Real> AdaptiveConfig<T> {
+    /// Defaults for a load cell read at the control rate `1 / dt` with no filter or delay; a
+    /// `k_f` of 0 means the press configuration's.
+    pub fn for_period(dt: T) -> Self {
+        Self {
+            memory: T::lit(10.0),
+            prior_spread: T::lit(0.3),
+            bound: T::lit(3.0),
+            relaxation_time: T::zero(),
+            relaxation_equilibrium: T::one(),
+            k_f: T::zero(),
+            noise: T::lit(0.05),
+            outlier_gate: T::lit(6.0),
+            min_excitation: T::lit(1e-6),
+            sensor_delay: T::zero(),
+            sensor_filter_hz: T::zero(),
+            sensor_rate_hz: T::one() / dt,
+            settle: T::lit(0.02),
+            debounce: T::lit(2e-3),
+        }
+    }
+}
+
+/// The adaptive press strategy.
+#[derive(Debug, Clone, Copy)]
+pub struct Adaptive<T> {
+    params: PressParams<T>,
+    prior: Identified<T>,
+    estimator: EstimatorSettings<T>,
+    debounce: T,
+    inv_k_f: T,
+}
+
+/// The adaptive strategy's state: the press and the estimator, small and `Copy`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct AdaptiveState<T> {
+    /// The press, as every strategy has it.
+    pub press: PressState<T>,
+    /// The online mortar estimate.
+    pub estimator: MortarEstimator<T>,
+    x_prev: T,
+    above_activation: T,
+    above_abort: T,
+}
+
+impl<T> AsRef<PressState<T>> for AdaptiveState<T> {
+    fn as_ref(&self) -> &PressState<T> {
+        &self.press
+    }
+}
+
+impl<T> AsMut<PressState<T>> for AdaptiveState<T> {
+    fn as_mut(&mut self) -> &mut PressState<T> {
+        &mut self.press
+    }
+}
+
+fn field<T: Real>(name: &'static str, x: T, ok: bool) -> Result<T, ParamError> {
+    if !x.is_finite() {
+        Err(ParamError::NonFinite(name))
+    } else if !ok {
+        Err(ParamError::NonPositive {
+            field: name,
+            value: x.to_f64_lossless(),
+        })
+    } else {
+        Ok(x)
+    }
+}
+
+impl<T: Real> Adaptive<T> {
+    /// A controller with validated `params`, the identified `prior` it starts from, and `cfg`,
+    /// validated here: positive memory, spread, noise, gate and sensor rate; bound above 1; a
+    /// delay of at most 15 control periods; a filter cut-off of 0 (none) or below half the
+    /// control rate.
+    pub fn new(
+        params: PressParams<T>,
+        prior: Identified<T>,
+        cfg: AdaptiveConfig<T>,
+    ) -> Result<Self, ParamError> {
+        let dt = params.config().dt;
+        let zero = T::zero();
+        let memory = field("memory", cfg.memory, cfg.memory > zero)?;
+        field("prior_spread", cfg.prior_spread, cfg.prior_spread > zero)?;
+        field("bound", cfg.bound, cfg.bound > T::one())?;
+        let tau = field(
+            "relaxation_time",
+            cfg.relaxation_time,
+            cfg.relaxation_time >= zero,
+        )?;
+        let rho = field(
+            "relaxation_equilibrium",
+            cfg.relaxation_equilibrium,
+            cfg.relaxation_equilibrium >= zero && cfg.relaxation_equilibrium <= T::one(),
+        )?;
+        let k_f = field("k_f", cfg.k_f, cfg.k_f >= zero)?;
+        let k_f = if k_f > zero { k_f } else { params.config().k_f };
+        let relax_rate = if tau > zero { T::one() / tau } else { zero };
+        field("noise", cfg.noise, cfg.noise > zero)?;
+        field("outlier_gate", cfg.outlier_gate, cfg.outlier_gate > zero)?;
+        field(
+            "min_excitation",
+            cfg.min_excitation,
+            cfg.min_excitation >= zero,
+        )?;
+        field("settle", cfg.settle, cfg.settle >= zero)?;
+        field("debounce", cfg.debounce, cfg.debounce >= zero)?;
+        let rate = field(
+            "sensor_rate_hz",
+            cfg.sensor_rate_hz,
+            cfg.sensor_rate_hz > zero,
+        )?;
+        let delay = field("sensor_delay", cfg.sensor_delay, cfg.sensor_delay >= zero)?;
+        let delay_ticks = (delay / dt).round();
+        if delay_ticks > T::lit(DELAY_TICKS_MAX as f64) {
+            return Err(ParamError::MustBeBelow {
+                field: "sensor_delay",
+                value: delay.to_f64_lossless(),
+                limit_field: "15 control periods",
+                limit: (dt * T::lit(DELAY_TICKS_MAX as f64)).to_f64_lossless(),
+            });
+        }
+        let cutoff = field(
+            "sensor_filter_hz",
+            cfg.sensor_filter_hz,
+            cfg.sensor_filter_hz >= zero,
+        )?;
+        let nyquist = T::lit(0.5) / dt;
+        if cutoff >= nyquist {
+            return Err(ParamError::MustBeBelow {
+                field: "sensor_filter_hz",
+                value: cutoff.to_f64_lossless(),
+                limit_field: "half the control rate",
+                limit: nyquist.to_f64_lossless(),
+            });
+        }
+        let lambda = (-(T::one() / rate) / memory).exp();
+        let noise_var = cfg.noise * cfg.noise;
+        let cfg_p = params.config();
+        Ok(Self {
+            params,
+            prior,
+            estimator: EstimatorSettings {
+                lambda,
+                inv_lambda: T::one() / lambda,
+                sigma_c0: cfg.noise * T::lit(3.0) + cfg_p.f_activation * T::lit(0.5),
+                spread: cfg.prior_spread,
+                bound: cfg.bound,
+                gate: cfg.outlier_gate,
+                noise_var,
+                fresh: cfg.noise * T::lit(0.1),
+                sample_ticks: (T::one() / (rate * dt))
+                    .round()
+                    .max(T::one())
+                    .min(T::lit(u16::MAX as f64))
+                    .to_f64_lossless() as u16,
+                min_excitation: cfg.min_excitation,
+                delay_ticks: delay_ticks.to_f64_lossless() as usize,
+                filter: if cutoff > zero {
+                    Some(Butterworth2::new(cutoff, T::one() / dt))
+                } else {
+                    None
+                },
+                settle: cfg.settle,
+                max_step: cfg_p.v_max * dt * T::lit(10.0),
+                relax_rate,
+                rho,
+                decay: (-dt * relax_rate).exp(),
+                dt,
+            },
+            debounce: cfg.debounce,
+            inv_k_f: T::one() / k_f,
+        })
+    }
+
+    /// The identified model it starts each press from.
+    pub fn prior(&self) -> &Identified<T> {
+        &self.prior
+    }
+
+    /// Whether F_d lies in what the A_m trapezoid from the activation state reaches by the
+    /// prior law with the batch's relaxation (Eq. 10 with this strategy's prediction).
+    fn reach(&self, state: &PressState<T>, m: &Measurement<T>) -> Option<Unreachable<T>> {
+        let cfg = self.params.config();
+        let limits = PressLimits {
+            v0: state.v.max(T::min_positive_value()),
+            ..self.params.limits()
+        };
+        let travel = Travel {
+            p_start: state.p_act,
+            distance: (cfg.x_d - m.x).max(T::zero()),
+            f_start: m.f_c,
+        };
+        let law = SolidLaw {
+            a: self.prior.a(),
+            b: self.prior.b(),
+            rho: self.estimator.rho,
+            relax_rate: self.estimator.relax_rate,
+        };
+        let start = (m.f_c, T::zero());
+        let peak = |profile: &TrapezoidProfile<T>| {
+            let mut f = start;
+            let mut top = law.total(&f);
+            for phase in profile.phases() {
+                f = law.advance(phase, f);
+                top = top.max(law.total(&f));
+            }
+            top
+        };
+        Unreachable::verdict(cfg.f_d, reachability_by(&limits, &travel, peak))
+    }
+}
+
+impl<T: Real> PressStrategy<T> for Adaptive<T> {
+    type State = AdaptiveState<T>;
+
+    fn initial_state(&self) -> AdaptiveState<T> {
+        AdaptiveState {
+            press: PressState::approaching(self.params.config().v0),
+            estimator: MortarEstimator::idle(),
+            x_prev: T::nan(),
+            above_activation: T::zero(),
+            above_abort: T::zero(),
+        }
+    }
+
+    fn params(&self) -> &PressParams<T> {
+        &self.params
+    }
+
+    fn step(&self, s: &mut AdaptiveState<T>, m: &Measurement<T>) -> Output<T> {
+        if let Err(out) = self.params.pre_step_with(&mut s.press, m, false) {
+            return out;
+        }
+        let cfg = self.params.config();
+        // Debounced over-force abort: the reading must stay above the limit.
+        s.above_abort = if m.f_c > cfg.f_abort {
+            s.above_abort + m.dt
+        } else {
+            T::zero()
+        };
+        if s.above_abort > self.debounce {
+            let fault = Fault::OverForce {
+                force: m.f_c.to_f64_lossless(),
+                limit: cfg.f_abort.to_f64_lossless(),
+            };
+            return self.params.abort(&mut s.press, m, fault);
+        }
+        if s.press.stage == Stage::Approach {
+            s.above_activation = if m.f_c > cfg.f_activation {
+                s.above_activation + m.dt
+            } else {
+                T::zero()
+            };
+            if !(s.above_activation > self.debounce) {
+                return self.params.finish(&mut s.press, m, Wish::approach(cfg.v0));
+            }
+            // As in Feedback: the activation tick places the brick on the model and starts the
+            // estimator; regulation starts on the next tick. Its reachability check uses its
+            // own law (the prior with the batch's relaxation), not the rate form.
+            activate(&self.params, &self.prior, &mut s.press, m);
+            s.press.unreachable = self.reach(&s.press, m);
+            s.estimator =
+                MortarEstimator::start(&self.estimator, m.f_c, self.prior.a(), self.prior.b());
+            s.x_prev = m.x;
+            let hold = Wish {
+                stage: Stage::Regulating(Case::Case1),
+                v: s.press.v,
+                v_floor: T::zero(),
+                f_hat: None,
+                x_b: None,
+            };
+            let mut out = self.params.finish(&mut s.press, m, hold);
+            out.unreachable = s.press.unreachable;
+            return out;
+        }
+        s.estimator
+            .tick(&self.estimator, m.x - s.x_prev, m.dt, m.f_c);
+        s.x_prev = m.x;
+        let (a, b) = s.estimator.ab();
+        let law = SolidLaw {
+            a,
+            b,
+            rho: self.estimator.rho,
+            relax_rate: self.estimator.relax_rate,
+        };
+        let wish = regulate(
+            &self.params,
+            &mut s.press,
+            m,
+            &Estimate {
+                force: s.estimator.parts(self.estimator.rho),
+                peak: Some(s.estimator.peak()),
+                predict: &law,
+                speed_up: cfg.a_m,
+                inv_k_f: self.inv_k_f,
+            },
+        );
+        self.params.finish(&mut s.press, m, wish)
+    }
+}

@@ -1,0 +1,279 @@
+//! The adaptive strategy's online mortar estimate. The controller knows from a hold test of the
+//! mortar batch how wet mortar relaxes (a time constant τ and the share ρ of its elastic
+//! stiffness that never relaxes: a standard linear solid); it does not know a and b of the
+//! mortar under this brick. It fits them online to the integral form of the law,
+//!
+//! ```text
+//! F(t) = c₀ + a Ψ₁(t) + b (ρ Δp + Ψ₂(t)),
+//! dΨ₁ = v dp − Ψ₁ / τ dt,      dΨ₂ = (1 − ρ) dp − Ψ₂ / τ dt,
+//! ```
+//!
+//! by recursive least squares with forgetting, from the identified model as its prior. Without
+//! relaxation (τ = ∞) this is the rate form of Eq. (30): F = c₀ + a ∫ v dp + b Δp. The force is
+//! never differentiated: the regressors are integrals of the measured motion. A reading left
+//! the load cell's filter and bus a while ago, so it is regressed on the regressors passed
+//! through the same filter and delayed by the same time; the fitted law at the current
+//! regressors is then the force now, ahead of the reading, without its noise and quantisation.
+//!
+//! Safeguards: the covariance never grows past the prior's, a sample updates only when the
+//! brick has moved since the last update (excitation) and when its residual is within the gate
+//! (outliers), and a and b stay within bounds around the prior.
+
+use crate::filter::Butterworth2;
+use crate::Real;
+use trowel_mortar::identify::rls_step;
+
+/// Capacity of the regressor delay line: the longest sensor delay the estimator can align, in
+/// control ticks.
+pub const DELAY_TICKS_MAX: usize = 15;
+const RING: usize = DELAY_TICKS_MAX + 1;
+/// Consecutive outliers after which a residual counts as a change of the mortar, not a spike.
+const OUTLIER_STREAK: u8 = 3;
+
+/// What the estimator is told and allowed, derived once from the validated configuration.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct EstimatorSettings<T> {
+    /// Forgetting factor per update λ and 1/λ.
+    pub lambda: T,
+    pub inv_lambda: T,
+    /// Prior standard deviations of c₀ (N), a and b (relative).
+    pub sigma_c0: T,
+    pub spread: T,
+    /// a and b stay in [prior / bound, prior · bound].
+    pub bound: T,
+    /// Residuals beyond this many standard deviations of the prediction are outliers.
+    pub gate: T,
+    /// The reading's noise variance, N².
+    pub noise_var: T,
+    /// Least change that makes a reading a new sample, N.
+    pub fresh: T,
+    /// Control ticks per load-cell sample.
+    pub sample_ticks: u16,
+    /// Least Δp between updates, m.
+    pub min_excitation: T,
+    /// Ticks between a sample leaving the filter and reaching the controller.
+    pub delay_ticks: usize,
+    /// The load cell's filter at the control rate, if it has one.
+    pub filter: Option<Butterworth2<T>>,
+    /// Time after activation before samples are used, s.
+    pub settle: T,
+    /// Largest plausible motion in one tick, m: a larger jump is a glitch, not integrated.
+    pub max_step: T,
+    /// Relaxation rate 1/τ (1/s, 0: none) and equilibrium share ρ of the elastic stiffness.
+    pub relax_rate: T,
+    pub rho: T,
+    /// e^{−δt/τ} at the nominal period δt.
+    pub decay: T,
+    pub dt: T,
+}
+
+/// The running estimate.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct MortarEstimator<T> {
+    /// [c₀ (N), a (N·s/m²), b (N/m)].
+    theta: [T; 3],
+    p: [[T; 3]; 3],
+    p0: [T; 3],
+    prior: [T; 2],
+    /// Ψ₁ (m²/s), Ψ₂ (m) and Δp (m) since activation.
+    psi: [T; 3],
+    filters: [Option<Butterworth2<T>>; 2],
+    ring: [[T; 2]; RING],
+    head: u8,
+    last_reading: T,
+    last_update_dp: T,
+    age: T,
+    /// The regressors where the estimated force was highest, so the peak is re-evaluated with
+    /// the latest a and b instead of ratcheting up on estimation noise.
+    peak_at: [T; 2],
+    updates: u32,
+    rejected: u32,
+    streak: u8,
+    since_sample: u16,
+}
+
+impl<T: Real> MortarEstimator<T> {
+    /// Unused until [`Self::start`].
+    pub(crate) fn idle() -> Self {
+        Self {
+            theta: [T::zero(); 3],
+            p: [[T::zero(); 3]; 3],
+            p0: [T::zero(); 3],
+            prior: [T::zero(); 2],
+            psi: [T::zero(); 3],
+            filters: [None; 2],
+            ring: [[T::zero(); 2]; RING],
+            head: 0,
+            last_reading: T::nan(),
+            last_update_dp: T::zero(),
+            age: T::zero(),
+            peak_at: [T::zero(); 2],
+            updates: 0,
+            rejected: 0,
+            streak: 0,
+            since_sample: 0,
+        }
+    }
+
+    /// Starts at activation with the reading `f_act` (N) and the prior model (a, b).
+    pub(crate) fn start(s: &EstimatorSettings<T>, f_act: T, a: T, b: T) -> Self {
+        // P is kept in units of the reading's noise variance (the covariance is σ² P), so the
+        // prior and the samples weigh what they are worth.
+        let inv_noise = T::one() / s.noise_var;
+        let p0 = [
+            s.sigma_c0 * s.sigma_c0 * inv_noise,
+            (s.spread * a) * (s.spread * a) * inv_noise,
+            (s.spread * b) * (s.spread * b) * inv_noise,
+        ];
+        let mut p = [[T::zero(); 3]; 3];
+        for i in 0..3 {
+            p[i][i] = p0[i];
+        }
+        let mut filter = s.filter;
+        if let Some(f) = filter.as_mut() {
+            f.settle(T::zero());
+        }
+        Self {
+            theta: [f_act, a, b],
+            p,
+            p0,
+            prior: [a, b],
+            filters: [filter, filter],
+            last_reading: f_act,
+            ..Self::idle()
+        }
+    }
+
+    /// The estimated a (N·s/m²) and b (N/m).
+    pub fn ab(&self) -> (T, T) {
+        (self.theta[1], self.theta[2])
+    }
+
+    /// The estimated force now, N, and its parts: (equilibrium, relaxing).
+    pub fn parts(&self, s_rho: T) -> (T, T) {
+        let [c0, a, b] = self.theta;
+        let [psi1, psi2, dp] = self.psi;
+        (c0 + b * s_rho * dp, a * psi1 + b * psi2)
+    }
+
+    /// The estimated force now, N: the fitted law at the current regressors.
+    pub fn force(&self, s_rho: T) -> T {
+        let (eq, m) = self.parts(s_rho);
+        eq + m
+    }
+
+    /// The highest force so far in this press by the latest estimate, N.
+    pub fn peak(&self) -> T {
+        self.theta[0] + self.theta[1] * self.peak_at[0] + self.theta[2] * self.peak_at[1]
+    }
+
+    /// Samples used and samples rejected as outliers.
+    pub fn counts(&self) -> (u32, u32) {
+        (self.updates, self.rejected)
+    }
+
+    /// One control tick: the brick moved `dx` (m) in `dt` (s) and the load cell reads `f_c` (N).
+    /// Fixed work: one filter step per regressor, one RLS step at most.
+    pub(crate) fn tick(&mut self, s: &EstimatorSettings<T>, dx: T, dt: T, f_c: T) {
+        self.age = self.age + dt;
+        if dx.abs() <= s.max_step {
+            // Exact for a constant speed over the tick: Ψ ← Ψ e^{−δt/τ} + rate τ (1 − e^{−δt/τ}),
+            // which is Ψ + rate δt without relaxation.
+            let (keep, gain) = if s.relax_rate > T::zero() {
+                let decay = if dt == s.dt {
+                    s.decay
+                } else {
+                    T::one() / (T::one() + dt * s.relax_rate)
+                };
+                (decay, (T::one() - decay) / s.relax_rate)
+            } else {
+                (T::one(), dt)
+            };
+            let v = dx / dt;
+            self.psi[0] = self.psi[0] * keep + v * v * gain;
+            self.psi[1] = self.psi[1] * keep + (T::one() - s.rho) * v * gain;
+            self.psi[2] = self.psi[2] + dx;
+        }
+        let regressors = [self.psi[0], s.rho * self.psi[2] + self.psi[1]];
+        let mut aligned = regressors;
+        for (k, f) in self.filters.iter_mut().enumerate() {
+            if let Some(f) = f {
+                aligned[k] = f.step(regressors[k]);
+            }
+        }
+        let head = self.head as usize;
+        self.ring[head] = aligned;
+        let past = self.ring[(head + RING - s.delay_ticks) % RING];
+        self.head = ((head + 1) % RING) as u8;
+        // A new sample is a reading that changed by more than the compensation's tick-to-tick
+        // jitter, or one sample period after the last: a sample that quantises to the value of
+        // the one before is still a sample (skipping it would keep only the readings that just
+        // jumped a quantisation level, and bias the fit upward on a rising force).
+        self.since_sample = self.since_sample.saturating_add(1);
+        let fresh =
+            (f_c - self.last_reading).abs() > s.fresh || self.since_sample >= s.sample_ticks;
+        if fresh {
+            self.last_reading = f_c;
+            self.since_sample = 0;
+        }
+        let moved = (past[1] - self.last_update_dp).abs() >= s.min_excitation;
+        if fresh && moved && self.age >= s.settle {
+            let phi = [T::one(), past[0], past[1]];
+            let predicted = self.theta[0] + self.theta[1] * past[0] + self.theta[2] * past[1];
+            // The gate widens with what the estimate does not know yet (φᵀ P φ) and gives way
+            // to a residual that persists: one wild reading is dropped, a real change is not.
+            let mut var = T::one();
+            for i in 0..3 {
+                for j in 0..3 {
+                    var = var + phi[i] * self.p[i][j] * phi[j];
+                }
+            }
+            let var = var * s.noise_var;
+            let r = f_c - predicted;
+            let within = r * r <= s.gate * s.gate * var;
+            if within || self.streak >= OUTLIER_STREAK {
+                self.streak = 0;
+                let mut theta = self.theta;
+                let mut p = self.p;
+                rls_step(&mut theta, &mut p, s.inv_lambda, &phi, f_c);
+                self.accept(s, theta, p);
+                self.last_update_dp = past[1];
+                self.updates = self.updates.saturating_add(1);
+            } else {
+                self.rejected = self.rejected.saturating_add(1);
+                self.streak += 1;
+            }
+        }
+        if self.force(s.rho) > self.peak() {
+            self.peak_at = regressors;
+        }
+    }
+
+    /// Keeps an update within the safeguards: a and b within bounds, the covariance no larger
+    /// than the prior's on each axis (a congruence D P D keeps it positive semidefinite), and
+    /// nothing non-finite.
+    fn accept(&mut self, s: &EstimatorSettings<T>, mut theta: [T; 3], mut p: [[T; 3]; 3]) {
+        for k in 0..2 {
+            let prior = self.prior[k];
+            theta[k + 1] = theta[k + 1].max(prior / s.bound).min(prior * s.bound);
+        }
+        let mut scale = [T::one(); 3];
+        for i in 0..3 {
+            if p[i][i] > self.p0[i] {
+                scale[i] = (self.p0[i] / p[i][i]).sqrt();
+            }
+        }
+        for i in 0..3 {
+            for j in 0..3 {
+                p[i][j] = p[i][j] * scale[i] * scale[j];
+            }
+        }
+        let finite = theta.iter().all(|x| x.is_finite())
+            && p.iter().all(|row| row.iter().all(|x| x.is_finite()));
+        if finite {
+            self.theta = theta;
+            self.p = p;
+        }
+    }
+}

@@ -1,0 +1,218 @@
+//! How the regulator predicts the force at the end of the profile that remains (Fig. 3): the
+//! paper's F_hat increments of a mortar model (Eq. 18, 31), or the identified law with a
+//! relaxation rate, which the adaptive strategy estimates.
+
+use crate::Real;
+use trowel_mortar::MortarModel;
+use trowel_profile::{f_hat_phase, Phase};
+
+/// Below this λT the relaxation integrals use their series: the closed forms cancel there.
+const SERIES_BELOW: f64 = 0.05;
+
+/// A predictor of the force over phases of constant acceleration.
+pub(crate) trait Predict<T: Real> {
+    /// What a prediction carries from phase to phase: the force, or its parts.
+    type Force: Copy;
+    /// The force in N.
+    fn total(&self, f: &Self::Force) -> T;
+    /// The force at the end of `phase`, starting from `f0` at its start.
+    fn advance(&self, phase: &Phase<T>, f0: Self::Force) -> Self::Force;
+}
+
+/// The paper's prediction: f0 plus the rate-form increment ∫ ∂g/∂p · v dt of `model`.
+pub(crate) struct Increments<'a, M>(pub &'a M);
+
+impl<T: Real, M: MortarModel<T>> Predict<T> for Increments<'_, M> {
+    type Force = T;
+    #[inline]
+    fn total(&self, f: &T) -> T {
+        *f
+    }
+    #[inline]
+    fn advance(&self, phase: &Phase<T>, f0: T) -> T {
+        f0 + f_hat_phase(self.0, phase)
+    }
+}
+
+/// The identified law as a standard linear solid (the estimator's, `estimator.rs`): an
+/// equilibrium part ρ b Δp that stays, and a relaxing part driven by ((1 − ρ) b + a v) v that
+/// decays at rate 1/τ. The force is carried as (equilibrium, relaxing).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct SolidLaw<T> {
+    /// a, N·s/m².
+    pub a: T,
+    /// b, N/m.
+    pub b: T,
+    /// ρ, the equilibrium share of b.
+    pub rho: T,
+    /// 1/τ, 1/s (0: no relaxation).
+    pub relax_rate: T,
+}
+
+impl<T: Real> Predict<T> for SolidLaw<T> {
+    type Force = (T, T);
+    #[inline]
+    fn total(&self, f: &(T, T)) -> T {
+        f.0 + f.1
+    }
+    #[inline]
+    fn advance(&self, phase: &Phase<T>, (eq, relaxing): (T, T)) -> (T, T) {
+        let maxwell = RelaxingLaw {
+            a: self.a,
+            b: (T::one() - self.rho) * self.b,
+            lambda: self.relax_rate,
+        };
+        (
+            eq + self.rho * self.b * phase.distance(),
+            maxwell.end_force(phase, relaxing),
+        )
+    }
+}
+
+/// The identified law with relaxation: dF/dt = (a v + b) v − λ F.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct RelaxingLaw<T> {
+    /// a, N·s/m².
+    pub a: T,
+    /// b, N/m.
+    pub b: T,
+    /// Relaxation rate λ, 1/s.
+    pub lambda: T,
+}
+
+impl<T: Real> RelaxingLaw<T> {
+    /// The force at the end of phase `p` from `f0`. With v = v₀ + A s, the source g(s) = (a v + b) v = α + β s + γ s² and
+    /// F(T) = e^{−λT} F₀ + α T φ₀(u) + β T² φ₁(u) + γ T³ φ₂(u), u = λT, where
+    /// φ₀ = (1 − e^{−u})/u, φ₁ = (u − 1 + e^{−u})/u², φ₂ = (u² − 2u + 2 − 2e^{−u})/u³
+    /// (each → 1, 1/2, 1/3 as u → 0: the rate form of Eq. 31). One exponential per phase.
+    #[inline]
+    pub fn end_force(&self, p: &Phase<T>, f0: T) -> T {
+        let (v0, acc, t) = (p.v0, p.accel, p.duration);
+        let alpha = (self.a * v0 + self.b) * v0;
+        let beta = (T::lit(2.0) * self.a * v0 + self.b) * acc;
+        let gamma = self.a * acc * acc;
+        let u = self.lambda * t;
+        let em1 = (-u).exp_m1();
+        let (phi0, phi1, phi2) = if u < T::lit(SERIES_BELOW) {
+            // φ_k = (k+1)! Σ_j (−u)^j / (j+k+1)! up to u⁵: below 0.05 the rest is under 1e-12.
+            let series = |c: [f64; 6]| {
+                let mut acc = T::lit(c[5]);
+                for &ck in c[..5].iter().rev() {
+                    acc = T::lit(ck) - u * acc;
+                }
+                acc
+            };
+            (
+                series([
+                    1.0,
+                    1.0 / 2.0,
+                    1.0 / 6.0,
+                    1.0 / 24.0,
+                    1.0 / 120.0,
+                    1.0 / 720.0,
+                ]),
+                series([
+                    1.0 / 2.0,
+                    1.0 / 6.0,
+                    1.0 / 24.0,
+                    1.0 / 120.0,
+                    1.0 / 720.0,
+                    1.0 / 5040.0,
+                ]),
+                series([
+                    1.0 / 3.0,
+                    1.0 / 12.0,
+                    1.0 / 60.0,
+                    1.0 / 360.0,
+                    1.0 / 2520.0,
+                    1.0 / 20160.0,
+                ]),
+            )
+        } else {
+            let inv = T::one() / u;
+            let inv2 = inv * inv;
+            (
+                -em1 * inv,
+                (u + em1) * inv2,
+                (u * u - T::lit(2.0) * u - T::lit(2.0) * em1) * inv2 * inv,
+            )
+        };
+        (T::one() + em1) * f0 + t * (alpha * phi0 + t * (beta * phi1 + t * gamma * phi2))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use trowel_mortar::Identified;
+
+    /// dF/dt = g(t) − λ F integrated by RK4 on a fine grid: an independent reference.
+    fn rk4(law: &RelaxingLaw<f64>, p: &Phase<f64>, f0: f64) -> f64 {
+        let g = |s: f64| {
+            let v = p.v0 + p.accel * s;
+            (law.a * v + law.b) * v
+        };
+        let n = 20_000;
+        let h = p.duration / n as f64;
+        let mut f = f0;
+        for k in 0..n {
+            let s = k as f64 * h;
+            let d = |s: f64, f: f64| g(s) - law.lambda * f;
+            let k1 = d(s, f);
+            let k2 = d(s + h / 2.0, f + h / 2.0 * k1);
+            let k3 = d(s + h / 2.0, f + h / 2.0 * k2);
+            let k4 = d(s + h, f + h * k3);
+            f += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+        }
+        f
+    }
+
+    #[test]
+    fn the_closed_form_matches_a_fine_integration_and_the_rate_form_without_relaxation() {
+        let brake = Phase {
+            p0: 0.0,
+            v0: 3e-3,
+            accel: -0.02,
+            duration: 0.15,
+        };
+        for lambda in [0.0, 1e-4, 0.01, 0.3, 2.0, 20.0] {
+            let law = RelaxingLaw {
+                a: 3.05e5,
+                b: 3.25e3,
+                lambda,
+            };
+            let reference = rk4(&law, &brake, 6.0);
+            let got = law.end_force(&brake, 6.0);
+            assert!(
+                (got - reference).abs() < 1e-9,
+                "λ {lambda}: {got} vs {reference}"
+            );
+        }
+        let m = Identified::<f64>::paper();
+        let law = RelaxingLaw {
+            a: m.a(),
+            b: m.b(),
+            lambda: 0.0,
+        };
+        let rate = Increments(&m).advance(&brake, 6.0);
+        assert!((law.end_force(&brake, 6.0) - rate).abs() < 1e-12);
+        let f32_law = RelaxingLaw::<f32> {
+            a: 3.05e5,
+            b: 3.25e3,
+            lambda: 0.3,
+        };
+        let b32 = Phase::<f32> {
+            p0: 0.0,
+            v0: 3e-3,
+            accel: -0.02,
+            duration: 0.15,
+        };
+        let f64_law = RelaxingLaw {
+            a: 3.05e5,
+            b: 3.25e3,
+            lambda: 0.3,
+        };
+        let r = rk4(&f64_law, &brake, 6.0);
+        assert!((f32_law.end_force(&b32, 6.0) as f64 - r).abs() < 1e-5 * r);
+    }
+}

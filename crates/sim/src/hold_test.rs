@@ -1,0 +1,116 @@
+//! The hold test an integrator runs once per mortar batch: press the nominal brick at the
+//! baseline speed to the nominal travel, hold it, and watch the load cell. A relaxing mortar's
+//! force decays toward what its equilibrium spring keeps; fitting F(t) = F_∞ + C e^{−t/τ} to the
+//! noisy, quantised readings gives the relaxation time τ and the equilibrium share ρ that the
+//! adaptive strategy assumes. The fit sees only readings, so its τ and ρ carry the sensor's
+//! errors, as a real hold test's do.
+
+use crate::config::{BrickSpec, SimConfig};
+use crate::plant::{Contact, PlantMortar};
+use crate::sensor::LoadCell;
+use crate::SimError;
+use trowel_mortar::plant::MortarPlant;
+
+/// How long the brick is held, s.
+const HOLD_S: f64 = 30.0;
+/// How long the unloaded cell is read to zero it, s.
+const ZERO_S: f64 = 0.5;
+/// Relaxation times tried by the fit, s: a log grid from 0.1 s to 100 s.
+const TAU_GRID: usize = 240;
+
+/// What the hold test found.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Relaxation {
+    /// Relaxation time τ, s.
+    pub tau: f64,
+    /// Share ρ of the identified elastic stiffness b that stays.
+    pub equilibrium: f64,
+}
+
+/// Runs the hold test on `cfg`'s nominal mortar (the scenario's law on the identified a and b,
+/// no mismatch) with its load cell; `None` when the force does not measurably relax.
+pub fn hold_test(cfg: &SimConfig) -> Result<Option<Relaxation>, SimError> {
+    let mut nominal = cfg.clone();
+    nominal.mortar.mismatch = 0.0;
+    let mut brick = nominal.brick(0)?;
+    brick.thickness = cfg.mortar.nominal_thickness;
+    let travel = cfg.mortar.nominal_thickness - cfg.mortar.gap;
+    let law: PlantMortar = brick.mortar;
+    let mut contact = Contact::new(law.plant()?, None);
+    let dt = cfg.dt();
+    let v = cfg.constant_speed;
+    let press_ticks = (travel / v / dt).round() as usize;
+    for k in 1..=press_ticks {
+        contact.step(v * dt * k as f64, dt);
+    }
+    let stream = BrickSpec { ..brick }.stream(crate::config::BrickStream::Calibration);
+    let mut cell = LoadCell::new(&cfg.sensor, stream, dt);
+    // Zeroed unloaded first, as before every press.
+    let zero_ticks = (ZERO_S / dt).round() as usize;
+    for k in 0..zero_ticks {
+        let r = cell.read((k as f64 - zero_ticks as f64) * dt - HOLD_S, 0.0);
+        cell.calibrate_zero(r);
+    }
+    let (mut t, mut y) = (Vec::new(), Vec::new());
+    let hold_ticks = (HOLD_S / dt).round() as usize;
+    let mut last = f64::NAN;
+    for k in 0..hold_ticks {
+        let f = contact.step(travel, dt);
+        let raw = cell.read(k as f64 * dt, f);
+        let r = cell.contact_force(raw, 0.0, 0.0);
+        if r.is_finite() && r != last {
+            t.push(k as f64 * dt);
+            y.push(r);
+            last = r;
+        }
+    }
+    let f0 = contact_force_at_stop(&law, travel, v, dt)?;
+    // For each τ on the grid, F_∞ and C solve a 2×2 least squares; keep the best τ.
+    let mut best = (f64::INFINITY, 0.0, 0.0, 0.0);
+    for g in 0..TAU_GRID {
+        let tau = 0.1 * 1000f64.powf(g as f64 / (TAU_GRID - 1) as f64);
+        let (mut s11, mut s12, mut s22, mut r1, mut r2) = (0.0, 0.0, 0.0, 0.0, 0.0);
+        for (&ti, &yi) in t.iter().zip(&y) {
+            let e = (-ti / tau).exp();
+            s11 += 1.0;
+            s12 += e;
+            s22 += e * e;
+            r1 += yi;
+            r2 += yi * e;
+        }
+        let det = s11 * s22 - s12 * s12;
+        if det.abs() < 1e-12 {
+            continue;
+        }
+        let (f_inf, c) = ((r1 * s22 - r2 * s12) / det, (r2 * s11 - r1 * s12) / det);
+        let sse: f64 = t
+            .iter()
+            .zip(&y)
+            .map(|(&ti, &yi)| (yi - f_inf - c * (-ti / tau).exp()).powi(2))
+            .sum();
+        if sse < best.0 {
+            best = (sse, tau, f_inf, c);
+        }
+    }
+    let (_, tau, f_inf, c) = best;
+    let noise = (cfg.sensor.noise.powi(2) + cfg.sensor.resolution.powi(2) / 12.0).sqrt();
+    if !(c > 3.0 * noise.max(1e-3)) || !(f0 > 0.0) {
+        return Ok(None);
+    }
+    let b = cfg.mortar.model.b();
+    Ok(Some(Relaxation {
+        tau,
+        equilibrium: (f_inf / (b * travel)).clamp(0.0, 1.0),
+    }))
+}
+
+/// The force when the press stops, without relaxing after it (a sanity check of the test).
+fn contact_force_at_stop(law: &PlantMortar, travel: f64, v: f64, dt: f64) -> Result<f64, SimError> {
+    let mut m = law.plant()?;
+    let ticks = (travel / v / dt).round() as usize;
+    let mut f = 0.0;
+    for k in 1..=ticks {
+        f = m.step(v * dt * k as f64, v, dt);
+    }
+    Ok(f)
+}

@@ -1,0 +1,63 @@
+//! What a strategy can reach on a brick. The reachable range of Eq. (10) assumes the A_m
+//! trapezoid and the controller's own mortar model; a regulator brakes at other rates, creeps,
+//! and presses mortar that is not its model. So a brick's range for a method is measured: the
+//! peak forces the method gives on that brick's own plant mortar, thickness and gripper when it
+//! aims as low and as high as its parameters allow, on the axis plant with an ideal load cell.
+
+use crate::config::{BrickSpec, PlantKind, SensorConfig, SimConfig};
+use crate::press::run_press;
+use crate::strategy::Method;
+use crate::SimError;
+use serde::Serialize;
+
+/// The peak forces a method can give on one brick, N.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct BrickReach {
+    /// Peak force when aiming as low as the parameters allow, N.
+    pub low: f64,
+    /// Peak force when aiming as high as the parameters allow, N.
+    pub high: f64,
+}
+
+impl BrickReach {
+    /// Whether `f_d` lies in [low, high].
+    pub fn contains(&self, f_d: f64) -> bool {
+        f_d >= self.low && f_d <= self.high
+    }
+}
+
+/// How far inside (activation, abort) the probes aim: relative margin.
+const PROBE_MARGIN: f64 = 1e-3;
+
+/// The range of `method` on `brick`, or `None` for a method that does not aim at a force per
+/// brick (constant velocity, feedforward playback): all of its presses count.
+pub fn brick_reach(
+    cfg: &SimConfig,
+    method: Method,
+    brick: &BrickSpec,
+) -> Result<Option<BrickReach>, SimError> {
+    if !method.regulates_force() {
+        return Ok(None);
+    }
+    let mut probe = cfg.with_plant(PlantKind::Axis);
+    probe.sensor = SensorConfig {
+        resolution: 0.0,
+        noise: 0.0,
+        bias: 0.0,
+        rate_hz: 1.0 / cfg.dt(),
+        delay: 0.0,
+        filter_hz: None,
+        faults: Vec::new(),
+    };
+    let (f_act, f_abort) = (cfg.press.f_activation, cfg.press.f_abort);
+    let span = f_abort - f_act;
+    let aim = |f_d: f64| -> Result<f64, SimError> {
+        Ok(run_press(&probe, method, f_d, brick, false)?
+            .summary
+            .f_max_n)
+    };
+    Ok(Some(BrickReach {
+        low: aim(f_act + PROBE_MARGIN * span)?,
+        high: aim(f_abort - PROBE_MARGIN * span)?,
+    }))
+}
