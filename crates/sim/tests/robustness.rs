@@ -1,0 +1,151 @@
+//! Robustness on plants that are not the controller's model (issue 10): per-brick mortar
+//! mismatch, the relaxing mortar, a delayed and filtered load cell, a compliant gripper. The
+//! bounds are the issue's goals and the paper's Table 3, not this code's output. The axis
+//! plant keeps them fast; the arm runs the same scenario in the README's main job.
+
+use std::ops::ControlFlow;
+use trowel_sim::{run_campaign, CampaignSpec, CellStats, Method, PlantKind, Scenario};
+
+fn quiet(_: usize, _: usize) -> ControlFlow<()> {
+    ControlFlow::Continue(())
+}
+
+fn cells(s: &Scenario, methods: &[Method], forces_n: &[f64], runs: usize) -> Vec<CellStats> {
+    let spec = CampaignSpec {
+        methods: methods.to_vec(),
+        forces_n: forces_n.to_vec(),
+        runs,
+    };
+    run_campaign(&s.to_si().unwrap(), &spec, false, &quiet)
+        .unwrap()
+        .cells
+}
+
+fn cell(cells: &[CellStats], m: Method, f_d: f64) -> &CellStats {
+    cells
+        .iter()
+        .find(|c| c.method == m && c.f_d_n == f_d)
+        .unwrap()
+}
+
+fn on_axis(mut s: Scenario) -> Scenario {
+    s.plant = PlantKind::Axis;
+    s
+}
+
+#[test]
+fn with_20_percent_mismatch_adaptive_spreads_3x_less_than_feedback() {
+    let s = on_axis(Scenario {
+        mortar_mismatch: 0.2,
+        ..Scenario::default()
+    });
+    let forces = [7.5, 8.5];
+    let c = cells(&s, &[Method::Feedback, Method::Adaptive], &forces, 16);
+    for f in forces {
+        let (fb, ad) = (cell(&c, Method::Feedback, f), cell(&c, Method::Adaptive, f));
+        assert!(fb.runs - fb.unreachable >= 12, "{f} N: too few reachable");
+        assert!(
+            3.0 * ad.f_max_std_n <= fb.f_max_std_n,
+            "{f} N: adaptive std {} vs feedback {}",
+            ad.f_max_std_n,
+            fb.f_max_std_n
+        );
+    }
+}
+
+#[test]
+fn on_realistic_mortar_adaptive_stays_within_half_a_percent_and_005_n() {
+    let s = on_axis(Scenario::realistic());
+    let forces = [6.0, 7.0, 8.0, 9.0];
+    let c = cells(&s, &[Method::Adaptive], &forces, 20);
+    for f in forces {
+        let ad = cell(&c, Method::Adaptive, f);
+        assert_eq!(ad.faults, 0);
+        assert!(ad.runs - ad.unreachable >= 5, "{f} N: {ad:?}");
+        assert!(ad.rel_error_mean_pct <= 0.5, "{f} N: {ad:?}");
+        assert!(ad.f_max_std_n <= 0.05, "{f} N: {ad:?}");
+        // The gripper gives 0.016 mm at 8 N (500 N/mm): the brick still lands within 0.02 mm.
+        assert!(ad.position_error_max_mm <= 0.02, "{f} N: {ad:?}");
+    }
+}
+
+#[test]
+fn with_no_mismatch_and_no_delay_adaptive_is_no_worse_than_feedback() {
+    // The paper's simulation settings, plant = model: feedback's home ground.
+    let s = on_axis(Scenario::default());
+    let forces = [7.0, 8.0, 9.0];
+    let c = cells(&s, &[Method::Feedback, Method::Adaptive], &forces, 16);
+    for f in forces {
+        let (fb, ad) = (cell(&c, Method::Feedback, f), cell(&c, Method::Adaptive, f));
+        assert_eq!(
+            ad.unreachable, fb.unreachable,
+            "{f} N: same bricks in reach"
+        );
+        // "No worse", up to what 16 bricks can tell apart: a twentieth of a percent of F_d on
+        // the mean error, a sixteenth of the 0.08 N load-cell step on the spread.
+        assert!(
+            ad.rel_error_mean_pct <= fb.rel_error_mean_pct + 0.05,
+            "{f} N: adaptive {} % vs feedback {} %",
+            ad.rel_error_mean_pct,
+            fb.rel_error_mean_pct
+        );
+        assert!(
+            ad.f_max_std_n <= fb.f_max_std_n + 0.005,
+            "{f} N: adaptive std {} vs feedback {}",
+            ad.f_max_std_n,
+            fb.f_max_std_n
+        );
+    }
+}
+
+#[test]
+fn a_force_out_of_some_bricks_reach_is_counted_and_the_rest_run() {
+    // The paper's experiment settings pressed at 9 N (Table 3): beyond the reach of the
+    // stiffer-looking bricks, which used to abort the whole campaign.
+    let s = on_axis(Scenario::named("paper_experiment").unwrap());
+    let spec = CampaignSpec {
+        methods: vec![Method::Feedback, Method::Adaptive],
+        forces_n: vec![9.0],
+        runs: 12,
+    };
+    let r = run_campaign(&s.to_si().unwrap(), &spec, false, &quiet).unwrap();
+    for c in &r.cells {
+        assert_eq!(c.runs, 12);
+        let presses: Vec<_> = r
+            .presses
+            .iter()
+            .filter(|p| p.summary.method == c.method)
+            .collect();
+        assert_eq!(presses.len(), 12);
+        // The count is exactly the bricks whose own reach excludes F_d...
+        let out = presses
+            .iter()
+            .filter(|p| !p.reach.as_ref().unwrap().contains(9.0))
+            .count();
+        assert_eq!(c.unreachable, out, "{:?}", c.method);
+        assert!(
+            out > 0 && out < 12,
+            "{:?}: {out} of 12 out of reach",
+            c.method
+        );
+        assert!(c.f_max_mean_n.is_finite());
+        // ...and those bricks still land on x_d. The adaptive controller also gets as close
+        // to F_d as its limits allow (its reach's top) and says so; the paper's feedback,
+        // which predicts with the prior, stops short of its top by up to 5 %.
+        for p in presses.iter().filter(|p| !p.reachable) {
+            let reach = p.reach.as_ref().unwrap();
+            assert!(p.summary.completed);
+            assert!(p.summary.position_error_mm.abs() <= 0.02);
+            if c.method == Method::Adaptive {
+                assert!(p.summary.unreachable.is_some(), "brick {}", p.brick);
+                assert!(
+                    (p.summary.f_max_n - reach.high).abs() <= 0.01 * reach.high,
+                    "brick {}: {} N against a reach up to {} N",
+                    p.brick,
+                    p.summary.f_max_n,
+                    reach.high
+                );
+            }
+        }
+    }
+}
