@@ -7,6 +7,9 @@
 # (`--check` makes it fail when the two runs differ or a goal is missed).
 #   ./scripts/firmware.sh            # the JSON
 #   ./scripts/firmware.sh --check    # the JSON, and a non-zero exit on any failed check
+# FIRMWARE_FEATURES, if set, replaces the default features of the firmware and the host
+# reference alike (so both run the same strategies); FIRMWARE_FEATURES=none builds the paper's
+# three strategies without the adaptive one, and the JSON's "adaptive" section is then null.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -16,6 +19,12 @@ die() { echo "firmware.sh: $*" >&2; exit 1; }
 # 168 MHz ticks 172.032 times per instruction (embedded/README.md).
 SHIFT=10
 TIMEOUT="${FIRMWARE_TIMEOUT:-120}"
+FEATURES=()
+case "${FIRMWARE_FEATURES:-}" in
+  "") ;;
+  none) FEATURES=(--no-default-features) ;;
+  *) FEATURES=(--no-default-features --features "$FIRMWARE_FEATURES") ;;
+esac
 
 command -v qemu-system-arm >/dev/null ||
   die "qemu-system-arm not found: install it (Debian: apt-get install qemu-system-arm)"
@@ -32,9 +41,9 @@ HOST_BIN="$TARGET_DIR/$HOST/release/examples/host"
 LOG="$(mktemp)"
 REPORT="$(mktemp)"
 trap 'rm -f "$LOG" "$REPORT"' EXIT
-(cd embedded && cargo build --release --locked) >"$LOG" 2>&1 ||
+(cd embedded && cargo build --release --locked "${FEATURES[@]}") >"$LOG" 2>&1 ||
   { cat "$LOG" >&2; die "the firmware did not build (see above)"; }
-(cd embedded && cargo build --release --locked --example host --target "$HOST") >"$LOG" 2>&1 ||
+(cd embedded && cargo build --release --locked "${FEATURES[@]}" --example host --target "$HOST") >"$LOG" 2>&1 ||
   { cat "$LOG" >&2; die "the host reference did not build (see above)"; }
 
 qemu() {

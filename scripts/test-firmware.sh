@@ -4,7 +4,7 @@
 # 1. the firmware (embedded/): fmt, clippy for thumbv7em and for the host reference, the
 #    portable library's unit tests, then scripts/firmware.sh --check under QEMU with a timeout
 #    (firmware and host f32 presses bit for bit, timer calibration, worst step <= 1500
-#    instructions, flash < 32 KiB, stack < 2 KiB);
+#    instructions, flash < 32 KiB, stack < 2 KiB), the adaptive strategy's press bit for bit too;
 # 2. the C ABI (bindings/c): the staticlib built with `no-panic` (the link of the C example
 #    fails if any entry point can unwind), the C example compiled with the system cc and
 #    compared byte for byte with the Rust run of the same press.
@@ -31,12 +31,21 @@ step "firmware: fmt, clippy (thumbv7em and host), library tests"
 (cd embedded && cargo fmt -- --check)
 (cd embedded && cargo clippy --release --locked --target thumbv7em-none-eabihf -- -D warnings)
 (cd embedded && cargo clippy --release --locked --target "$HOST" --lib --examples -- -D warnings)
+# The image of the paper's three strategies alone (no adaptive) must still build and lint.
+(cd embedded && cargo clippy --release --locked --no-default-features --target thumbv7em-none-eabihf -- -D warnings)
 (cd embedded && cargo test --release --locked --target "$HOST" --lib)
 
 step "firmware: run under QEMU (netduinoplus2, -icount) and check against the host f32 run"
 mkdir -p target
 ./scripts/firmware.sh --check >target/firmware.json
 cat target/firmware.json
+# The adaptive press, firmware against host, bit for bit. (--check already fails on any
+# strategy's difference; this names the adaptive result on its own, and fails if it is missing.)
+python3 -c 'import json, sys
+a = json.load(open(sys.argv[1])).get("adaptive")
+sys.exit("adaptive: missing from the firmware run" if a is None else
+         None if a.get("bit_identical") is True else "adaptive: firmware and host f32 differ")' target/firmware.json
+echo "adaptive: firmware and host f32 agree bit for bit"
 
 step "C ABI: staticlib with no-panic, the C example (cc -Wall -Wextra -Werror -std=c11) against Rust"
 cargo build --release --locked -p trowel-c --features no-panic --lib --bin fig9_reference

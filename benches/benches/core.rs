@@ -1,10 +1,10 @@
-//! Control-core latency: one controller step per input class, F_hat, reachability, the
+//! Control-core latency: one feedback and one adaptive step per input class, F_hat, reachability, the
 //! feedforward solve, and a whole press on the axis plant; each in f32 and f64.
 //! Run: `cargo bench -p trowel-benches --bench core`.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use std::hint::black_box;
-use trowel_benches::step_classes;
+use trowel_benches::{adaptive, feedback, step_classes};
 use trowel_fpc::axis::{run_axis_press, AxisScenario};
 use trowel_fpc::{
     ConstantVelocity, Feedback, FeedforwardPlayback, PressConfig, PressParams, PressStrategy, Real,
@@ -13,9 +13,9 @@ use trowel_mortar::plant::Rate;
 use trowel_mortar::{HuntCrossley, Identified};
 use trowel_profile::{f_hat, feedforward, reachability, PressLimits, TrapezoidProfile, Travel};
 
-fn controller_step<T: Real>(c: &mut Criterion, ty: &str) {
-    let (controller, classes) = step_classes::<T>();
-    let mut g = c.benchmark_group(format!("controller_step/{ty}"));
+fn controller_step<T: Real, S: PressStrategy<T>>(c: &mut Criterion, group: &str, controller: &S) {
+    let classes = step_classes::<T, S>(controller);
+    let mut g = c.benchmark_group(group);
     for (name, state, m) in classes {
         g.bench_function(name, |b| {
             b.iter(|| {
@@ -87,12 +87,16 @@ fn axis_press<T: Real>(c: &mut Criterion, ty: &str) {
         b.iter(|| one(black_box(&ff), m, &scenario))
     });
     g.bench_function("constant", |b| b.iter(|| one(black_box(&cv), m, &scenario)));
+    let ad = adaptive::<T>();
+    g.bench_function("adaptive", |b| b.iter(|| one(black_box(&ad), m, &scenario)));
     g.finish();
 }
 
 fn all(c: &mut Criterion) {
-    controller_step::<f64>(c, "f64");
-    controller_step::<f32>(c, "f32");
+    controller_step(c, "controller_step/f64", &feedback::<f64>());
+    controller_step(c, "controller_step/f32", &feedback::<f32>());
+    controller_step(c, "adaptive_step/f64", &adaptive::<f64>());
+    controller_step(c, "adaptive_step/f32", &adaptive::<f32>());
     profile_kernels::<f64>(c, "f64");
     profile_kernels::<f32>(c, "f32");
     axis_press::<f64>(c, "f64");

@@ -1,35 +1,64 @@
 //! Shared set-up for the benchmarks: controller states captured in each input class.
 
 use trowel_fpc::{
-    Case, Feedback, Measurement, PressConfig, PressParams, PressState, PressStrategy, Real, Stage,
+    Adaptive, AdaptiveConfig, Case, Feedback, Measurement, PressConfig, PressParams, PressStrategy,
+    Real, Stage,
 };
 use trowel_mortar::plant::{MortarPlant, Rate};
 use trowel_mortar::Identified;
 
-/// One input class of a feedback step: its name, the state before the tick and the tick's input.
-pub type StepClass<T> = (&'static str, PressState<T>, Measurement<T>);
+/// One input class of a step: its name, the state before the tick and the tick's input.
+pub type StepClass<T, S> = (&'static str, S, Measurement<T>);
 
-/// The paper's feedback controller and the first tick of each input class of a press at
-/// 2.5 mm on the axis plant: approach, activation (which also computes reachability), Case 1,
-/// Case 2, landing, and a fault.
-pub fn step_classes<T: Real>() -> (Feedback<T, Identified<T>>, Vec<StepClass<T>>) {
+/// Which Case 1 tick is kept: past the adaptive strategy's 20 ms settle time, so its estimator
+/// updates in the captured tick (the dearer path); feedback's Case 1 ticks all cost the same.
+const CASE1_TICK: usize = 40;
+/// Which Case 2 tick is kept: the first (Case 2 is the short final brake, a tick or two on stiff mortar).
+const CASE2_TICK: usize = 1;
+
+/// The paper's feedback controller on its identified model.
+pub fn feedback<T: Real>() -> Feedback<T, Identified<T>> {
     let params = PressParams::new(PressConfig::<T>::paper()).expect("paper settings are valid");
-    let controller = Feedback::new(params, Identified::paper());
-    let mut plant = Rate::new(Identified::<T>::paper());
-    let dt = T::lit(1e-3);
+    Feedback::new(params, Identified::paper())
+}
+
+/// The adaptive controller with its defaults, starting from the identified model.
+pub fn adaptive<T: Real>() -> Adaptive<T> {
+    let params = PressParams::new(PressConfig::<T>::paper()).expect("paper settings are valid");
+    let cfg = AdaptiveConfig::for_period(params.config().dt);
+    Adaptive::new(params, Identified::paper(), cfg).expect("default settings are valid")
+}
+
+/// A tick of each input class of a press at 2.5 mm on the axis plant whose mortar is 15 %
+/// stiffer than the controller's model (so the adaptive estimator has something to learn):
+/// approach, activation (which also computes reachability), Case 1, Case 2, landing, and a
+/// fault.
+pub fn step_classes<T: Real, S: PressStrategy<T>>(controller: &S) -> Vec<StepClass<T, S::State>> {
+    let paper = Identified::<f64>::paper();
+    let plant_mortar =
+        Identified::new(T::lit(1.15 * paper.a()), T::lit(1.15 * paper.b())).expect("valid mortar");
+    let mut plant = Rate::new(plant_mortar);
+    let dt = controller.params().config().dt;
     let x_contact = T::lit(-2.0e-3);
     let (mut x, mut f) = (x_contact - T::lit(0.2e-3), T::zero());
     let mut state = controller.initial_state();
-    let mut classes: Vec<StepClass<T>> = Vec::new();
+    let mut classes: Vec<StepClass<T, S::State>> = Vec::new();
+    let (mut in_case1, mut in_case2) = (0usize, 0usize);
     for _ in 0..100_000 {
         let m = Measurement { x, f_c: f, dt };
         let before = state;
         let out = controller.step(&mut state, &m);
-        let name = match (before.stage, out.stage) {
+        let name = match (before.as_ref().stage, out.stage) {
             (Stage::Approach, Stage::Approach) => Some("approach"),
             (Stage::Approach, Stage::Regulating(_)) => Some("activation"),
-            (Stage::Regulating(Case::Case1), Stage::Regulating(Case::Case1)) => Some("case1"),
-            (Stage::Regulating(Case::Case2), Stage::Regulating(Case::Case2)) => Some("case2"),
+            (Stage::Regulating(Case::Case1), Stage::Regulating(Case::Case1)) => {
+                in_case1 += 1;
+                (in_case1 == CASE1_TICK).then_some("case1")
+            }
+            (Stage::Regulating(Case::Case2), Stage::Regulating(Case::Case2)) => {
+                in_case2 += 1;
+                (in_case2 == CASE2_TICK).then_some("case2")
+            }
             (Stage::Regulating(_), Stage::Done) => Some("landing"),
             _ => None,
         };
@@ -53,5 +82,5 @@ pub fn step_classes<T: Real>() -> (Feedback<T, Identified<T>>, Vec<StepClass<T>>
             dt,
         },
     ));
-    (controller, classes)
+    classes
 }

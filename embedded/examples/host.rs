@@ -197,6 +197,142 @@ fn cycles_json(n: u64) -> String {
     )
 }
 
+/// The name of the adaptive strategy in the report.
+const ADAPTIVE: &str = "adaptive";
+/// The classes of a regulating controller's tick, in report order (the feedback controller has
+/// all six; a press without one of them reports the others).
+const CONTROLLER_CLASSES: [&str; 6] = [
+    "approach",
+    "activation",
+    "case1",
+    "case2",
+    "landing",
+    "fault",
+];
+
+/// What the report gives for a regulating controller (feedback or adaptive): instructions per
+/// class, their median and slowest, the hostile worst case, and cycles at 168 MHz.
+struct Controller {
+    counts: Vec<(&'static str, u64)>,
+    median: f64,
+    slowest_class: &'static str,
+    ratio: f64,
+    worst: u64,
+    inputs: u64,
+    /// `"class": [draws, max]` per class of the hostile search.
+    draws: Vec<String>,
+    /// `"class": {cycles}` per class, then `"worst"`.
+    cycles: Vec<String>,
+}
+
+/// Reads the figures of controller `n` from the firmware report. With `all_classes` every one
+/// of [`CONTROLLER_CLASSES`] must be there (the feedback press meets them all); otherwise the
+/// classes the press met are reported.
+fn controller(fw: &FirmwareReport, n: &str, all_classes: bool) -> Result<Controller, String> {
+    let mut counts = Vec::new();
+    for c in CONTROLLER_CLASSES {
+        let key = format!("{n}.class.{c}");
+        match fw.opt_uint(&key) {
+            Some(k) => counts.push((c, k)),
+            None if all_classes => return Err(format!("the firmware report lacks `{key}`")),
+            None => {}
+        }
+    }
+    let mut values: Vec<u64> = counts.iter().map(|&(_, k)| k).collect();
+    let median = median(&mut values);
+    let (slowest_class, slowest) = counts
+        .iter()
+        .copied()
+        .max_by_key(|&(_, k)| k)
+        .ok_or("no classes")?;
+    let worst = fw.uint(&format!("{n}.hostile.worst"))?;
+    let draws = Class::ALL
+        .iter()
+        .map(|c| {
+            format!(
+                "\"{}\": [{}, {}]",
+                c.name(),
+                fw.uint(&format!("{n}.hostile.draws.{}", c.name()))
+                    .unwrap_or(0),
+                fw.uint(&format!("{n}.hostile.max.{}", c.name()))
+                    .unwrap_or(0)
+            )
+        })
+        .collect();
+    let cycles = counts
+        .iter()
+        .map(|(c, k)| format!("\"{c}\": {}", cycles_json(*k)))
+        .chain(std::iter::once(format!(
+            "\"worst\": {}",
+            cycles_json(worst)
+        )))
+        .collect();
+    Ok(Controller {
+        median,
+        slowest_class,
+        ratio: slowest as f64 / median,
+        worst,
+        inputs: fw.uint(&format!("{n}.hostile.inputs"))?,
+        draws,
+        cycles,
+        counts,
+    })
+}
+
+/// The `"adaptive"` section: the press on the firmware and the host (bit for bit), the
+/// instructions per class and the hostile worst case with their cycles at 168 MHz, and the
+/// stack. Bit identity is already checked with every strategy; the worst case is held to the
+/// feedback controller's goal, which is reported here and not enforced (embedded/README.md).
+fn adaptive_json(
+    fw: &FirmwareReport,
+    h: &StrategyReport,
+    failures: &mut Vec<String>,
+) -> Result<String, String> {
+    let n = ADAPTIVE;
+    let f_max = fw.float(&format!("{n}.press.f_max"))?;
+    let err = fw.float(&format!("{n}.press.position_error"))?;
+    let ticks = fw.uint(&format!("{n}.press.ticks"))?;
+    let identical = f_max.to_bits() == h.press.f_max.to_bits()
+        && err.to_bits() == h.press.position_error.to_bits()
+        && ticks == u64::from(h.press.ticks);
+    let c = controller(fw, n, false)?;
+    if c.inputs != u64::from(HOSTILE_INPUTS) {
+        failures.push(format!(
+            "{n} hostile: {} inputs drawn, expected {HOSTILE_INPUTS}",
+            c.inputs
+        ));
+    }
+    let classes: Vec<String> = c
+        .counts
+        .iter()
+        .map(|(c, k)| format!("\"{c}\": {k}"))
+        .collect();
+    let stack = |k: &str| fw.uint(&format!("{n}.stack.{k}"));
+    Ok(format!(
+        "{{\"firmware\": {}, \"host_f32\": {}, \"bit_identical\": {identical}, \
+\"instructions\": {{{}}}, \"instructions_median\": {}, \"instructions_slowest\": \"{}\", \"slowest_over_median\": {:.3}, \
+\"instructions_worst\": {}, \"worst_within_goal\": {}, \"hostile\": {{\"inputs\": {}, \"seed\": {}, \"worst_from\": \"{}\", \"worst_to\": \"{}\", \"draws_and_max_per_class\": {{{}}}}}, \
+\"cycles_168mhz\": {{{}}}, \"stack\": {{\"press\": {}, \"hostile\": {}, \"painted\": {}}}}}",
+        press_json(f_max, err, ticks),
+        press_json(h.press.f_max, h.press.position_error, h.press.ticks.into()),
+        classes.join(", "),
+        c.median,
+        c.slowest_class,
+        c.ratio,
+        c.worst,
+        c.worst <= u64::from(GOAL_WORST_INSTRUCTIONS),
+        c.inputs,
+        fw.uint(&format!("{n}.hostile.seed"))?,
+        fw.get(&format!("{n}.hostile.worst_before"))?,
+        fw.get(&format!("{n}.hostile.worst_after"))?,
+        c.draws.join(", "),
+        c.cycles.join(", "),
+        stack("press")?,
+        stack("hostile")?,
+        stack("painted")?,
+    ))
+}
+
 struct Args {
     report: String,
     elf: String,
@@ -294,45 +430,25 @@ fn run() -> Result<bool, String> {
         .iter()
         .find(|s| s.press.name == fb)
         .ok_or("the host ran no feedback press")?;
-    let six = [
-        "approach",
-        "activation",
-        "case1",
-        "case2",
-        "landing",
-        "fault",
-    ];
-    let mut counts = Vec::new();
-    for c in six {
-        counts.push((c, fw.uint(&format!("{fb}.class.{c}"))?));
-    }
-    let mut values: Vec<u64> = counts.iter().map(|&(_, k)| k).collect();
-    let med = median(&mut values);
-    let (slowest_class, slowest) = counts
-        .iter()
-        .copied()
-        .max_by_key(|&(_, k)| k)
-        .ok_or("no classes")?;
-    let ratio = slowest as f64 / med;
-    let worst = fw.uint(&format!("{fb}.hostile.worst"))?;
-    let inputs = fw.uint(&format!("{fb}.hostile.inputs"))?;
-    let draws: Vec<String> = Class::ALL
-        .iter()
-        .map(|c| {
-            format!(
-                "\"{}\": [{}, {}]",
-                c.name(),
-                fw.uint(&format!("{fb}.hostile.draws.{}", c.name()))
-                    .unwrap_or(0),
-                fw.uint(&format!("{fb}.hostile.max.{}", c.name()))
-                    .unwrap_or(0)
-            )
-        })
-        .collect();
+    let Controller {
+        counts,
+        median: med,
+        slowest_class,
+        ratio,
+        worst,
+        inputs,
+        draws,
+        cycles,
+    } = controller(&fw, fb, true)?;
     let stack = ["press", "hostile"]
         .iter()
         .map(|k| fw.uint(&format!("{fb}.stack.{k}")))
         .collect::<Result<Vec<_>, _>>()?;
+    // The adaptive controller, when the firmware ran it: the same figures in one section.
+    let adaptive = match host.iter().find(|s| s.press.name == ADAPTIVE) {
+        Some(h) => adaptive_json(&fw, h, &mut failures)?,
+        None => "null".to_string(),
+    };
     let stack_max = host
         .iter()
         .map(|s| {
@@ -365,7 +481,7 @@ fn run() -> Result<bool, String> {
             args.shift
         ));
     }
-    if u64::from(inputs as u32) != u64::from(HOSTILE_INPUTS) {
+    if inputs != u64::from(HOSTILE_INPUTS) {
         failures.push(format!(
             "hostile: {inputs} inputs drawn, expected {HOSTILE_INPUTS}"
         ));
@@ -393,14 +509,6 @@ fn run() -> Result<bool, String> {
         .iter()
         .map(|(c, k)| format!("\"{c}\": {k}"))
         .collect();
-    let cycles: Vec<String> = counts
-        .iter()
-        .map(|(c, k)| format!("\"{c}\": {}", cycles_json(*k)))
-        .chain(std::iter::once(format!(
-            "\"worst\": {}",
-            cycles_json(worst)
-        )))
-        .collect();
     let flash_json = |f: &Flash| {
         format!(
             "{{\"text\": {}, \"rodata\": {}, \"vector_table\": {}, \"data\": {}, \"text_rodata\": {}, \"programmed\": {}}}",
@@ -421,7 +529,7 @@ fn run() -> Result<bool, String> {
 \"cycles_168mhz\": {{{}}}, \"kernels_instructions\": {{{}}}, \
 \"flash_bytes\": {}, \"flash\": {{\"control_image\": {}, \"measurement_image\": {}}}, \
 \"stack_bytes\": {stack_max}, \"stack\": {{\"feedback_press\": {}, \"feedback_hostile\": {}, \"painted\": {}}}, \
-\"strategies\": {{{}}}, \
+\"strategies\": {{{}}}, \"adaptive\": {adaptive}, \
 \"calibration\": {{\"ticks_per_1024_instructions\": {cal_ticks}, \"expected\": {expected_ticks:.1}, \"nop_check_256\": {nop_check}}}, \
 \"checks_failed\": {}}}",
         press_json(f_max, err, ticks),

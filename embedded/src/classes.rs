@@ -5,11 +5,13 @@
 //! fault (a NaN position on the initial state). [`Probe`] wraps a strategy and records, while
 //! the press runs, the state and input of each class's first tick, a spread of states along
 //! the whole press (the starting points of the hostile draws), and the instructions each tick
-//! took.
+//! took. It is generic over the strategy's state (`PressStrategy::State`), so a strategy that
+//! carries more than a [`PressState`](trowel_fpc::PressState) (the adaptive one and its
+//! estimator) is captured whole.
 
 use crate::count::{count_step, Counter};
 use core::cell::Cell;
-use trowel_fpc::{Case, Measurement, Output, PressParams, PressState, PressStrategy, Stage};
+use trowel_fpc::{Case, Measurement, Output, PressParams, PressStrategy, Stage};
 
 /// One kind of control tick, named by the stages before and after it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -80,23 +82,23 @@ impl Class {
     }
 }
 
-/// A tick as it was met: the state before it and its input.
-pub type Sample = (PressState<f32>, Measurement<f32>);
+/// A tick as it was met: the strategy's state `St` before it and its input.
+pub type Sample<St> = (St, Measurement<f32>);
 
 /// How many states along a press [`Probe`] keeps for the hostile draws.
 pub const POOL: usize = 128;
 
 /// A strategy with a recorder around it: behaves exactly like the strategy it wraps (same
 /// outputs, bit for bit) and records samples and instruction counts on the way.
-pub struct Probe<'a, S, C> {
+pub struct Probe<'a, S: PressStrategy<f32>, C> {
     inner: &'a S,
     counter: &'a C,
-    first: [Cell<Option<Sample>>; Class::COUNT],
-    pool: [Cell<Option<PressState<f32>>>; POOL],
+    first: [Cell<Option<Sample<S::State>>>; Class::COUNT],
+    pool: [Cell<Option<S::State>>; POOL],
     pool_len: Cell<usize>,
     /// Sampling stride − 1 (strides are powers of two, so no division is needed).
     stride_mask: Cell<u32>,
-    last: Cell<Option<PressState<f32>>>,
+    last: Cell<Option<S::State>>,
     ticks: Cell<u32>,
     tick_max: Cell<u32>,
     tick_total: Cell<u32>,
@@ -120,18 +122,29 @@ impl<'a, S: PressStrategy<f32>, C: Counter> Probe<'a, S, C> {
     }
 
     /// The first tick of `class` met so far.
-    pub fn first(&self, class: Class) -> Option<Sample> {
+    pub fn first(&self, class: Class) -> Option<Sample<S::State>> {
         self.first.get(class.index()).and_then(Cell::get)
     }
 
     /// The states kept along the press: evenly spaced in ticks (the spacing doubles whenever
     /// the pool fills), so a press of any length is covered from approach to rest.
-    pub fn pool(&self) -> impl Iterator<Item = PressState<f32>> + '_ {
+    pub fn pool(&self) -> impl Iterator<Item = S::State> + '_ {
         self.pool.iter().filter_map(Cell::get)
     }
 
+    /// How many states [`Self::pool`] holds: they sit at indices `0..pool_len()`.
+    pub fn pool_len(&self) -> usize {
+        self.pool_len.get()
+    }
+
+    /// The `i`-th state of [`Self::pool`]; read in place, because a pool of the adaptive
+    /// strategy's states (about 0.4 KB each) is too large to copy on a 128 KiB part.
+    pub fn pool_state(&self, i: usize) -> Option<S::State> {
+        self.pool.get(i).and_then(Cell::get)
+    }
+
     /// The state after the last tick (Done at the end of a press that finished).
-    pub fn last(&self) -> Option<PressState<f32>> {
+    pub fn last(&self) -> Option<S::State> {
         self.last.get()
     }
 
@@ -140,7 +153,7 @@ impl<'a, S: PressStrategy<f32>, C: Counter> Probe<'a, S, C> {
         (self.tick_max.get(), self.tick_total.get())
     }
 
-    fn keep(&self, state: PressState<f32>) {
+    fn keep(&self, state: S::State) {
         let tick = self.ticks.get();
         if tick & self.stride_mask.get() != 0 {
             return;
@@ -171,11 +184,17 @@ impl<'a, S: PressStrategy<f32>, C: Counter> Probe<'a, S, C> {
 }
 
 impl<S: PressStrategy<f32>, C: Counter> PressStrategy<f32> for Probe<'_, S, C> {
+    type State = S::State;
+
+    fn initial_state(&self) -> S::State {
+        self.inner.initial_state()
+    }
+
     fn params(&self) -> &PressParams<f32> {
         self.inner.params()
     }
 
-    fn step(&self, state: &mut PressState<f32>, m: &Measurement<f32>) -> Output<f32> {
+    fn step(&self, state: &mut S::State, m: &Measurement<f32>) -> Output<f32> {
         let before = *state;
         self.keep(before);
         let (out, n) = count_step(self.counter, self.inner, state, m);
@@ -184,7 +203,7 @@ impl<S: PressStrategy<f32>, C: Counter> PressStrategy<f32> for Probe<'_, S, C> {
         self.tick_max.set(self.tick_max.get().max(n));
         self.tick_total.set(self.tick_total.get().saturating_add(n));
         if let Some(slot) =
-            Class::of(before.stage, out.stage).and_then(|c| self.first.get(c.index()))
+            Class::of(before.as_ref().stage, out.stage).and_then(|c| self.first.get(c.index()))
         {
             if slot.get().is_none() {
                 slot.set(Some((before, *m)));

@@ -6,7 +6,7 @@
 //! and the same code runs with every count at zero.
 
 use core::hint::black_box;
-use trowel_fpc::{Measurement, Output, PressState, PressStrategy};
+use trowel_fpc::{Measurement, Output, PressStrategy};
 
 /// Counts the instructions a closure executes.
 pub trait Counter {
@@ -30,7 +30,7 @@ impl Counter for NoCounter {
 #[inline(never)]
 pub fn step_once<S: PressStrategy<f32>>(
     strategy: &S,
-    state: &mut PressState<f32>,
+    state: &mut S::State,
     m: &Measurement<f32>,
 ) -> Output<f32> {
     strategy.step(state, m)
@@ -46,7 +46,7 @@ pub fn step_once<S: PressStrategy<f32>>(
 pub fn count_step<S: PressStrategy<f32>, C: Counter>(
     counter: &C,
     strategy: &S,
-    state: &mut PressState<f32>,
+    state: &mut S::State,
     m: &Measurement<f32>,
 ) -> (Output<f32>, u32) {
     let mut scratch = *state;

@@ -9,7 +9,7 @@
 
 use crate::classes::Class;
 use crate::count::{count_step, Counter};
-use trowel_fpc::{Measurement, PressState, PressStrategy, Stage};
+use trowel_fpc::{Measurement, PressStrategy, Stage};
 
 /// SplitMix64 (Steele, Lea, Flood 2014): 64 bits of state, full period, no division.
 #[derive(Debug, Clone, Copy)]
@@ -100,24 +100,29 @@ pub struct Worst {
     pub max_per_class: [u32; Class::COUNT],
 }
 
-/// Draws `inputs` hostile measurements, each applied to a state picked from `states` (a copy:
-/// every draw starts from a state met in a real press), counts each `step` and keeps the
-/// worst. Returns `None` when `states` is empty.
+/// Draws `inputs` hostile measurements, each applied to a state picked from the `n_states`
+/// that `state(i)` returns for `i` in `0..n_states` (a copy: every draw starts from a state met
+/// in a real press), counts each `step` and keeps the worst. Returns `None` when there are no
+/// states. The states are read through a function rather than a slice so that a pool of large
+/// states (the adaptive strategy's) is not copied into a second array first.
 pub fn worst<S: PressStrategy<f32>, C: Counter>(
     strategy: &S,
-    states: &[PressState<f32>],
+    n_states: u32,
+    state: impl Fn(u32) -> Option<S::State>,
     inputs: u32,
     seed: u64,
     counter: &C,
 ) -> Option<Worst> {
+    if n_states == 0 {
+        return None;
+    }
     let mut rng = SplitMix64::new(seed);
-    let n_states = u32::try_from(states.len()).ok()?;
     let mut worst: Option<Worst> = None;
     let mut per_class = [0u32; Class::COUNT];
     let mut max_per_class = [0u32; Class::COUNT];
     for _ in 0..inputs {
-        let mut state = *states.get(rng.below(n_states) as usize)?;
-        let before = state.stage;
+        let mut state = state(rng.below(n_states))?;
+        let before = state.as_ref().stage;
         let m = measurement(&mut rng);
         let (out, n) = count_step(counter, strategy, &mut state, &m);
         if let Some(class) = Class::of(before, out.stage) {

@@ -5,13 +5,13 @@
 //! with SysTick under `-icount` and the host reference runs the very same code with
 //! [`NoCounter`], where every count is zero but every press result is real.
 
-use crate::classes::{Class, Probe, Sample, POOL};
+use crate::classes::{Class, Probe, Sample};
 use crate::count::{count_step, step_once, Counter, NoCounter};
 use crate::hostile;
 use crate::press::{press, PressRecord, StrategyVisitor};
 use crate::report::{Report, StackUse, StrategyReport};
 use trowel_fpc::axis::PressSummary;
-use trowel_fpc::{Measurement, PressState, PressStrategy};
+use trowel_fpc::{Measurement, PressStrategy};
 
 /// Hostile inputs drawn per strategy (the 10⁴).
 pub const HOSTILE_INPUTS: u32 = 10_000;
@@ -73,9 +73,9 @@ fn same(a: &PressSummary<f32>, b: &PressSummary<f32>) -> bool {
         && a.stage == b.stage
 }
 
-/// Room for the states the hostile draws start from: the probe's pool, one per class, the
-/// final state and a safe stop.
-const STATES: usize = POOL + Class::COUNT + 2;
+/// Room for the states the hostile draws start from besides the probe's pool: one per class,
+/// the final state and a safe stop.
+const EXTRA_STATES: usize = Class::COUNT + 2;
 
 /// A [`StrategyVisitor`] that measures every strategy it is shown into a [`Report`].
 pub struct Measure<'a, B> {
@@ -112,7 +112,7 @@ impl<B: Board> StrategyVisitor for Measure<'_, B> {
         r.probe_agrees = same(&summary, &probed);
 
         // The fault class as benches/src/lib.rs makes it: a NaN position on the initial state.
-        let fault: Sample = (
+        let fault: Sample<S::State> = (
             strategy.initial_state(),
             Measurement {
                 x: f32::NAN,
@@ -120,15 +120,16 @@ impl<B: Board> StrategyVisitor for Measure<'_, B> {
                 dt: strategy.params().config().dt,
             },
         );
-        let mut states = [strategy.initial_state(); STATES];
+        // The hostile draws start from the probe's pool (read in place) followed by these, in
+        // this order: the class states, the final state, a safe stop.
+        let mut extra = [strategy.initial_state(); EXTRA_STATES];
         let mut len = 0;
-        let mut push = |s: PressState<f32>| {
-            if let Some(slot) = states.get_mut(len) {
+        let mut push = |s: S::State| {
+            if let Some(slot) = extra.get_mut(len) {
                 *slot = s;
                 len += 1;
             }
         };
-        probe.pool().for_each(&mut push);
         for (class, slot) in Class::ALL.iter().zip(r.classes.iter_mut()) {
             let sample = match class {
                 Class::Fault => Some(fault),
@@ -146,10 +147,20 @@ impl<B: Board> StrategyVisitor for Measure<'_, B> {
         step_once(strategy, &mut stopping, &m);
         push(stopping);
 
+        let pooled = probe.pool_len();
+        let n_states = u32::try_from(pooled + len).unwrap_or(0);
+        let state = |i: u32| {
+            let i = i as usize;
+            match i.checked_sub(pooled) {
+                None => probe.pool_state(i),
+                Some(k) => extra.get(k).copied(),
+            }
+        };
         let (hostile, hostile_stack, _) = board.stack_of(|| {
             hostile::worst(
                 strategy,
-                states.get(..len).unwrap_or(&[]),
+                n_states,
+                state,
                 self.hostile_inputs,
                 HOSTILE_SEED,
                 board,

@@ -8,9 +8,11 @@
 
 use core::hint::black_box;
 use trowel_fpc::axis::{run_axis_press, AxisScenario, PressSummary};
+#[cfg(feature = "adaptive")]
+use trowel_fpc::Adaptive;
 use trowel_fpc::{
-    ConstantVelocity, Feedback, FeedforwardPlayback, ParamError, PressConfig, PressParams,
-    PressStrategy, Real, Stage,
+    AdaptiveConfig, ConstantVelocity, Feedback, FeedforwardPlayback, ParamError, PressConfig,
+    PressParams, PressStrategy, Real, Stage,
 };
 use trowel_mortar::plant::Rate;
 use trowel_mortar::Identified;
@@ -19,7 +21,7 @@ use trowel_mortar::Identified;
 pub const F_D_N: f64 = 8.0;
 /// Mortar thickness under the brick, mm (one of Fig. 9 (a)'s 2.3-2.7 mm).
 pub const THICKNESS_MM: f64 = 2.5;
-/// Room in a report for this many strategies (three today, the adaptive one to come).
+/// Room in a report for this many strategies: constant, feedforward, feedback, adaptive.
 pub const MAX_STRATEGIES: usize = 4;
 
 /// The axis scenario: [`THICKNESS_MM`] of mortar, the paper's 0.5 mm gap and 0.2 mm approach.
@@ -45,7 +47,9 @@ pub trait StrategyVisitor {
 
 /// Builds the strategies of Fig. 9 / Table 3 and hands each to `visitor`: the 1 mm/s baseline,
 /// feedforward playback planned for the nominal 2.3 mm (so it overshoots at 2.5 mm, as in the
-/// paper), and the force-position feedback controller (Table 1, Eq. 13-22).
+/// paper), the force-position feedback controller (Table 1, Eq. 13-22), and, with the
+/// `adaptive` feature, the adaptive controller (the same regulator on an online mortar
+/// estimate, started from the identified model).
 pub fn fig9_strategies<V: StrategyVisitor>(visitor: &mut V) -> Result<(), ParamError> {
     let params = params()?;
     let mortar = Identified::<f32>::paper();
@@ -56,7 +60,23 @@ pub fn fig9_strategies<V: StrategyVisitor>(visitor: &mut V) -> Result<(), ParamE
         &FeedforwardPlayback::new(params, &mortar, nominal.thickness, nominal.gap)?,
     );
     visitor.visit("feedback", &Feedback::new(params, mortar));
+    // Behind a feature until the core's estimator is panic-free (Cargo.toml, README.md).
+    #[cfg(feature = "adaptive")]
+    visitor.visit(
+        "adaptive",
+        &Adaptive::new(params, mortar, adaptive_config(&params))?,
+    );
     Ok(())
+}
+
+/// The adaptive strategy's configuration for this press: the defaults for a load cell read at
+/// the control rate of `params` (1 kHz) with no filter and no delay, which is what the axis
+/// plant gives (an exact, immediate reading). Relaxation stays off (τ = 0), as in the paper's
+/// model that the plant integrates; `crates/sim` sets τ and ρ from a hold test only because
+/// its plants can relax. Opaque to the optimiser, as [`params`] is, so the panic proof covers
+/// every configuration `Adaptive::new` accepts.
+pub fn adaptive_config(params: &PressParams<f32>) -> AdaptiveConfig<f32> {
+    black_box(AdaptiveConfig::for_period(params.config().dt))
 }
 
 /// One press on the axis plant of [`scenario`], with the paper's mortar as the plant.

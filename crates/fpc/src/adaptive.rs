@@ -15,7 +15,7 @@
 //!   threshold for `debounce` seconds, so one spike neither activates nor aborts.
 
 use crate::estimator::{EstimatorSettings, MortarEstimator, DELAY_TICKS_MAX};
-use crate::feedback::{activate, regulate, Estimate};
+use crate::feedback::{place, regulate, Estimate};
 use crate::filter::Butterworth2;
 use crate::guard::Wish;
 use crate::predict::{Predict, SolidLaw};
@@ -323,7 +323,7 @@ impl<T: Real> PressStrategy<T> for Adaptive<T> {
             // As in Feedback: the activation tick places the brick on the model and starts the
             // estimator; regulation starts on the next tick. Its reachability check uses its
             // own law (the prior with the batch's relaxation), not the rate form.
-            activate(&self.params, &self.prior, &mut s.press, m);
+            place(&self.prior, &mut s.press, m);
             s.press.unreachable = self.reach(&s.press, m);
             s.estimator =
                 MortarEstimator::start(&self.estimator, m.f_c, self.prior.a(), self.prior.b());

@@ -202,7 +202,8 @@ impl<T: Real> MortarEstimator<T> {
                 aligned[k] = f.step(regressors[k]);
             }
         }
-        let head = self.head as usize;
+        // Masked: a state restored by serde may carry any head, and the step must not panic.
+        let head = self.head as usize % RING;
         self.ring[head] = aligned;
         let past = self.ring[(head + RING - s.delay_ticks) % RING];
         self.head = ((head + 1) % RING) as u8;

@@ -37,32 +37,32 @@ impl<T: Real, M: MortarModel<T>> Feedback<T, M> {
     /// Activation: place the brick on the model from the force reading and report when F_d is
     /// outside what is reachable from here.
     fn activate(&self, state: &mut PressState<T>, m: &Measurement<T>) {
-        activate(&self.params, &self.model, state, m);
+        place(&self.model, state, m);
+        let cfg = self.params.config();
+        let limits = PressLimits {
+            v0: state.v.max(T::min_positive_value()),
+            ..self.params.limits()
+        };
+        let travel = Travel {
+            p_start: state.p_act,
+            distance: (cfg.x_d - m.x).max(T::zero()),
+            f_start: m.f_c,
+        };
+        state.unreachable =
+            Unreachable::verdict(cfg.f_d, reachability(&self.model, &limits, &travel));
     }
 }
 
-/// Activation (Table 1's start): the brick placed on `model` from the force reading, and a
-/// report when F_d is outside what the A_m trapezoid from here can reach (Eq. 7, 10).
-pub(crate) fn activate<T: Real, M: MortarModel<T>>(
-    params: &PressParams<T>,
+/// Activation (Table 1's start): the brick placed on `model` from the force reading; the
+/// strategy then judges reachability from there by its own law.
+pub(crate) fn place<T: Real, M: MortarModel<T>>(
     model: &M,
     state: &mut PressState<T>,
     m: &Measurement<T>,
 ) {
-    let cfg = params.config();
     state.x_act = m.x;
     state.p_act = model.penetration(m.f_c, state.v).unwrap_or(T::zero());
     state.case1_latch = true;
-    let limits = PressLimits {
-        v0: state.v.max(T::min_positive_value()),
-        ..params.limits()
-    };
-    let travel = Travel {
-        p_start: state.p_act,
-        distance: (cfg.x_d - m.x).max(T::zero()),
-        f_start: m.f_c,
-    };
-    state.unreachable = Unreachable::verdict(cfg.f_d, reachability(model, &limits, &travel));
 }
 
 impl<T: Real, M: MortarModel<T>> PressStrategy<T> for Feedback<T, M> {

@@ -92,9 +92,13 @@ impl<T: Real> RelaxingLaw<T> {
         let beta = (T::lit(2.0) * self.a * v0 + self.b) * acc;
         let gamma = self.a * acc * acc;
         let u = self.lambda * t;
-        let em1 = (-u).exp_m1();
-        let (phi0, phi1, phi2) = if u < T::lit(SERIES_BELOW) {
+        let (em1, phi0, phi1, phi2) = if u == T::zero() {
+            // No relaxation: the rate form of Eq. (31) exactly.
+            (T::zero(), T::one(), T::lit(0.5), T::lit(1.0 / 3.0))
+        } else if u < T::lit(SERIES_BELOW) {
             // φ_k = (k+1)! Σ_j (−u)^j / (j+k+1)! up to u⁵: below 0.05 the rest is under 1e-12.
+            // e^{−u} − 1 = −u φ₀ comes with it, so a press without relaxation, or a short
+            // phase, costs no exponential.
             let series = |c: [f64; 6]| {
                 let mut acc = T::lit(c[5]);
                 for &ck in c[..5].iter().rev() {
@@ -102,15 +106,17 @@ impl<T: Real> RelaxingLaw<T> {
                 }
                 acc
             };
+            let phi0 = series([
+                1.0,
+                1.0 / 2.0,
+                1.0 / 6.0,
+                1.0 / 24.0,
+                1.0 / 120.0,
+                1.0 / 720.0,
+            ]);
             (
-                series([
-                    1.0,
-                    1.0 / 2.0,
-                    1.0 / 6.0,
-                    1.0 / 24.0,
-                    1.0 / 120.0,
-                    1.0 / 720.0,
-                ]),
+                -u * phi0,
+                phi0,
                 series([
                     1.0 / 2.0,
                     1.0 / 6.0,
@@ -129,9 +135,11 @@ impl<T: Real> RelaxingLaw<T> {
                 ]),
             )
         } else {
+            let em1 = (-u).exp_m1();
             let inv = T::one() / u;
             let inv2 = inv * inv;
             (
+                em1,
                 -em1 * inv,
                 (u + em1) * inv2,
                 (u * u - T::lit(2.0) * u - T::lit(2.0) * em1) * inv2 * inv,

@@ -2,10 +2,10 @@
 //!
 //! It exists for two figures the measurement firmware (`src/main.rs`) cannot give honestly,
 //! because its counters, hostile draws and report writer are most of its flash: the flash of
-//! the control path (three strategies, validated parameters, reachability, the feedforward
-//! solve, the axis plant and a 1 kHz loop, plus the runtime) and a second no-panic, no-alloc
-//! link of exactly that path. It presses Fig. 9 with every strategy and exits QEMU with
-//! success only if each press ends at rest in Done.
+//! the control path (three strategies, four with the `adaptive` feature; validated parameters,
+//! reachability, the feedforward solve, the axis plant and a 1 kHz loop, plus the runtime) and
+//! a second no-panic, no-alloc link of exactly that path. It presses Fig. 9 with every
+//! strategy and exits QEMU with success only if each press ends at rest in Done.
 #![no_std]
 #![no_main]
 // The only unsafe: the undefined symbol the panic handler calls.
