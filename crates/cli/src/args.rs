@@ -112,7 +112,7 @@ pub struct PressArgs {
     pub common: Common,
     #[command(flatten)]
     pub out: Outputs,
-    /// Press strategy: constant, feedforward or feedback.
+    /// Press strategy: constant, feedforward, feedback or adaptive.
     #[arg(long, default_value = "feedback")]
     pub method: Method,
     /// Desired peak force, N.
@@ -132,7 +132,7 @@ pub struct CampaignArgs {
     pub common: Common,
     #[command(flatten)]
     pub out: Outputs,
-    /// Methods to compare (default: constant,feedforward,feedback).
+    /// Methods to compare (default: all four, constant,feedforward,feedback,adaptive).
     #[arg(long, value_delimiter = ',')]
     pub methods: Option<Vec<Method>>,
     /// Desired peak forces, N (default: 7.5,8,8.5,9).
@@ -175,7 +175,7 @@ pub struct WallArgs {
     /// `corner` (the paper's corner wall, layouts/corner.toml) or a layout TOML file.
     #[arg(long, default_value = "corner")]
     pub layout: String,
-    /// Methods to build with, one wall each (default: constant,feedforward,feedback).
+    /// Methods to build with, one wall each (default: all four, constant,feedforward,feedback,adaptive).
     #[arg(long, value_delimiter = ',')]
     pub method: Option<Vec<Method>>,
     /// Desired peak force, N (the paper builds at 9 N).

@@ -381,9 +381,10 @@ pub fn walls(layout: &Layout, walls: &[WallBuild], as_json: bool) {
         return json(&report);
     }
     println!(
-        "{:<12} {:>7} {:>22} {:>14} {:>14} {:>13} {:>10}",
+        "{:<12} {:>7} {:>7} {:>22} {:>14} {:>14} {:>13} {:>10}",
         "method",
         "bricks",
+        "unreach",
         "shape_max_dev_mm",
         "shape_rmse_mm",
         "F_max_mean_N",
@@ -392,9 +393,10 @@ pub fn walls(layout: &Layout, walls: &[WallBuild], as_json: bool) {
     );
     for w in &report.walls {
         println!(
-            "{:<12} {:>7} {:>22.4} {:>14.4} {:>14.4} {:>13.4} {:>10.2}",
+            "{:<12} {:>7} {:>7} {:>22.4} {:>14.4} {:>14.4} {:>13.4} {:>10.2}",
             w.method.name(),
             w.bricks,
+            w.unreachable,
             w.shape_max_deviation_mm,
             w.shape_rmse_mm,
             w.f_max_mean_n,

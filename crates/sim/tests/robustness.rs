@@ -149,3 +149,24 @@ fn a_force_out_of_some_bricks_reach_is_counted_and_the_rest_run() {
         }
     }
 }
+
+#[test]
+fn realistic_constant_pressing_reproduces_the_papers_experiment() {
+    // Sec. 3.5: pressing at a constant 1 mm/s gave "8.1333 N, with a standard deviation of
+    // 1.4946 N" over "multiple sets". Taking 20 presses (a Table 3 row) as their count, their
+    // sampling error is the tolerance: 1.49/√20 = 0.33 N on the mean and 1.49/√38 = 0.24 N on
+    // the standard deviation. 400 bricks make ours small against that.
+    let s = on_axis(Scenario::realistic());
+    let c = cells(&s, &[Method::Constant], &[8.0], 400);
+    let constant = cell(&c, Method::Constant, 8.0);
+    assert!(
+        (constant.f_max_mean_n - 8.13).abs() <= 0.33,
+        "mean {}",
+        constant.f_max_mean_n
+    );
+    assert!(
+        (constant.f_max_std_n - 1.49).abs() <= 0.24,
+        "std {}",
+        constant.f_max_std_n
+    );
+}

@@ -14,6 +14,10 @@ pub struct WallSummary {
     pub method: Method,
     /// Bricks laid.
     pub bricks: usize,
+    /// Bricks whose press reported F_d outside its reach (by the strategy's own check at
+    /// activation); they are pressed as close as the limits allow and stay in the statistics,
+    /// as every brick does in the paper's Table 6.
+    pub unreachable: usize,
     /// Largest deviation of a brick corner from the design, mm.
     pub shape_max_deviation_mm: f64,
     /// RMS deviation over all brick corners, mm.
@@ -55,6 +59,10 @@ pub fn summarize(method: Method, layout: &Layout, results: &[&BrickResult]) -> W
     WallSummary {
         method,
         bricks: results.len(),
+        unreachable: results
+            .iter()
+            .filter(|r| r.press.unreachable.is_some())
+            .count(),
         shape_max_deviation_mm: devs.iter().cloned().fold(0.0, f64::max),
         shape_rmse_mm: (devs.iter().map(|d| d * d).sum::<f64>() / devs.len().max(1) as f64).sqrt(),
         f_max_mean_n: mean,
