@@ -135,12 +135,16 @@ pub struct CampaignArgs {
     /// Methods to compare (default: all four, constant,feedforward,feedback,adaptive).
     #[arg(long, value_delimiter = ',')]
     pub methods: Option<Vec<Method>>,
-    /// Desired peak forces, N (default: 7.5,8,8.5,9).
+    /// Desired peak forces, N (default: 6,7,8,9).
     #[arg(long, value_delimiter = ',')]
     pub forces_n: Option<Vec<f64>>,
-    /// Bricks per method and force (default: 20).
+    /// Bricks per method and force (default: 20). Any number is accepted: memory does not grow
+    /// with it, and `--max-seconds` or Ctrl-C end the campaign with the statistics so far.
     #[arg(long)]
     pub runs: Option<usize>,
+    /// Stop after this many seconds with the statistics of the bricks done, marked partial.
+    #[arg(long = "max-seconds")]
+    pub max_seconds: Option<f64>,
     /// Worker threads (default: all cores); results do not depend on it.
     #[arg(long)]
     pub threads: Option<usize>,

@@ -43,14 +43,35 @@ fn campaign(a: &CampaignArgs) -> Result<(), SimError> {
         runs: a.runs.unwrap_or(paper.runs),
     };
     spec.validate()?;
-    let outputs = render::Outputs::open(&a.out.mcap, &a.out.plot)?;
+    let mut outputs = render::Outputs::open(&a.out.mcap, &a.out.plot)?.into_campaign(&cfg)?;
+    let limits = trowel_sim::CampaignLimits {
+        max_seconds: a.max_seconds,
+    };
+    // Ctrl-C ends the campaign cleanly with the statistics so far; a second one is the
+    // default action again, should the first not be seen.
+    let interrupted = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    let flag = interrupted.clone();
+    let _ = ctrlc::set_handler(move || {
+        if flag.swap(true, std::sync::atomic::Ordering::Relaxed) {
+            std::process::exit(130);
+        }
+    });
     let bar = render::progress(spec.presses() as u64, !a.common.json);
     let progress = |done: usize, _total: usize| {
         bar.set_position(done as u64);
-        std::ops::ControlFlow::Continue(())
+        if interrupted.load(std::sync::atomic::Ordering::Relaxed) {
+            std::ops::ControlFlow::Break(())
+        } else {
+            std::ops::ControlFlow::Continue(())
+        }
     };
-    let run = || trowel_sim::run_campaign(&cfg, &spec, outputs.mcap_wanted(), &progress);
-    let result = match a.threads {
+    let traces = outputs.traces_wanted();
+    let mut run = || {
+        trowel_sim::stream_campaign(&cfg, &spec, traces, &limits, &progress, &mut |p| {
+            outputs.press(p)
+        })
+    };
+    let outcome = match a.threads {
         Some(n) => rayon::ThreadPoolBuilder::new()
             .num_threads(n.max(1))
             .build()
@@ -62,15 +83,17 @@ fn campaign(a: &CampaignArgs) -> Result<(), SimError> {
         None => run()?,
     };
     bar.finish_and_clear();
-    outputs.campaign(&cfg, &spec, &result)?;
+    outputs.finish(&spec)?;
     render::campaign(
         &CampaignReport {
             scenario: scenario_name(&a.common, STUDY_SCENARIO),
             plant: cfg.plant(),
             runs: spec.runs,
             seed: cfg.seed(),
-            cells: result.cells,
+            cells: outcome.cells,
             paper_table3: PAPER_TABLE3.to_vec(),
+            bricks_done: outcome.bricks,
+            partial: outcome.partial,
         },
         a.common.json,
     );

@@ -5,7 +5,6 @@ use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
 use std::io::IsTerminal;
 use std::path::PathBuf;
-use trowel_sim::campaign::CampaignResult;
 use trowel_sim::log::{LogRate, McapLog};
 use trowel_sim::plot::{plot_campaign, plot_mismatch, plot_presses, plot_wall_forces, Series};
 use trowel_sim::report::{
@@ -14,7 +13,9 @@ use trowel_sim::report::{
 };
 use trowel_sim::sweep::{Sweep, SweepRun};
 use trowel_sim::wall::{Layout, WallBuild};
-use trowel_sim::{CampaignSpec, Method, PlantKind, PressRun, PressSummary, SimConfig, SimError};
+use trowel_sim::{
+    CampaignPress, CampaignSpec, Method, PlantKind, PressRun, PressSummary, SimConfig, SimError,
+};
 
 fn json<T: Serialize>(value: &T) {
     println!("{}", serde_json::to_string(value).unwrap_or_default());
@@ -71,11 +72,6 @@ impl Outputs {
         self.mcap.is_some() || self.plot.is_some()
     }
 
-    /// Whether an MCAP log is written.
-    pub fn mcap_wanted(&self) -> bool {
-        self.mcap.is_some()
-    }
-
     fn arm_model(cfg: &SimConfig) -> Result<Option<trowel_robot::Model>, SimError> {
         Ok(match cfg.plant() {
             PlantKind::Arm => Some(trowel_robot::arm::model_with_brick()?.0),
@@ -115,30 +111,18 @@ impl Outputs {
         Ok(())
     }
 
-    /// A campaign: every press on one timeline, and the peak-force distributions.
-    pub fn campaign(
-        self,
-        cfg: &SimConfig,
-        spec: &CampaignSpec,
-        result: &CampaignResult,
-    ) -> Result<(), SimError> {
-        if let Some(mut log) = self.mcap {
-            let model = Self::arm_model(cfg)?;
-            for p in &result.presses {
-                log.write_press(
-                    p.brick,
-                    &p.trace,
-                    &p.summary,
-                    model.as_ref(),
-                    LogRate::CAMPAIGN,
-                )?;
-            }
-            log.finish()?;
-        }
-        if let Some(p) = &self.plot {
-            plot_campaign(p, &result.presses, &spec.methods, &spec.forces_n)?;
-        }
-        Ok(())
+    /// The outputs of a streamed campaign: each press is logged as it arrives.
+    pub fn into_campaign(self, cfg: &SimConfig) -> Result<CampaignOutputs, SimError> {
+        let model = match self.mcap {
+            Some(_) => Self::arm_model(cfg)?,
+            None => None,
+        };
+        Ok(CampaignOutputs {
+            mcap: self.mcap,
+            model,
+            plot: self.plot,
+            kept: Vec::new(),
+        })
     }
 
     /// A sweep: its presses one after another, and the Fig. 9 plot.
@@ -204,6 +188,53 @@ impl Outputs {
                 })
                 .collect();
             plot_wall_forces(p, &maps, size)?;
+        }
+        Ok(())
+    }
+}
+
+/// A streamed campaign's outputs: the MCAP log written press by press (each press closes a
+/// chunk, so a killed run leaves a readable `.partial`), and for a plot the presses' summaries
+/// (without their time series).
+pub struct CampaignOutputs {
+    mcap: Option<McapLog>,
+    model: Option<trowel_robot::Model>,
+    plot: Option<PathBuf>,
+    kept: Vec<CampaignPress>,
+}
+
+impl CampaignOutputs {
+    /// Whether the presses must keep their time series (for the log).
+    pub fn traces_wanted(&self) -> bool {
+        self.mcap.is_some()
+    }
+
+    /// One finished press, in brick order.
+    pub fn press(&mut self, mut p: CampaignPress) -> Result<(), SimError> {
+        if let Some(log) = self.mcap.as_mut() {
+            log.write_press(
+                p.brick,
+                &p.trace,
+                &p.summary,
+                self.model.as_ref(),
+                LogRate::CAMPAIGN,
+            )?;
+            log.flush()?;
+        }
+        if self.plot.is_some() {
+            p.trace = Vec::new();
+            self.kept.push(p);
+        }
+        Ok(())
+    }
+
+    /// Finishes the log and draws the peak-force distributions.
+    pub fn finish(self, spec: &CampaignSpec) -> Result<(), SimError> {
+        if let Some(log) = self.mcap {
+            log.finish()?;
+        }
+        if let Some(p) = &self.plot {
+            plot_campaign(p, &self.kept, &spec.methods, &spec.forces_n)?;
         }
         Ok(())
     }
@@ -313,6 +344,14 @@ pub fn campaign(r: &CampaignReport, as_json: bool) {
     let faults: usize = r.cells.iter().map(|c| c.faults).sum();
     if faults > 0 {
         println!("{faults} presses ended in a fault and are excluded");
+    }
+    if r.partial {
+        println!(
+            "partial: stopped after {} of {} bricks (time limit or Ctrl-C); the rows cover bricks 0-{}",
+            r.bricks_done,
+            r.runs,
+            r.bricks_done.saturating_sub(1)
+        );
     }
 }
 

@@ -2,12 +2,11 @@
 //! order so a given seed gives bit-identical results whatever the thread count (Table 3, Fig. 13).
 
 use crate::config::SimConfig;
-use crate::press::{run_press, PressSummary, TraceRow};
-use crate::reach::{brick_reach, BrickReach};
+use crate::press::{PressSummary, TraceRow};
+use crate::reach::BrickReach;
 use crate::scenario::Scenario;
 use crate::strategy::Method;
 use crate::SimError;
-use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::ops::ControlFlow;
 
@@ -59,9 +58,12 @@ impl CampaignSpec {
         Ok(())
     }
 
-    /// Presses in the whole campaign.
+    /// Presses in the whole campaign (saturating: `runs` may be far more than can be run, and
+    /// a time or count limit then ends the campaign).
     pub fn presses(&self) -> usize {
-        self.runs * self.methods.len() * self.forces_n.len()
+        self.runs
+            .saturating_mul(self.methods.len())
+            .saturating_mul(self.forces_n.len())
     }
 }
 
@@ -89,6 +91,12 @@ pub struct CellStats {
     pub position_error_mean_mm: f64,
     /// Largest |position error|, mm.
     pub position_error_max_mm: f64,
+    /// Median peak force, N (quantile sketch, within 0.5 %).
+    pub f_max_p50_n: f64,
+    /// 95th percentile of the peak force, N (within 0.5 %).
+    pub f_max_p95_n: f64,
+    /// 99th percentile of the peak force, N (within 0.5 %).
+    pub f_max_p99_n: f64,
 }
 
 /// One press of a campaign.
@@ -107,7 +115,8 @@ pub struct CampaignPress {
     pub trace: Vec<TraceRow>,
 }
 
-/// A finished campaign: the table and every press, in (method, force, brick) order.
+/// A finished campaign held in memory: the table and every press, in (method, force, brick)
+/// order. For campaigns too large to hold, [`crate::stream_campaign`] streams the presses.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct CampaignResult {
     /// One row per (method, force).
@@ -116,127 +125,119 @@ pub struct CampaignResult {
     pub presses: Vec<CampaignPress>,
 }
 
-/// Runs every (brick, method, force) press in parallel. `progress(done, total)` is called as
-/// presses finish (from worker threads) and may stop the campaign with `ControlFlow::Break`,
-/// which returns [`SimError::Cancelled`]; `keep_traces` keeps the time series for logging.
+/// Runs every (brick, method, force) press in parallel and keeps every press.
+/// `progress(done, total)` is called as presses finish (from worker threads) and may stop the
+/// campaign with `ControlFlow::Break`, which returns [`SimError::Cancelled`]; `keep_traces`
+/// keeps the time series for logging. Memory grows with the runs: for large campaigns use
+/// [`crate::stream_campaign`], which this wraps.
 pub fn run_campaign(
     cfg: &SimConfig,
     spec: &CampaignSpec,
     keep_traces: bool,
     progress: &(dyn Fn(usize, usize) -> ControlFlow<()> + Sync),
 ) -> Result<CampaignResult, SimError> {
-    spec.validate()?;
-    let bricks = (0..spec.runs as u64)
-        .map(|i| cfg.brick(i))
-        .collect::<Result<Vec<_>, _>>()?;
-    // One job per (method, brick): its reach is measured once, then every force is pressed, so
-    // cancellation is checked between presses and never waits for a probe phase.
-    let jobs: Vec<(Method, usize)> = spec
-        .methods
-        .iter()
-        .flat_map(|&m| (0..bricks.len()).map(move |i| (m, i)))
-        .collect();
-    let total = spec.presses();
-    let done = std::sync::atomic::AtomicUsize::new(0);
-    let stop = std::sync::atomic::AtomicBool::new(false);
-    let cancelled = || stop.load(std::sync::atomic::Ordering::Relaxed);
-    let results: Vec<Result<Vec<CampaignPress>, SimError>> = jobs
-        .par_iter()
-        .map(|&(method, i)| {
-            if cancelled() {
-                return Err(SimError::Cancelled);
-            }
-            let brick = &bricks[i];
-            let reach = brick_reach(cfg, method, brick)?;
-            let mut out = Vec::with_capacity(spec.forces_n.len());
-            for &f_d in &spec.forces_n {
-                if cancelled() {
-                    return Err(SimError::Cancelled);
-                }
-                let run = run_press(cfg, method, f_d, brick, keep_traces)?;
-                let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
-                if progress(n, total).is_break() {
-                    stop.store(true, std::sync::atomic::Ordering::Relaxed);
-                }
-                out.push(CampaignPress {
-                    brick: brick.index,
-                    reachable: reach.is_none_or(|r| r.contains(f_d)),
-                    reach,
-                    summary: run.summary,
-                    trace: run.trace,
-                });
-            }
-            Ok(out)
-        })
-        .collect();
-    if cancelled() {
+    let mut presses = Vec::new();
+    let outcome = crate::stream::stream_campaign(
+        cfg,
+        spec,
+        keep_traces,
+        &crate::stream::CampaignLimits::default(),
+        progress,
+        &mut |p| {
+            presses.push(p);
+            Ok(())
+        },
+    )?;
+    if outcome.partial {
         return Err(SimError::Cancelled);
     }
-    let by_brick: Vec<Vec<CampaignPress>> = results.into_iter().collect::<Result<_, _>>()?;
-    // Reported in (method, force, brick) order, as the table reads.
-    let n_bricks = bricks.len();
-    let mut slots: Vec<Option<CampaignPress>> = (0..total).map(|_| None).collect();
-    for (job, presses) in by_brick.into_iter().enumerate() {
-        let (k, i) = (job / n_bricks, job % n_bricks);
-        for (j, press) in presses.into_iter().enumerate() {
-            slots[(k * spec.forces_n.len() + j) * n_bricks + i] = Some(press);
-        }
-    }
-    let presses: Vec<CampaignPress> = slots.into_iter().flatten().collect();
-    let mut cells = Vec::new();
-    for &method in &spec.methods {
-        for &f_d in &spec.forces_n {
-            let cell: Vec<&CampaignPress> = presses
-                .iter()
-                .filter(|p| p.summary.method == method && p.summary.f_d_n == f_d)
-                .collect();
-            cells.push(stats(method, f_d, &cell));
-        }
-    }
-    Ok(CampaignResult { cells, presses })
+    // Streamed in brick order; reported in (method, force, brick) order, as the table reads.
+    let index = |m: Method, f: f64| {
+        let mi = spec.methods.iter().position(|&x| x == m).unwrap_or(0);
+        let fi = spec.forces_n.iter().position(|&x| x == f).unwrap_or(0);
+        (mi, fi)
+    };
+    presses.sort_by_key(|p| (index(p.summary.method, p.summary.f_d_n), p.brick));
+    Ok(CampaignResult {
+        cells: outcome.cells,
+        presses,
+    })
 }
 
-fn stats(method: Method, f_d: f64, cell: &[&CampaignPress]) -> CellStats {
-    let unreachable = cell.iter().filter(|p| !p.reachable).count();
-    let faults = cell
-        .iter()
-        .filter(|p| p.reachable && !p.summary.faults.is_empty())
-        .count();
-    let good: Vec<&PressSummary> = cell
-        .iter()
-        .filter(|p| p.reachable && p.summary.faults.is_empty())
-        .map(|p| &p.summary)
-        .collect();
-    let n = good.len() as f64;
-    let mean = |f: &dyn Fn(&PressSummary) -> f64| {
-        if good.is_empty() {
-            f64::NAN
-        } else {
-            good.iter().map(|p| f(p)).sum::<f64>() / n
+/// The running statistics of one (method, force) cell, folded press by press in brick order.
+#[derive(Debug, Clone)]
+pub struct CellAccumulator {
+    method: Method,
+    f_d: f64,
+    runs: usize,
+    unreachable: usize,
+    faults: usize,
+    f_max: crate::stats::Welford,
+    f_max_sum: f64,
+    sketch: crate::stats::QuantileSketch,
+    rel_error_sum: f64,
+    position_error_sum: f64,
+    position_error_max: f64,
+}
+
+impl CellAccumulator {
+    /// An empty cell.
+    pub fn new(method: Method, f_d: f64) -> Self {
+        Self {
+            method,
+            f_d,
+            runs: 0,
+            unreachable: 0,
+            faults: 0,
+            f_max: Default::default(),
+            f_max_sum: 0.0,
+            sketch: Default::default(),
+            rel_error_sum: 0.0,
+            position_error_sum: 0.0,
+            position_error_max: 0.0,
         }
-    };
-    let f_mean = mean(&|p| p.f_max_n);
-    let var = if good.len() > 1 {
-        good.iter()
-            .map(|p| (p.f_max_n - f_mean).powi(2))
-            .sum::<f64>()
-            / (n - 1.0)
-    } else {
-        0.0
-    };
-    CellStats {
-        method,
-        f_d_n: f_d,
-        runs: cell.len(),
-        unreachable,
-        faults,
-        f_max_mean_n: f_mean,
-        f_max_std_n: var.sqrt(),
-        rel_error_mean_pct: mean(&|p| (p.f_max_n - f_d).abs() / f_d * 100.0),
-        position_error_mean_mm: mean(&|p| p.position_error_mm.abs()),
-        position_error_max_mm: good
-            .iter()
-            .map(|p| p.position_error_mm.abs())
-            .fold(0.0, f64::max),
+    }
+
+    /// Folds in one press of this cell. Presses out of the method's reach and faulted ones are
+    /// counted and left out of the statistics.
+    pub fn push(&mut self, p: &CampaignPress) {
+        self.runs += 1;
+        if !p.reachable {
+            self.unreachable += 1;
+            return;
+        }
+        if !p.summary.faults.is_empty() {
+            self.faults += 1;
+            return;
+        }
+        let s = &p.summary;
+        self.f_max.push(s.f_max_n);
+        self.f_max_sum += s.f_max_n;
+        self.sketch.push(s.f_max_n);
+        self.rel_error_sum += (s.f_max_n - self.f_d).abs() / self.f_d * 100.0;
+        self.position_error_sum += s.position_error_mm.abs();
+        self.position_error_max = self.position_error_max.max(s.position_error_mm.abs());
+    }
+
+    /// The cell's row. Means are sums over the count (as a two-pass mean would give them), the
+    /// standard deviation is Welford's.
+    pub fn stats(&self) -> CellStats {
+        let n = self.f_max.count();
+        let mean = |sum: f64| if n == 0 { f64::NAN } else { sum / n as f64 };
+        CellStats {
+            method: self.method,
+            f_d_n: self.f_d,
+            runs: self.runs,
+            unreachable: self.unreachable,
+            faults: self.faults,
+            f_max_mean_n: mean(self.f_max_sum),
+            f_max_std_n: self.f_max.std(),
+            rel_error_mean_pct: mean(self.rel_error_sum),
+            position_error_mean_mm: mean(self.position_error_sum),
+            position_error_max_mm: self.position_error_max,
+            f_max_p50_n: self.sketch.quantile(0.5),
+            f_max_p95_n: self.sketch.quantile(0.95),
+            f_max_p99_n: self.sketch.quantile(0.99),
+        }
     }
 }

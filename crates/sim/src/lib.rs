@@ -23,14 +23,17 @@ pub mod reach;
 pub mod report;
 pub mod scenario;
 pub mod sensor;
+pub mod stats;
 pub mod strategy;
+pub mod stream;
 pub mod sweep;
 pub mod wall;
 
-pub use campaign::{run_campaign, CampaignResult, CampaignSpec, CellStats};
+pub use campaign::{run_campaign, CampaignPress, CampaignResult, CampaignSpec, CellStats};
 pub use config::{BrickSpec, PlantKind, SimConfig};
 pub use error::SimError;
 pub use press::{run_press, run_press_at, PressRun, PressSummary, TraceRow};
 pub use scenario::Scenario;
 pub use strategy::{Method, Strategy};
+pub use stream::{stream_campaign, CampaignLimits, CampaignOutcome};
 pub use sweep::{run_mismatch_sweep, run_sweep, MismatchRow, MismatchSweep, Sweep, SweepKind};

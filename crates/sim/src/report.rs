@@ -143,6 +143,10 @@ pub struct CampaignReport {
     pub cells: Vec<CellStats>,
     /// The paper's Table 3, to compare with.
     pub paper_table3: Vec<PaperRow>,
+    /// Bricks whose presses all ran: the rows cover bricks 0..bricks_done.
+    pub bricks_done: u64,
+    /// Whether the campaign stopped before its last brick (time limit or Ctrl-C).
+    pub partial: bool,
 }
 
 /// A mismatch sweep: per level, the campaign's cells.

@@ -84,6 +84,9 @@ class CellStats(TypedDict):
     rel_error_mean_pct: float
     position_error_mean_mm: float
     position_error_max_mm: float
+    f_max_p50_n: float
+    f_max_p95_n: float
+    f_max_p99_n: float
 
 
 class BrickReach(TypedDict):

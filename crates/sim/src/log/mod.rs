@@ -336,6 +336,12 @@ impl McapLog {
         )
     }
 
+    /// Closes the current chunk and writes it out, so a reader of the `.partial` file finds
+    /// every message written so far even if the process is killed next.
+    pub fn flush(&mut self) -> Result<(), SimError> {
+        self.writer.flush().map_err(|e| out_err(&self.path, e))
+    }
+
     /// Finishes the file (summary and index records), flushes it and gives it its final name.
     pub fn finish(mut self) -> Result<PathBuf, SimError> {
         self.writer.finish().map_err(|e| out_err(&self.path, e))?;

@@ -1,0 +1,82 @@
+"""Campaigns at scale through the CLI (issue 12): memory that does not grow with the run count,
+a time limit that ends with partial statistics, and an MCAP log that survives SIGKILL."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+from mcap.records import Channel, Message
+from mcap.stream_reader import StreamReader
+
+# A campaign of 10^14 bricks per cell: its brick list alone would need petabytes.
+HUGE_RUNS = str(10**14)
+RSS_LIMIT_MB = 200
+
+
+def test_a_huge_campaign_stays_in_constant_memory_and_ends_partial(trowel_cli):
+    # A fresh interpreter whose only child is the CLI, so RUSAGE_CHILDREN is the CLI's peak
+    # (ru_maxrss, KiB on Linux) and nothing else this test session ran.
+    wrapper = (
+        "import resource, subprocess, sys\n"
+        "out = subprocess.run(sys.argv[1:], capture_output=True, text=True, check=True)\n"
+        "print(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)\n"
+        "print(out.stdout)\n"
+    )
+    cmd = [trowel_cli, "campaign", "--plant", "axis", "--runs", HUGE_RUNS, "--max-seconds", "4", "--json"]
+    out = subprocess.run([sys.executable, "-c", wrapper, *cmd], capture_output=True, text=True, check=True, timeout=120)
+    peak_kib, stdout = out.stdout.split("\n", 1)
+    peak_mb = int(peak_kib) / 1024
+    assert peak_mb < RSS_LIMIT_MB, f"peak RSS {peak_mb:.0f} MB"
+    report = json.loads(stdout)
+    assert report["partial"] is True
+    assert report["runs"] == 10**14
+    assert 0 < report["bricks_done"] < 10**14
+    for cell in report["cells"]:
+        assert cell["runs"] == report["bricks_done"]
+        # The quantiles sit inside the spread they summarise.
+        if cell["runs"] - cell["unreachable"] - cell["faults"] > 1:
+            assert cell["f_max_p50_n"] <= cell["f_max_p95_n"] <= cell["f_max_p99_n"]
+
+
+def test_a_killed_campaign_leaves_every_finished_chunk_readable(trowel_cli, tmp_path):
+    log = tmp_path / "campaign.mcap"
+    partial = tmp_path / "campaign.mcap.partial"
+    proc = subprocess.Popen(
+        [trowel_cli, "campaign", "--plant", "axis", "--methods", "feedback", "--forces-n", "8",
+         "--runs", "100000", "--mcap", str(log)],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    try:
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline:
+            if partial.exists() and partial.stat().st_size > 200_000:
+                break
+            time.sleep(0.1)
+        else:
+            raise AssertionError("the log did not grow")
+    finally:
+        proc.send_signal(signal.SIGKILL)
+        proc.wait(timeout=30)
+    assert not log.exists()
+    summaries, messages, summary_channel = [], 0, None
+    with open(partial, "rb") as fh:
+        try:
+            for record in StreamReader(fh, skip_magic=False).records:
+                if isinstance(record, Channel) and record.topic == "/summary":
+                    summary_channel = record.id
+                elif isinstance(record, Message):
+                    messages += 1
+                    if record.channel_id == summary_channel:
+                        summaries.append(json.loads(record.data))
+        except Exception:  # the record the kill cut short: everything before it was read
+            pass
+    assert messages > 100
+    # Each press closes its chunk, so whole presses were read, in brick order.
+    bricks = [s["brick"] for s in summaries]
+    assert len(bricks) >= 2, summaries[:2]
+    assert bricks == sorted(bricks)
+    assert os.path.getsize(partial) > 200_000

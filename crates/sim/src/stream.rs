@@ -1,0 +1,180 @@
+//! Campaigns in constant memory: bricks are drawn from their index and the seed a wave at a
+//! time, pressed in parallel, and folded into the cells' online statistics in brick order, so
+//! memory is O(cells + wave) whatever `runs` is, and a seed's result does not depend on the
+//! thread count. Every press is handed to a sink in brick order as its wave completes (an MCAP
+//! log, a per-press table). A time limit or a stop from `progress` ends the campaign after the
+//! last brick whose presses are all done, with the statistics so far marked partial.
+
+use crate::campaign::{CampaignPress, CampaignSpec, CellAccumulator, CellStats};
+use crate::config::SimConfig;
+use crate::press::run_press;
+use crate::reach::brick_reach;
+use crate::SimError;
+use rayon::prelude::*;
+use serde::Serialize;
+use std::ops::ControlFlow;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::time::{Duration, Instant};
+
+/// Bricks per wave without traces: a few thousand presses' summaries in memory at a time.
+const WAVE_BRICKS: u64 = 256;
+/// Bricks per wave when every press keeps its time series (a few MB per press on the arm).
+const WAVE_BRICKS_TRACED: u64 = 4;
+
+/// What one (brick, method) job gives: its presses, an error, or None when a stop cut it short.
+type JobResult = Option<Result<Vec<CampaignPress>, SimError>>;
+
+/// When a campaign stops before its last brick.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct CampaignLimits {
+    /// Wall-clock budget; the campaign ends cleanly after it with the bricks done so far.
+    pub max_seconds: Option<f64>,
+}
+
+/// What a streamed campaign produced.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CampaignOutcome {
+    /// One row per (method, force), over the bricks done.
+    pub cells: Vec<CellStats>,
+    /// Bricks whose presses all ran: the statistics cover bricks 0..bricks.
+    pub bricks: u64,
+    /// Whether the campaign ended before its last brick (a time limit or a stop).
+    pub partial: bool,
+}
+
+/// Runs `spec` on `cfg` in waves of bricks and hands every press to `sink` in (brick, method,
+/// force) order. `progress(done, total)` is called as presses finish, from worker threads; a
+/// `Break` ends the campaign as partial, as the time limit of `limits` does. An error from a
+/// press or from `sink` ends it with that error.
+pub fn stream_campaign(
+    cfg: &SimConfig,
+    spec: &CampaignSpec,
+    keep_traces: bool,
+    limits: &CampaignLimits,
+    progress: &(dyn Fn(usize, usize) -> ControlFlow<()> + Sync),
+    sink: &mut (dyn FnMut(CampaignPress) -> Result<(), SimError> + Send),
+) -> Result<CampaignOutcome, SimError> {
+    spec.validate()?;
+    let deadline = match limits.max_seconds {
+        Some(s) if !(s > 0.0 && s.is_finite()) => {
+            return Err(SimError::Scenario {
+                field: "max_seconds",
+                value: s,
+                why: "a time limit must be a positive number of seconds",
+            })
+        }
+        Some(s) => Some(Instant::now() + Duration::from_secs_f64(s)),
+        None => None,
+    };
+    let (methods, forces) = (&spec.methods, &spec.forces_n);
+    let mut cells: Vec<CellAccumulator> = methods
+        .iter()
+        .flat_map(|&m| forces.iter().map(move |&f| CellAccumulator::new(m, f)))
+        .collect();
+    let total = spec.presses();
+    let done = AtomicUsize::new(0);
+    let stop = AtomicBool::new(false);
+    let stopped = || stop.load(Ordering::Relaxed) || deadline.is_some_and(|d| Instant::now() >= d);
+    let wave = if keep_traces {
+        WAVE_BRICKS_TRACED
+    } else {
+        WAVE_BRICKS
+    };
+    let runs = spec.runs as u64;
+    let mut next = 0u64;
+    while next < runs && !stopped() {
+        let end = (next + wave).min(runs);
+        let bricks = (next..end)
+            .map(|i| cfg.brick(i))
+            .collect::<Result<Vec<_>, _>>()?;
+        let nb = bricks.len();
+        // One job per (brick, method): its reach is measured once, then every force is
+        // pressed. Workers take jobs in index order from a shared counter, so when a stop
+        // comes only the jobs in flight are unfinished and the done bricks form a prefix. A
+        // job cut short by a stop gives None and its brick is not counted.
+        let n_jobs = methods.len() * nb;
+        let next_job = AtomicUsize::new(0);
+        let job = |j: usize| -> JobResult {
+            let (method, brick) = (methods[j % methods.len()], &bricks[j / methods.len()]);
+            if stopped() {
+                return None;
+            }
+            let reach = match brick_reach(cfg, method, brick) {
+                Ok(r) => r,
+                Err(e) => return Some(Err(e)),
+            };
+            let mut out = Vec::with_capacity(forces.len());
+            for &f_d in forces {
+                if stopped() {
+                    return None;
+                }
+                let run = match run_press(cfg, method, f_d, brick, keep_traces) {
+                    Ok(r) => r,
+                    Err(e) => return Some(Err(e)),
+                };
+                let n = done.fetch_add(1, Ordering::Relaxed) + 1;
+                if progress(n, total).is_break() {
+                    stop.store(true, Ordering::Relaxed);
+                }
+                out.push(CampaignPress {
+                    brick: brick.index,
+                    reachable: reach.is_none_or(|r| r.contains(f_d)),
+                    reach,
+                    summary: run.summary,
+                    trace: run.trace,
+                });
+            }
+            Some(Ok(out))
+        };
+        let mut finished: Vec<(usize, JobResult)> = (0..rayon::current_num_threads().min(n_jobs))
+            .into_par_iter()
+            .flat_map_iter(|_| {
+                let mut mine = Vec::new();
+                loop {
+                    let j = next_job.fetch_add(1, Ordering::Relaxed);
+                    if j >= n_jobs {
+                        break mine;
+                    }
+                    mine.push((j, job(j)));
+                }
+            })
+            .collect();
+        finished.sort_by_key(|(j, _)| *j);
+        let results: Vec<JobResult> = finished.into_iter().map(|(_, r)| r).collect();
+        // The first error in job order is the campaign's; otherwise the bricks up to the first
+        // one with an unfinished job are complete.
+        let mut complete = nb;
+        let mut by_job = Vec::with_capacity(results.len());
+        for (job, r) in results.into_iter().enumerate() {
+            match r {
+                Some(Ok(presses)) => by_job.push(Some(presses)),
+                Some(Err(e)) => return Err(e),
+                None => {
+                    complete = complete.min(job / methods.len());
+                    by_job.push(None);
+                }
+            }
+        }
+        let mut by_job: Vec<std::vec::IntoIter<CampaignPress>> = by_job
+            .into_iter()
+            .map(|p| p.unwrap_or_default().into_iter())
+            .collect();
+        for b in 0..complete {
+            for mi in 0..methods.len() {
+                for (fi, press) in by_job[b * methods.len() + mi].by_ref().enumerate() {
+                    cells[mi * forces.len() + fi].push(&press);
+                    sink(press)?;
+                }
+            }
+        }
+        next += complete as u64;
+        if complete < nb {
+            break;
+        }
+    }
+    Ok(CampaignOutcome {
+        cells: cells.iter().map(CellAccumulator::stats).collect(),
+        bricks: next,
+        partial: next < runs,
+    })
+}

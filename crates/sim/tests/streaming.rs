@@ -1,0 +1,119 @@
+//! Streamed campaigns (issue 12): a time-limited run is exactly the campaign of the bricks it
+//! finished, the sink sees every press once in brick order, and the quantiles agree with the
+//! exact order statistics of the presses.
+
+use std::ops::ControlFlow;
+use trowel_sim::{
+    run_campaign, stream_campaign, CampaignLimits, CampaignSpec, Method, PlantKind, Scenario,
+};
+
+fn quiet(_: usize, _: usize) -> ControlFlow<()> {
+    ControlFlow::Continue(())
+}
+
+fn scenario() -> trowel_sim::SimConfig {
+    Scenario {
+        plant: PlantKind::Axis,
+        mortar_mismatch: 0.1,
+        ..Scenario::default()
+    }
+    .to_si()
+    .unwrap()
+}
+
+#[test]
+fn a_time_limited_campaign_is_the_campaign_of_the_bricks_it_finished() {
+    let cfg = scenario();
+    let spec = CampaignSpec {
+        methods: vec![Method::Feedback, Method::Constant],
+        forces_n: vec![7.5, 8.5],
+        runs: usize::MAX / 4,
+    };
+    let mut seen = Vec::new();
+    let limits = CampaignLimits {
+        max_seconds: Some(0.5),
+    };
+    let outcome = stream_campaign(&cfg, &spec, false, &limits, &quiet, &mut |p| {
+        seen.push((p.brick, p.summary.method, p.summary.f_d_n));
+        Ok(())
+    })
+    .unwrap();
+    assert!(outcome.partial);
+    assert!(outcome.bricks >= 2, "{} bricks in 0.5 s", outcome.bricks);
+    // Every press of every finished brick, once, in (brick, method, force) order.
+    let expected: Vec<_> = (0..outcome.bricks)
+        .flat_map(|b| {
+            spec.methods
+                .iter()
+                .flat_map(move |&m| [7.5, 8.5].into_iter().map(move |f| (b, m, f)))
+        })
+        .collect();
+    assert_eq!(seen, expected);
+    // The partial statistics are those of a campaign of exactly those bricks.
+    let prefix = CampaignSpec {
+        runs: outcome.bricks as usize,
+        ..spec.clone()
+    };
+    let whole = run_campaign(&cfg, &prefix, false, &quiet).unwrap();
+    assert_eq!(
+        serde_json::to_string(&outcome.cells).unwrap(),
+        serde_json::to_string(&whole.cells).unwrap()
+    );
+}
+
+#[test]
+fn a_stop_from_progress_ends_partial_and_a_bad_limit_is_refused() {
+    let cfg = scenario();
+    let spec = CampaignSpec {
+        methods: vec![Method::Constant],
+        forces_n: vec![8.0],
+        runs: 10_000,
+    };
+    let stop_at_50 = |done: usize, _: usize| {
+        if done >= 50 {
+            ControlFlow::Break(())
+        } else {
+            ControlFlow::Continue(())
+        }
+    };
+    let outcome = stream_campaign(
+        &cfg,
+        &spec,
+        false,
+        &CampaignLimits::default(),
+        &stop_at_50,
+        &mut |_| Ok(()),
+    )
+    .unwrap();
+    assert!(outcome.partial && outcome.bricks >= 48 && outcome.bricks < 10_000);
+    let bad = CampaignLimits {
+        max_seconds: Some(-1.0),
+    };
+    assert!(stream_campaign(&cfg, &spec, false, &bad, &quiet, &mut |_| Ok(())).is_err());
+}
+
+#[test]
+fn the_quantiles_agree_with_the_exact_order_statistics() {
+    let cfg = scenario();
+    let spec = CampaignSpec {
+        methods: vec![Method::Constant],
+        forces_n: vec![8.0],
+        runs: 300,
+    };
+    let r = run_campaign(&cfg, &spec, false, &quiet).unwrap();
+    let mut f: Vec<f64> = r.presses.iter().map(|p| p.summary.f_max_n).collect();
+    f.sort_by(f64::total_cmp);
+    let exact = |q: f64| f[(q * (f.len() - 1) as f64).floor() as usize];
+    let c = &r.cells[0];
+    for (q, got) in [
+        (0.5, c.f_max_p50_n),
+        (0.95, c.f_max_p95_n),
+        (0.99, c.f_max_p99_n),
+    ] {
+        assert!(
+            (got - exact(q)).abs() <= 0.005 * exact(q),
+            "q {q}: {got} against {}",
+            exact(q)
+        );
+    }
+}
