@@ -9,7 +9,7 @@ use pyo3::types::PyDict;
 use std::ops::ControlFlow;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::time::Duration;
-use trowel_sim::{CampaignSpec, Method};
+use trowel_sim::{CampaignPress, CampaignSpec, Method};
 
 /// How often the waiting thread wakes to report progress and check signals.
 const POLL: Duration = Duration::from_millis(20);
@@ -29,16 +29,7 @@ pub fn campaign<'py>(
     scenario: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let cfg = convert::config(config, scenario)?;
-    let spec = CampaignSpec {
-        methods: methods
-            .iter()
-            .map(|m| m.parse::<Method>())
-            .collect::<Result<_, _>>()
-            .map_err(sim)?,
-        forces_n: forces,
-        runs,
-    };
-    spec.validate().map_err(sim)?;
+    let spec = spec_of(&methods, forces, runs)?;
     let total = spec.presses();
     let done = AtomicUsize::new(0);
     let stop = AtomicBool::new(false);
@@ -85,4 +76,73 @@ pub fn campaign<'py>(
     d.set_item("cells", to_py(py, &result.cells)?)?;
     d.set_item("presses", to_py(py, &result.presses)?)?;
     Ok(d)
+}
+
+/// A validated campaign request from Python's method names.
+fn spec_of(methods: &[String], forces: Vec<f64>, runs: usize) -> PyResult<CampaignSpec> {
+    let spec = CampaignSpec {
+        methods: methods
+            .iter()
+            .map(|m| m.parse::<Method>())
+            .collect::<Result<_, _>>()
+            .map_err(sim)?,
+        forces_n: forces,
+        runs: runs.max(1),
+    };
+    spec.validate().map_err(sim)?;
+    Ok(spec)
+}
+
+/// One chunk of a campaign: bricks `first` to `first + count − 1`, every method and force, run
+/// with the GIL released; returns its presses in (brick, method, force) order, the order
+/// `campaign_cells` folds. `count = 0` only validates the request. For trowel.distributed.
+#[pyfunction]
+#[pyo3(signature = (methods, forces, first, count, config=None, **scenario))]
+pub fn campaign_chunk<'py>(
+    py: Python<'py>,
+    methods: Vec<String>,
+    forces: Vec<f64>,
+    first: u64,
+    count: u64,
+    config: Option<&str>,
+    scenario: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let cfg = convert::config(config, scenario)?;
+    let spec = spec_of(&methods, forces, 1)?;
+    let bricks = first..first.saturating_add(count);
+    let presses = py
+        .detach(|| {
+            let mut presses: Vec<CampaignPress> = Vec::new();
+            trowel_sim::stream_campaign_bricks(
+                &cfg,
+                &spec,
+                bricks,
+                false,
+                &Default::default(),
+                &|_, _| ControlFlow::Continue(()),
+                &mut |p| {
+                    presses.push(p);
+                    Ok(())
+                },
+            )
+            .map(|_| presses)
+        })
+        .map_err(sim)?;
+    to_py(py, &presses)
+}
+
+/// The cells of a campaign folded from its presses in the order given (chunks concatenated in
+/// brick order reproduce a local campaign's cells bit for bit). For trowel.distributed.
+#[pyfunction]
+pub fn campaign_cells<'py>(
+    py: Python<'py>,
+    methods: Vec<String>,
+    forces: Vec<f64>,
+    presses: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let spec = spec_of(&methods, forces, 1)?;
+    let presses: Vec<CampaignPress> =
+        pythonize::depythonize(presses).map_err(|e| crate::errors::bad(format!("presses: {e}")))?;
+    let cells = trowel_sim::fold_cells(&spec, &presses).map_err(sim)?;
+    to_py(py, &cells)
 }

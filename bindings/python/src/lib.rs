@@ -31,6 +31,8 @@ fn _trowel(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<press::PressController>()?;
     m.add_function(wrap_pyfunction!(press::simulate_press, m)?)?;
     m.add_function(wrap_pyfunction!(campaign::campaign, m)?)?;
+    m.add_function(wrap_pyfunction!(campaign::campaign_chunk, m)?)?;
+    m.add_function(wrap_pyfunction!(campaign::campaign_cells, m)?)?;
     m.add_class::<robot::Robot>()?;
     m.add("PAPER", press::paper(py)?)?;
     let main_job = convert::to_py(py, &trowel_sim::CampaignSpec::paper())?;

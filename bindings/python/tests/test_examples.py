@@ -13,6 +13,7 @@ EXAMPLES = pathlib.Path(__file__).resolve().parents[1] / "examples"
     ("identify_mortar.py", ["--samples", "300"]),
     ("identify_robot.py", ["--iterations", "10"]),
     ("reproduce_paper.py", ["--runs", "3"]),
+    ("robustness_sweep.py", ["--runs", "2", "--plant", "axis"]),
 ])
 def test_example_runs(script, args, tmp_path):
     out = subprocess.run([sys.executable, str(EXAMPLES / script), *args, "--out", str(tmp_path)], capture_output=True, text=True, timeout=600)

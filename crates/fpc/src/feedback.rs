@@ -147,7 +147,9 @@ pub(crate) fn regulate<T: Real, P: Predict<T>>(
     let p_c = state.p_act + (m.x - state.x_act);
     let (inv_a_r, inv_k_f) = (params.inv_a_r, e.inv_k_f);
     let x_b = v * v * inv_a_r * T::lit(0.5);
-    if !(delta_x > T::zero()) {
+    // Below a picometre the brick has arrived: Case 2's A_0 = −v²/(2Δx) would overflow on a
+    // vanishing Δx, and no position sensor resolves less.
+    if !(delta_x > T::lit(LANDED)) {
         Wish {
             stage: Stage::Regulating(Case::Case2),
             v: T::zero(),
@@ -172,12 +174,12 @@ pub(crate) fn regulate<T: Real, P: Predict<T>>(
         let after_cruise = e.predict.advance(&cruise, e.force);
         let after_brake = e.predict.advance(&brake, after_cruise);
         // With relaxation the force can fall while the brick brakes slowly: the higher end.
-        let f_hat = peak_aware(
+        let f_hat = saturate(peak_aware(
             e,
             e.predict
                 .total(&after_cruise)
                 .max(e.predict.total(&after_brake)),
-        );
+        ));
         let t = ((f_hat - cfg.f_d) * inv_k_f).tanh();
         // Table 1 with the sign that slows down when F_hat > F_d; below F_d it may speed up
         // at up to `speed_up`.
@@ -203,7 +205,10 @@ pub(crate) fn regulate<T: Real, P: Predict<T>>(
             accel: a_0,
             duration: two * delta_x / v,
         };
-        let f_hat = peak_aware(e, e.predict.total(&e.predict.advance(&brake, e.force)));
+        let f_hat = saturate(peak_aware(
+            e,
+            e.predict.total(&e.predict.advance(&brake, e.force)),
+        ));
         let a_n = a_0 + (-cfg.a_m - a_0) * ((f_hat - cfg.f_d) * inv_k_f).tanh();
         Wish {
             stage: Stage::Regulating(Case::Case2),
@@ -212,6 +217,20 @@ pub(crate) fn regulate<T: Real, P: Predict<T>>(
             f_hat: Some(f_hat),
             x_b: Some(x_b),
         }
+    }
+}
+
+/// Distance to x_d below which the brick counts as landed, m (1 pm).
+const LANDED: f64 = 1e-12;
+
+/// F_hat kept finite: a prediction that overflowed or failed (a hostile position
+/// light-years from x_d) is read as far above any F_d, which brakes: the safe side.
+#[inline]
+fn saturate<T: Real>(f_hat: T) -> T {
+    if f_hat.is_finite() {
+        f_hat
+    } else {
+        T::max_value()
     }
 }
 

@@ -100,7 +100,7 @@ pub struct CellStats {
 }
 
 /// One press of a campaign.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct CampaignPress {
     /// Brick index.
     pub brick: u64,
@@ -162,6 +162,38 @@ pub fn run_campaign(
         cells: outcome.cells,
         presses,
     })
+}
+
+/// The cells of `spec` folded from `presses` in the order given: the order a campaign streams
+/// them in, (brick, method, force), gives its statistics bit for bit, however the bricks were
+/// split into chunks to run them (Python's `trowel.distributed` merges that way). Presses of
+/// another method or force are an error naming them.
+pub fn fold_cells<'a>(
+    spec: &CampaignSpec,
+    presses: impl IntoIterator<Item = &'a CampaignPress>,
+) -> Result<Vec<CellStats>, SimError> {
+    let mut cells: Vec<CellAccumulator> = spec
+        .methods
+        .iter()
+        .flat_map(|&m| {
+            spec.forces_n
+                .iter()
+                .map(move |&f| CellAccumulator::new(m, f))
+        })
+        .collect();
+    for p in presses {
+        let s = &p.summary;
+        let cell = cells
+            .iter_mut()
+            .find(|c| c.method == s.method && c.f_d == s.f_d_n)
+            .ok_or(SimError::Scenario {
+                field: "presses",
+                value: s.f_d_n,
+                why: "a press of a method or force the campaign does not have",
+            })?;
+        cell.push(p);
+    }
+    Ok(cells.iter().map(CellAccumulator::stats).collect())
 }
 
 /// The running statistics of one (method, force) cell, folded press by press in brick order.

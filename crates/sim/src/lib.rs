@@ -29,11 +29,13 @@ pub mod stream;
 pub mod sweep;
 pub mod wall;
 
-pub use campaign::{run_campaign, CampaignPress, CampaignResult, CampaignSpec, CellStats};
+pub use campaign::{
+    fold_cells, run_campaign, CampaignPress, CampaignResult, CampaignSpec, CellStats,
+};
 pub use config::{BrickSpec, PlantKind, SimConfig};
 pub use error::SimError;
 pub use press::{run_press, run_press_at, PressRun, PressSummary, TraceRow};
 pub use scenario::Scenario;
 pub use strategy::{Method, Strategy};
-pub use stream::{stream_campaign, CampaignLimits, CampaignOutcome};
+pub use stream::{stream_campaign, stream_campaign_bricks, CampaignLimits, CampaignOutcome};
 pub use sweep::{run_mismatch_sweep, run_sweep, MismatchRow, MismatchSweep, Sweep, SweepKind};

@@ -8,10 +8,10 @@ use crate::config::{BrickSpec, PlantKind, SensorConfig, SimConfig};
 use crate::press::run_press;
 use crate::strategy::Method;
 use crate::SimError;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// The peak forces a method can give on one brick, N.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct BrickReach {
     /// Peak force when aiming as low as the parameters allow, N.
     pub low: f64,

@@ -54,6 +54,22 @@ pub fn stream_campaign(
     progress: &(dyn Fn(usize, usize) -> ControlFlow<()> + Sync),
     sink: &mut (dyn FnMut(CampaignPress) -> Result<(), SimError> + Send),
 ) -> Result<CampaignOutcome, SimError> {
+    let bricks = 0..spec.runs as u64;
+    stream_campaign_bricks(cfg, spec, bricks, keep_traces, limits, progress, sink)
+}
+
+/// [`stream_campaign`] over the bricks `bricks` only (one chunk of a campaign split across
+/// processes or machines; `spec.runs` is then ignored). The outcome's `bricks` counts from
+/// the range's start.
+pub fn stream_campaign_bricks(
+    cfg: &SimConfig,
+    spec: &CampaignSpec,
+    bricks: std::ops::Range<u64>,
+    keep_traces: bool,
+    limits: &CampaignLimits,
+    progress: &(dyn Fn(usize, usize) -> ControlFlow<()> + Sync),
+    sink: &mut (dyn FnMut(CampaignPress) -> Result<(), SimError> + Send),
+) -> Result<CampaignOutcome, SimError> {
     spec.validate()?;
     let deadline = match limits.max_seconds {
         Some(s) if !(s > 0.0 && s.is_finite()) => {
@@ -71,7 +87,10 @@ pub fn stream_campaign(
         .iter()
         .flat_map(|&m| forces.iter().map(move |&f| CellAccumulator::new(m, f)))
         .collect();
-    let total = spec.presses();
+    let in_range = bricks.end.saturating_sub(bricks.start);
+    let total = (in_range as usize)
+        .saturating_mul(methods.len())
+        .saturating_mul(forces.len());
     let done = AtomicUsize::new(0);
     let stop = AtomicBool::new(false);
     let stopped = || stop.load(Ordering::Relaxed) || deadline.is_some_and(|d| Instant::now() >= d);
@@ -80,8 +99,8 @@ pub fn stream_campaign(
     } else {
         WAVE_BRICKS
     };
-    let runs = spec.runs as u64;
-    let mut next = 0u64;
+    let (first, runs) = (bricks.start, bricks.end);
+    let mut next = first;
     while next < runs && !stopped() {
         let end = (next + wave).min(runs);
         let bricks = (next..end)
@@ -174,7 +193,7 @@ pub fn stream_campaign(
     }
     Ok(CampaignOutcome {
         cells: cells.iter().map(CellAccumulator::stats).collect(),
-        bricks: next,
+        bricks: next - first,
         partial: next < runs,
     })
 }

@@ -8,7 +8,9 @@ from typing_extensions import Self, final
 
 from trowel.types import (
     BaseParameters,
+    CampaignPress,
     CampaignResult,
+    CellStats,
     Excitation,
     Identification,
     IdentificationMethod,
@@ -21,6 +23,7 @@ from trowel.types import (
 __all__ = [
     "ConvergenceError", "HAS_SDP", "HuntCrossleyMortar", "IdentifiedMortar", "MAIN_JOB", "MortarRls",
     "PAPER", "PressController", "Profile", "Robot", "TrowelError", "__version__", "campaign",
+    "campaign_cells", "campaign_chunk",
     "feedforward", "fit_mortar_arrays", "reachability", "simulate_press",
 ]
 __version__: str
@@ -102,6 +105,8 @@ class PressController:
 
 def simulate_press(method: Method, force: float, thickness: Optional[float] = None, brick: int = 0, config: Optional[str] = None, **scenario: object) -> PressRun: ...
 def campaign(methods: Sequence[Method], forces: Sequence[float], runs: int, progress: Optional[Callable[[int, int], object]] = None, config: Optional[str] = None, **scenario: object) -> CampaignResult: ...
+def campaign_chunk(methods: Sequence[Method], forces: Sequence[float], first: int, count: int, config: Optional[str] = None, **scenario: object) -> List[CampaignPress]: ...
+def campaign_cells(methods: Sequence[Method], forces: Sequence[float], presses: Sequence[CampaignPress]) -> List[CellStats]: ...
 
 @final
 class Robot:
