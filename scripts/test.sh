@@ -73,8 +73,9 @@ VENV="$PWD/target/venv"
 [ -x "$VENV/bin/python" ] || "$PY" -m venv "$VENV"
 "$VENV/bin/python" -m pip install -q --upgrade pip
 # Test oracles from PyPI that share no code with trowel: Pinocchio (dynamics), the official mcap
-# reader and jsonschema (logs), mypy's stubtest (stubs); Dask for trowel.distributed.
-"$VENV/bin/python" -m pip install -q maturin pytest hypothesis numpy matplotlib mypy jsonschema mcap pin example-robot-data dask distributed
+# reader and jsonschema (logs), mypy's stubtest (stubs); Dask for trowel.distributed, pyarrow
+# (the per-press Parquet table, read back) and pandas.
+"$VENV/bin/python" -m pip install -q maturin pytest hypothesis numpy matplotlib mypy jsonschema mcap pin example-robot-data dask distributed pyarrow pandas
 # The wheel builds with cargo; sharing the workspace target directory reuses the ci build.
 CARGO_TARGET_DIR="$PWD/target" MATURIN_PEP517_ARGS="--profile ci" "$VENV/bin/python" -m pip install -q --force-reinstall --no-deps ./bindings/python
 (cd bindings/python && TROWEL_BIN="$PWD/../../target/ci/trowel" "$VENV/bin/python" -m pytest -q tests)

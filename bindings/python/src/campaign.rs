@@ -87,7 +87,7 @@ fn spec_of(methods: &[String], forces: Vec<f64>, runs: usize) -> PyResult<Campai
             .collect::<Result<_, _>>()
             .map_err(sim)?,
         forces_n: forces,
-        runs: runs.max(1),
+        runs,
     };
     spec.validate().map_err(sim)?;
     Ok(spec)

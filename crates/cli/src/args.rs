@@ -142,6 +142,10 @@ pub struct CampaignArgs {
     /// with it, and `--max-seconds` or Ctrl-C end the campaign with the statistics so far.
     #[arg(long)]
     pub runs: Option<usize>,
+    /// Write the per-press table as Parquet (one typed row per press, in row groups as the
+    /// campaign streams; columns in README.md).
+    #[arg(long = "out")]
+    pub out_table: Option<std::path::PathBuf>,
     /// Stop after this many seconds with the statistics of the bricks done, marked partial.
     #[arg(long = "max-seconds")]
     pub max_seconds: Option<f64>,

@@ -43,7 +43,8 @@ fn campaign(a: &CampaignArgs) -> Result<(), SimError> {
         runs: a.runs.unwrap_or(paper.runs),
     };
     spec.validate()?;
-    let mut outputs = render::Outputs::open(&a.out.mcap, &a.out.plot)?.into_campaign(&cfg)?;
+    let mut outputs =
+        render::Outputs::open(&a.out.mcap, &a.out.plot)?.into_campaign(&cfg, &a.out_table)?;
     let limits = trowel_sim::CampaignLimits {
         max_seconds: a.max_seconds,
     };

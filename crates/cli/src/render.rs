@@ -12,6 +12,7 @@ use trowel_sim::report::{
     WallReport,
 };
 use trowel_sim::sweep::{Sweep, SweepRun};
+use trowel_sim::table::PressTable;
 use trowel_sim::wall::{Layout, WallBuild};
 use trowel_sim::{
     CampaignPress, CampaignSpec, Method, PlantKind, PressRun, PressSummary, SimConfig, SimError,
@@ -111,13 +112,19 @@ impl Outputs {
         Ok(())
     }
 
-    /// The outputs of a streamed campaign: each press is logged as it arrives.
-    pub fn into_campaign(self, cfg: &SimConfig) -> Result<CampaignOutputs, SimError> {
+    /// The outputs of a streamed campaign: each press is logged as it arrives, and with
+    /// `table` its row goes into a Parquet file.
+    pub fn into_campaign(
+        self,
+        cfg: &SimConfig,
+        table: &Option<PathBuf>,
+    ) -> Result<CampaignOutputs, SimError> {
         let model = match self.mcap {
             Some(_) => Self::arm_model(cfg)?,
             None => None,
         };
         Ok(CampaignOutputs {
+            table: table.as_deref().map(PressTable::create).transpose()?,
             mcap: self.mcap,
             model,
             plot: self.plot,
@@ -197,6 +204,7 @@ impl Outputs {
 /// chunk, so a killed run leaves a readable `.partial`), and for a plot the presses' summaries
 /// (without their time series).
 pub struct CampaignOutputs {
+    table: Option<PressTable>,
     mcap: Option<McapLog>,
     model: Option<trowel_robot::Model>,
     plot: Option<PathBuf>,
@@ -211,6 +219,9 @@ impl CampaignOutputs {
 
     /// One finished press, in brick order.
     pub fn press(&mut self, mut p: CampaignPress) -> Result<(), SimError> {
+        if let Some(t) = self.table.as_mut() {
+            t.push(&p)?;
+        }
         if let Some(log) = self.mcap.as_mut() {
             log.write_press(
                 p.brick,
@@ -230,6 +241,9 @@ impl CampaignOutputs {
 
     /// Finishes the log and draws the peak-force distributions.
     pub fn finish(self, spec: &CampaignSpec) -> Result<(), SimError> {
+        if let Some(t) = self.table {
+            t.finish()?;
+        }
         if let Some(log) = self.mcap {
             log.finish()?;
         }

@@ -147,9 +147,7 @@ pub(crate) fn regulate<T: Real, P: Predict<T>>(
     let p_c = state.p_act + (m.x - state.x_act);
     let (inv_a_r, inv_k_f) = (params.inv_a_r, e.inv_k_f);
     let x_b = v * v * inv_a_r * T::lit(0.5);
-    // Below a picometre the brick has arrived: Case 2's A_0 = −v²/(2Δx) would overflow on a
-    // vanishing Δx, and no position sensor resolves less.
-    if !(delta_x > T::lit(LANDED)) {
+    if !(delta_x > T::zero()) {
         Wish {
             stage: Stage::Regulating(Case::Case2),
             v: T::zero(),
@@ -198,7 +196,9 @@ pub(crate) fn regulate<T: Real, P: Predict<T>>(
     } else {
         // Case 2 (Fig. 3b): brake at A_0 = −v_c²/(2Δx) (Eq. 21); the latch never returns to Case 1.
         state.case1_latch = false;
-        let a_0 = -v * v / (two * delta_x);
+        // Δx floored at a picometre: A_0 would overflow on a vanishing Δx, and the guard limits
+        // the braking to A_m anyway.
+        let a_0 = -v * v / (two * delta_x.max(T::lit(LANDED)));
         let brake = Phase {
             p0: p_c,
             v0: v,
@@ -220,7 +220,7 @@ pub(crate) fn regulate<T: Real, P: Predict<T>>(
     }
 }
 
-/// Distance to x_d below which the brick counts as landed, m (1 pm).
+/// The smallest distance to x_d Case 2 brakes over, m (1 pm, below any position sensor).
 const LANDED: f64 = 1e-12;
 
 /// F_hat kept finite: a prediction that overflowed or failed (a hostile position

@@ -104,6 +104,8 @@ pub struct CellStats {
 pub struct CampaignPress {
     /// Brick index.
     pub brick: u64,
+    /// The brick's own seed (its sensor noise and arm perturbation streams).
+    pub seed: u64,
     /// Whether F_d was within the method's reach on this brick.
     pub reachable: bool,
     /// The method's reach on this brick, N (none for open-loop methods).

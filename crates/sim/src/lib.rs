@@ -27,6 +27,8 @@ pub mod stats;
 pub mod strategy;
 pub mod stream;
 pub mod sweep;
+#[cfg(feature = "parquet")]
+pub mod table;
 pub mod wall;
 
 pub use campaign::{

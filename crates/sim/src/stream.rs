@@ -137,6 +137,7 @@ pub fn stream_campaign_bricks(
                 }
                 out.push(CampaignPress {
                     brick: brick.index,
+                    seed: brick.seed,
                     reachable: reach.is_none_or(|r| r.contains(f_d)),
                     reach,
                     summary: run.summary,

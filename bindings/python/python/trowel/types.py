@@ -100,6 +100,7 @@ class CampaignPress(TypedDict):
     """One press of a campaign; ``reach`` is ``None`` for methods that do not aim at a force."""
 
     brick: int
+    seed: int
     reachable: bool
     reach: Optional[BrickReach]
     summary: PressSummary

@@ -1,0 +1,36 @@
+"""The per-press table: the CLI's Parquet file and the Python table hold the same rows."""
+
+import subprocess
+
+import pyarrow.parquet as pq
+
+import trowel
+from trowel.table import COLUMNS, presses_table
+
+ARGS = dict(methods=["feedback", "constant"], forces=[6.0, 8.0], runs=4, config="realistic", plant="axis")
+
+
+def test_the_cli_parquet_and_the_python_table_agree(trowel_cli, tmp_path):
+    path = tmp_path / "presses.parquet"
+    subprocess.run([trowel_cli, "campaign", "--config", "realistic", "--plant", "axis", "--methods", "feedback,constant",
+                    "--forces-n", "6,8", "--runs", "4", "--out", str(path)], check=True, capture_output=True)
+    assert not (tmp_path / "presses.parquet.partial").exists()
+    from_cli = pq.read_table(path)
+    assert from_cli.column_names == [c for c, _ in COLUMNS]
+    assert from_cli.num_rows == 16
+    table = presses_table(trowel.campaign(**ARGS))
+    key = [("method", "ascending"), ("f_d_n", "ascending"), ("brick", "ascending")]
+    assert from_cli.sort_by(key).equals(table.sort_by(key), check_metadata=False)
+    # Out-of-reach bricks are rows too, marked, with their reach.
+    rows = table.to_pylist()
+    out = [r for r in rows if not r["reachable"]]
+    assert out and all(r["method"] == "feedback" and r["reach_low_n"] is not None for r in out)
+    assert all(r["mortar_law"] == "relaxing" and r["mortar_tau_s"] == 5.0 for r in rows)
+
+
+def test_the_pandas_frame_has_the_same_rows():
+    result = trowel.campaign(methods=["constant"], forces=[8.0], runs=3, plant="axis", config=None)
+    frame = presses_table(result, kind="pandas")
+    assert list(frame.columns) == [c for c, _ in COLUMNS]
+    assert list(frame["brick"]) == [0, 1, 2]
+    assert frame["reach_low_n"].isna().all()
