@@ -15,7 +15,7 @@
 //!   threshold for `debounce` seconds, so one spike neither activates nor aborts.
 
 use crate::estimator::{EstimatorSettings, MortarEstimator, DELAY_TICKS_MAX};
-use crate::feedback::{place, regulate, Estimate};
+use crate::feedback::{from_activation, place, regulate, Estimate};
 use crate::filter::Butterworth2;
 use crate::guard::Wish;
 use crate::predict::{Predict, SolidLaw};
@@ -24,7 +24,7 @@ use crate::{
     Stage, Unreachable,
 };
 use trowel_mortar::Identified;
-use trowel_profile::{reachability_by, PressLimits, TrapezoidProfile, Travel};
+use trowel_profile::{reachability_by, TrapezoidProfile};
 
 /// How the adaptive strategy learns and what it is told about its sensor, SI units.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -246,16 +246,7 @@ impl<T: Real> Adaptive<T> {
     /// Whether F_d lies in what the A_m trapezoid from the activation state reaches by the
     /// prior law with the batch's relaxation (Eq. 10 with this strategy's prediction).
     fn reach(&self, state: &PressState<T>, m: &Measurement<T>) -> Option<Unreachable<T>> {
-        let cfg = self.params.config();
-        let limits = PressLimits {
-            v0: state.v.max(T::min_positive_value()),
-            ..self.params.limits()
-        };
-        let travel = Travel {
-            p_start: state.p_act,
-            distance: (cfg.x_d - m.x).max(T::zero()),
-            f_start: m.f_c,
-        };
+        let (limits, travel) = from_activation(&self.params, state, m);
         let law = SolidLaw {
             a: self.prior.a(),
             b: self.prior.b(),
@@ -272,7 +263,10 @@ impl<T: Real> Adaptive<T> {
             }
             top
         };
-        Unreachable::verdict(cfg.f_d, reachability_by(&limits, &travel, peak))
+        Unreachable::verdict(
+            self.params.config().f_d,
+            reachability_by(&limits, &travel, peak),
+        )
     }
 }
 

@@ -38,19 +38,31 @@ impl<T: Real, M: MortarModel<T>> Feedback<T, M> {
     /// outside what is reachable from here.
     fn activate(&self, state: &mut PressState<T>, m: &Measurement<T>) {
         place(&self.model, state, m);
-        let cfg = self.params.config();
-        let limits = PressLimits {
-            v0: state.v.max(T::min_positive_value()),
-            ..self.params.limits()
-        };
-        let travel = Travel {
-            p_start: state.p_act,
-            distance: (cfg.x_d - m.x).max(T::zero()),
-            f_start: m.f_c,
-        };
-        state.unreachable =
-            Unreachable::verdict(cfg.f_d, reachability(&self.model, &limits, &travel));
+        let (limits, travel) = from_activation(&self.params, state, m);
+        state.unreachable = Unreachable::verdict(
+            self.params.config().f_d,
+            reachability(&self.model, &limits, &travel),
+        );
     }
+}
+
+/// The A_m trapezoid's limits from the speed at activation and the travel left from the
+/// placed brick: what a strategy judges reachability over (Eq. 7, 10).
+pub(crate) fn from_activation<T: Real>(
+    params: &PressParams<T>,
+    state: &PressState<T>,
+    m: &Measurement<T>,
+) -> (PressLimits<T>, Travel<T>) {
+    let limits = PressLimits {
+        v0: state.v.max(T::min_positive_value()),
+        ..params.limits()
+    };
+    let travel = Travel {
+        p_start: state.p_act,
+        distance: (params.config().x_d - m.x).max(T::zero()),
+        f_start: m.f_c,
+    };
+    (limits, travel)
 }
 
 /// Activation (Table 1's start): the brick placed on `model` from the force reading; the
