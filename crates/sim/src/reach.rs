@@ -49,6 +49,8 @@ pub fn brick_reach(
         filter_hz: None,
         faults: Vec::new(),
     };
+    // The hold test reads the load cell, which the probe replaced.
+    probe.relaxation = Default::default();
     let (f_act, f_abort) = (cfg.press.f_activation, cfg.press.f_abort);
     let span = f_abort - f_act;
     let aim = |f_d: f64| -> Result<f64, SimError> {

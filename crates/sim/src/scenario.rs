@@ -582,6 +582,7 @@ impl Scenario {
             max_time,
             plant: self.plant,
             seed: self.seed,
+            relaxation: Default::default(),
         })
     }
 

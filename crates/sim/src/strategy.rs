@@ -157,7 +157,7 @@ impl Strategy {
 pub fn adaptive_config(cfg: &SimConfig) -> Result<AdaptiveConfig<f64>, SimError> {
     let sensor = cfg.sensor();
     let quantisation = sensor.resolution / 12f64.sqrt();
-    let relaxation = crate::hold_test::hold_test(cfg)?;
+    let relaxation = cfg.relaxation()?;
     Ok(AdaptiveConfig {
         noise: (sensor.noise.powi(2) + quantisation.powi(2))
             .sqrt()
