@@ -253,6 +253,8 @@ def test_campaign_returns_the_table_and_reports_progress():
     res = trowel.campaign(["adaptive", "constant"], [8.0], runs=4, progress=lambda d, t: seen.append((d, t)), plant="axis")
     assert res["scenario"] == "realistic"
     cells = {c["method"]: c for c in res["cells"]}
+    # A spread needs two counted presses, or the comparison below holds against 0.
+    assert cells["adaptive"]["runs"] - cells["adaptive"]["unreachable"] >= 2
     assert cells["adaptive"]["rel_error_mean_pct"] < 0.5
     assert cells["constant"]["f_max_std_n"] > 3 * cells["adaptive"]["f_max_std_n"]
     assert seen[-1] == (8, 8) and len(res["presses"]) == 8

@@ -36,9 +36,11 @@ def test_a_huge_campaign_stays_in_constant_memory_and_ends_partial(trowel_cli):
     assert 0 < report["bricks_done"] < 10**14
     for cell in report["cells"]:
         assert cell["runs"] == report["bricks_done"]
-        # The quantiles sit inside the spread they summarise.
+        # For any distribution the median is within one standard deviation of the mean
+        # (|median − mean| <= σ); the sketch adds its 0.5 % and the n − 1 in σ a little slack.
         if cell["runs"] - cell["unreachable"] - cell["faults"] > 1:
-            assert cell["f_max_p50_n"] <= cell["f_max_p95_n"] <= cell["f_max_p99_n"]
+            gap = abs(cell["f_max_p50_n"] - cell["f_max_mean_n"])
+            assert gap <= cell["f_max_std_n"] + 0.005 * cell["f_max_p50_n"], cell
 
 
 def test_a_killed_campaign_leaves_every_finished_chunk_readable(trowel_cli, tmp_path):
@@ -78,5 +80,6 @@ def test_a_killed_campaign_leaves_every_finished_chunk_readable(trowel_cli, tmp_
     # Each press closes its chunk, so whole presses were read, in brick order.
     bricks = [s["brick"] for s in summaries]
     assert len(bricks) >= 2, summaries[:2]
-    assert bricks == sorted(bricks)
+    # One method, one force: bricks 0, 1, 2, ... each once, none missing.
+    assert bricks == list(range(len(bricks)))
     assert os.path.getsize(partial) > 200_000

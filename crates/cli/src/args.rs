@@ -139,7 +139,8 @@ pub struct CampaignArgs {
     #[arg(long, value_delimiter = ',')]
     pub forces_n: Option<Vec<f64>>,
     /// Bricks per method and force (default: 20). Any number is accepted: memory does not grow
-    /// with it, and `--max-seconds` or Ctrl-C end the campaign with the statistics so far.
+    /// with it (except with `--plot`, which keeps a summary per press), and `--max-seconds` or
+    /// Ctrl-C end the campaign with the statistics so far.
     #[arg(long)]
     pub runs: Option<usize>,
     /// Write the per-press table as Parquet (one typed row per press, in row groups as the

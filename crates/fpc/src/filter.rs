@@ -73,6 +73,10 @@ mod tests {
         assert!((gain(100.0) - 1.0 / 17f64.sqrt()).abs() < 0.02);
         let mut bw = Butterworth2::<f32>::new(50.0, 1000.0);
         bw.settle(3.0);
-        assert!((bw.step(3.0) - 3.0).abs() < 1e-5);
+        // At rest on 3: every later output is 3, which checks both delay states, not only the
+        // first output's.
+        for _ in 0..50 {
+            assert!((bw.step(3.0) - 3.0).abs() < 1e-5);
+        }
     }
 }

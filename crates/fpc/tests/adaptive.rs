@@ -16,6 +16,7 @@ const RESOLUTION: f64 = 0.08;
 struct Pressed<S> {
     f_max: f64,
     position_error: f64,
+    stage: Stage,
     state: S,
 }
 
@@ -30,6 +31,7 @@ fn press<T: Real, S: PressStrategy<T>>(
     let mut plant = Rate::new(plant_mortar);
     let mut state = strategy.initial_state();
     let (mut x, mut f, mut f_max) = (x_contact - T::lit(0.2e-3), T::zero(), 0.0f64);
+    let mut stage = Stage::Approach;
     for _ in 0..30_000 {
         let reading = T::lit((f.to_f64_lossless() / RESOLUTION).round() * RESOLUTION);
         let out = strategy.step(
@@ -43,6 +45,7 @@ fn press<T: Real, S: PressStrategy<T>>(
         x = out.command.x_ref;
         f = plant.step(x - x_contact, out.command.v_ref, cfg.dt);
         f_max = f_max.max(f.to_f64_lossless());
+        stage = out.stage;
         if out.stage == Stage::Done && out.command.v_ref == T::zero() {
             break;
         }
@@ -50,6 +53,7 @@ fn press<T: Real, S: PressStrategy<T>>(
     Pressed {
         f_max,
         position_error: (x - cfg.x_d).to_f64_lossless(),
+        stage,
         state,
     }
 }
@@ -123,6 +127,7 @@ fn adaptive_reaches_the_force_that_feedback_on_the_same_prior_misses() {
         assert!(e_fb > 0.02 * f_d, "{f_d} N: feedback {}", feedback.f_max);
         // ...the adaptive one with the estimate: within one load-cell step of F_d.
         assert!(e_ad < RESOLUTION, "{f_d} N: adaptive {}", adaptive.f_max);
+        assert!(adaptive.stage == Stage::Done && adaptive.state.as_ref().fault.is_none());
         assert!(adaptive.position_error.abs() < 1e-6);
     }
 }

@@ -220,7 +220,7 @@ fn cholesky_solve<T: Real, const N: usize>(a: &mut [[T; N]; N], mut b: [T; N]) -
 
 /// One recursive least-squares step with forgetting on (θ, P) in place: the gain
 /// k = P φ / (λ + φᵀ P φ), θ ← θ + k (y − φᵀ θ), P ← (P − P φ φᵀ P / (λ + φᵀ P φ)) / λ, with
-/// `inv_lambda` = 1/λ given so the step multiplies instead of dividing. Returns the prior
+/// `inv_lambda` = 1/λ given so the covariance update multiplies instead of dividing. Returns the prior
 /// residual y − φᵀ θ. The caller checks that φ and y are finite; P stays symmetric.
 #[inline]
 pub fn rls_step<T: Real, const N: usize>(

@@ -191,6 +191,13 @@ pub struct SensorConfig {
     pub faults: Vec<SensorFault>,
 }
 
+impl SensorConfig {
+    /// The standard deviation of one reading, N: noise and the quantisation's resolution/√12.
+    pub fn effective_noise(&self) -> f64 {
+        (self.noise.powi(2) + self.resolution.powi(2) / 12.0).sqrt()
+    }
+}
+
 /// The arm plant's integration and model error.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ArmConfig {

@@ -5,11 +5,10 @@
 //! adaptive strategy assumes. The fit sees only readings, so its τ and ρ carry the sensor's
 //! errors, as a real hold test's do.
 
-use crate::config::{BrickSpec, SimConfig};
+use crate::config::SimConfig;
 use crate::plant::{Contact, PlantMortar};
 use crate::sensor::LoadCell;
 use crate::SimError;
-use trowel_mortar::plant::MortarPlant;
 
 /// How long the brick is held, s.
 const HOLD_S: f64 = 30.0;
@@ -30,9 +29,7 @@ pub struct Relaxation {
 /// Runs the hold test on `cfg`'s nominal mortar (the scenario's law on the identified a and b,
 /// no mismatch) with its load cell; `None` when the force does not measurably relax.
 pub fn hold_test(cfg: &SimConfig) -> Result<Option<Relaxation>, SimError> {
-    let mut nominal = cfg.clone();
-    nominal.mortar.mismatch = 0.0;
-    let mut brick = nominal.brick(0)?;
+    let mut brick = cfg.with_mismatch(0.0)?.brick(0)?;
     brick.thickness = cfg.mortar.nominal_thickness;
     let travel = cfg.mortar.nominal_thickness - cfg.mortar.gap;
     let law: PlantMortar = brick.mortar;
@@ -40,10 +37,12 @@ pub fn hold_test(cfg: &SimConfig) -> Result<Option<Relaxation>, SimError> {
     let dt = cfg.dt();
     let v = cfg.constant_speed;
     let press_ticks = (travel / v / dt).round() as usize;
+    // The force when the press stops, before it relaxes: a sanity check of the test.
+    let mut f0 = 0.0;
     for k in 1..=press_ticks {
-        contact.step(v * dt * k as f64, dt);
+        f0 = contact.step(v * dt * k as f64, dt);
     }
-    let stream = BrickSpec { ..brick }.stream(crate::config::BrickStream::Calibration);
+    let stream = brick.stream(crate::config::BrickStream::Calibration);
     let mut cell = LoadCell::new(&cfg.sensor, stream, dt);
     // Zeroed unloaded first, as before every press.
     let zero_ticks = (ZERO_S / dt).round() as usize;
@@ -64,7 +63,6 @@ pub fn hold_test(cfg: &SimConfig) -> Result<Option<Relaxation>, SimError> {
             last = r;
         }
     }
-    let f0 = contact_force_at_stop(&law, travel, v, dt)?;
     // For each τ on the grid, F_∞ and C solve a 2×2 least squares; keep the best τ.
     let mut best = (f64::INFINITY, 0.0, 0.0, 0.0);
     for g in 0..TAU_GRID {
@@ -93,7 +91,7 @@ pub fn hold_test(cfg: &SimConfig) -> Result<Option<Relaxation>, SimError> {
         }
     }
     let (_, tau, f_inf, c) = best;
-    let noise = (cfg.sensor.noise.powi(2) + cfg.sensor.resolution.powi(2) / 12.0).sqrt();
+    let noise = cfg.sensor.effective_noise();
     if !(c > 3.0 * noise.max(1e-3)) || !(f0 > 0.0) {
         return Ok(None);
     }
@@ -102,15 +100,4 @@ pub fn hold_test(cfg: &SimConfig) -> Result<Option<Relaxation>, SimError> {
         tau,
         equilibrium: (f_inf / (b * travel)).clamp(0.0, 1.0),
     }))
-}
-
-/// The force when the press stops, without relaxing after it (a sanity check of the test).
-fn contact_force_at_stop(law: &PlantMortar, travel: f64, v: f64, dt: f64) -> Result<f64, SimError> {
-    let mut m = law.plant()?;
-    let ticks = (travel / v / dt).round() as usize;
-    let mut f = 0.0;
-    for k in 1..=ticks {
-        f = m.step(v * dt * k as f64, v, dt);
-    }
-    Ok(f)
 }

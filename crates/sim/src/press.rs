@@ -91,7 +91,7 @@ pub struct TraceRow {
     pub x: f64,
     /// Brick position on the press axis, m: behind the tool by the gripper's deflection.
     pub x_brick: f64,
-    /// Brick velocity, m/s.
+    /// Tool velocity, m/s.
     pub v: f64,
     /// Reference position x̃, m.
     pub x_ref: f64,

@@ -156,12 +156,9 @@ impl Strategy {
 /// single wild sample neither activates nor aborts.
 pub fn adaptive_config(cfg: &SimConfig) -> Result<AdaptiveConfig<f64>, SimError> {
     let sensor = cfg.sensor();
-    let quantisation = sensor.resolution / 12f64.sqrt();
     let relaxation = cfg.relaxation()?;
     Ok(AdaptiveConfig {
-        noise: (sensor.noise.powi(2) + quantisation.powi(2))
-            .sqrt()
-            .max(0.01),
+        noise: sensor.effective_noise().max(0.01),
         sensor_delay: sensor.delay,
         sensor_filter_hz: sensor.filter_hz.unwrap_or(0.0),
         sensor_rate_hz: sensor.rate_hz,

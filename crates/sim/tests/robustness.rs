@@ -44,6 +44,7 @@ fn with_20_percent_mismatch_adaptive_spreads_3x_less_than_feedback() {
     for f in forces {
         let (fb, ad) = (cell(&c, Method::Feedback, f), cell(&c, Method::Adaptive, f));
         assert!(fb.runs - fb.unreachable >= 12, "{f} N: too few reachable");
+        assert!(ad.runs - ad.unreachable >= 12, "{f} N: too few reachable");
         assert!(
             3.0 * ad.f_max_std_n <= fb.f_max_std_n,
             "{f} N: adaptive std {} vs feedback {}",
@@ -123,6 +124,11 @@ fn a_force_out_of_some_bricks_reach_is_counted_and_the_rest_run() {
             .filter(|p| !p.reach.as_ref().unwrap().contains(9.0))
             .count();
         assert_eq!(c.unreachable, out, "{:?}", c.method);
+        // The outcome, not the label: a brick counted out of reach at 9 N did stay below 9 N.
+        assert!(presses
+            .iter()
+            .filter(|p| !p.reachable)
+            .all(|p| p.summary.f_max_n < 9.0));
         assert!(
             out > 0 && out < 12,
             "{:?}: {out} of 12 out of reach",

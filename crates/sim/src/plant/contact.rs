@@ -144,8 +144,10 @@ impl Contact {
         };
         // g(p) = k (p_tool − p) − F(p) falls with p: g(p_tool) <= 0 <= g(p_tool − F(p_tool)/k).
         let g = |p: f64| k * (p_tool - p) - trial(p);
-        let (mut hi, mut g_hi) = (p_tool, g(p_tool));
-        let mut lo = p_tool - trial(p_tool) / k;
+        // g(p_tool) = −F(p_tool): one trial serves both ends of the bracket.
+        let f_tool = trial(p_tool);
+        let (mut hi, mut g_hi) = (p_tool, -f_tool);
+        let mut lo = p_tool - f_tool / k;
         let mut g_lo = g(lo);
         let mut p = lo;
         // Which end moved last: +1 lo, −1 hi, for the Illinois step.

@@ -1,6 +1,6 @@
 //! The two press plants. Both measure x along the press axis from the target (x_d = 0, first
-//! contact at −(thickness − gap)) and integrate the plant's own mortar in the rate form of
-//! Eq. (30).
+//! contact at −(thickness − gap)) and press the brick's own mortar law (identified,
+//! Hunt-Crossley or relaxing) through the gripper ([`Contact`]).
 
 mod arm;
 mod axis;
@@ -22,7 +22,7 @@ pub struct PlantState {
     pub x_brick: f64,
     /// Tool velocity on the press axis, m/s.
     pub v: f64,
-    /// Brick acceleration on the press axis, m/s².
+    /// Tool acceleration on the press axis, m/s².
     pub a: f64,
     /// True contact force, N.
     pub f_contact: f64,
