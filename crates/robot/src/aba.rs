@@ -43,14 +43,30 @@ pub fn aba<'a>(
     check::dofs(model, data, "q", q)?;
     check::dofs(model, data, "v", v)?;
     check::dofs(model, data, "tau", tau)?;
+    for (i, joint) in model.joints.iter().enumerate() {
+        data.kinematics.li_m_i[i] = joint.placement_at(q[i]);
+    }
+    aba_from_kinematics(model, data, v, tau)
+}
+
+/// Forward dynamics at the joint placements liMi of the last [`crate::forward_kinematics`]
+/// (each of `v`, `tau` length nv) into `data.aba.ddq`: for a caller that also needs the
+/// Jacobian or frame placements at the same q, so the kinematics pass runs once.
+pub fn aba_from_kinematics<'a>(
+    model: &Model,
+    data: &'a mut Data,
+    v: &[f64],
+    tau: &[f64],
+) -> Result<&'a DVector<f64>, RobotError> {
+    check::dofs(model, data, "v", v)?;
+    check::dofs(model, data, "tau", tau)?;
     let n = model.nv();
     let kin = &mut data.kinematics;
     let dynamics = &mut data.dynamics;
     let w = &mut data.aba;
     // Pass 1: twists, velocity-product accelerations, rigid inertias and bias forces.
     for (i, joint) in model.joints.iter().enumerate() {
-        let li = joint.placement_at(q[i]);
-        kin.li_m_i[i] = li;
+        let li = kin.li_m_i[i];
         let s = joint.subspace();
         let vj = Motion {
             linear: s.linear * v[i],

@@ -63,6 +63,18 @@ pub fn frame_jacobian<'a>(
 ) -> Result<&'a OMatrix<f64, U6, Dyn>, RobotError> {
     check::frame(model, frame)?;
     forward_kinematics(model, data, q)?;
+    frame_jacobian_from_kinematics(model, data, frame, axes)
+}
+
+/// The 6 × nv Jacobian of frame `frame` at the configuration of the last
+/// [`forward_kinematics`] (Pinocchio's `getFrameJacobian`), into `data.kinematics.jacobian`:
+/// for a caller that also needs the placements, so the kinematics pass runs once.
+pub fn frame_jacobian_from_kinematics<'a>(
+    model: &Model,
+    data: &'a mut Data,
+    frame: FrameId,
+    axes: JacobianFrame,
+) -> Result<&'a OMatrix<f64, U6, Dyn>, RobotError> {
     let o_m_f = frame_placement(model, data, frame)?;
     let kin = &mut data.kinematics;
     kin.jacobian.fill(0.0);

@@ -36,13 +36,14 @@ mod rnea;
 pub mod spatial;
 mod urdf;
 
-pub use aba::aba;
+pub use aba::{aba, aba_from_kinematics};
 pub use crba::crba;
 pub use data::{AbaData, Data, DynamicsData, KinematicsData, RegressorData};
 pub use error::RobotError;
 pub use friction::friction;
 pub use kinematics::{
-    forward_kinematics, frame_jacobian, frame_placement, update_frame_placements, JacobianFrame,
+    forward_kinematics, frame_jacobian, frame_jacobian_from_kinematics, frame_placement,
+    update_frame_placements, JacobianFrame,
 };
 pub use model::{Frame, FrameId, Friction, Joint, JointKind, JointLimits, Model};
 pub use regressor::{joint_torque_regressor, model_parameters, with_parameters, PARAMS_PER_BODY};

@@ -13,8 +13,8 @@ use trowel_robot::control::{JointController, JointReference, PpiGains};
 use trowel_robot::ik::PressLine;
 use trowel_robot::spatial::{Force, Se3};
 use trowel_robot::{
-    aba, arm, forward_kinematics, frame_jacobian, frame_placement, friction, model_parameters,
-    with_parameters, Data, FrameId, JacobianFrame, Model,
+    aba_from_kinematics, arm, forward_kinematics, frame_jacobian_from_kinematics, frame_placement,
+    friction, model_parameters, with_parameters, Data, FrameId, JacobianFrame, Model,
 };
 
 /// Coulomb friction is smoothed as tanh(q̇/ε) in the plant, ε in rad/s: small enough to act at
@@ -188,12 +188,13 @@ impl ArmPlant {
             .step(&self.q, &self.v, &reference, Some(&self.f_ext), dt)?;
         let h = self.h;
         for _ in 0..self.substeps {
+            // One kinematics pass serves the Jacobian, the contact and ABA.
+            forward_kinematics(&self.truth, &mut self.data, &self.q)?;
             // The press-axis row of the brick Jacobian: x-velocity per joint velocity.
             {
-                let j = frame_jacobian(
+                let j = frame_jacobian_from_kinematics(
                     &self.truth,
                     &mut self.data,
-                    &self.q,
                     self.brick,
                     JacobianFrame::World,
                 )?;
@@ -220,7 +221,7 @@ impl ArmPlant {
             for i in 0..n {
                 self.applied[i] -= fr[i];
             }
-            let acc = aba(&self.truth, &mut self.data, &self.q, &self.v, &self.applied)?;
+            let acc = aba_from_kinematics(&self.truth, &mut self.data, &self.v, &self.applied)?;
             // Press-axis acceleration J q̈ (the J̇ q̇ term is negligible at press speeds).
             let a_x: f64 = (0..n).map(|i| row[i] * acc[i]).sum();
             for i in 0..n {
