@@ -65,8 +65,10 @@ pub struct AbaData {
 pub struct RegressorData {
     /// nv × (10 nbodies + 2 nv): 10 inertial parameters per body, then (f_c, f_v) per joint.
     pub matrix: DMatrix<f64>,
-    /// Per-body regressor blocks A_i (6 × 10), expressed in the base frame.
+    /// Per-body regressor blocks A_i (6 × 10), each in its body's own frame.
     pub body: Vec<nalgebra::SMatrix<f64, 6, 10>>,
+    /// Scratch: the subspace of the joint being processed, expressed in each body of its subtree.
+    pub axis_in_body: Vec<Motion>,
 }
 
 /// Everything the algorithms write, sized for one model.
@@ -117,6 +119,7 @@ impl Data {
             regressor: RegressorData {
                 matrix: DMatrix::zeros(n, 10 * nb + 2 * n),
                 body: vec![nalgebra::SMatrix::<f64, 6, 10>::zeros(); nb],
+                axis_in_body: vec![Motion::zero(); n],
             },
         }
     }

@@ -4,7 +4,7 @@
 use crate::check;
 use crate::friction::sign;
 use crate::rnea::forward_pass;
-use crate::spatial::{skew, Force, Inertia};
+use crate::spatial::{skew, Inertia, Motion};
 use crate::{Data, Model, RobotError};
 use nalgebra::{DMatrix, DVector, SMatrix, Vector3};
 
@@ -21,9 +21,25 @@ fn inertia_rows(w: &Vector3<f64>) -> SMatrix<f64, 3, 6> {
     )
 }
 
+/// Sᵀ A for a motion subspace `s` and a body block `a` (both in the body's frame), skipping the
+/// block's zero parts: the mass column carries no moment and the rotational-inertia columns no
+/// force, so of the 60 products 42 are needed.
+#[inline(always)]
+fn torque_row(s: &Motion, a: &SMatrix<f64, 6, 10>) -> SMatrix<f64, 1, 10> {
+    let mut row = SMatrix::<f64, 1, 10>::zeros();
+    row[0] = s.linear.dot(&a.fixed_view::<3, 1>(0, 0));
+    row.fixed_view_mut::<1, 3>(0, 1).copy_from(
+        &(s.linear.transpose() * a.fixed_view::<3, 3>(0, 1)
+            + s.angular.transpose() * a.fixed_view::<3, 3>(3, 1)),
+    );
+    row.fixed_view_mut::<1, 6>(0, 4)
+        .copy_from(&(s.angular.transpose() * a.fixed_view::<3, 6>(3, 4)));
+    row
+}
+
 /// W(q, q̇, q̈) (nv × (10 nbodies + 2 nv)) into `data.regressor.matrix`: the body force of body i
-/// is A_i(v_i, a_i) π_i, and joint j sees Sⱼᵀ of every body force in its subtree. Also writes
-/// oMi; `data.regressor.body` holds the blocks A_i expressed in the base frame.
+/// is A_i(v_i, a_i) π_i, and joint j sees Sⱼᵀ of every body force in its subtree.
+/// `data.regressor.body` holds the blocks A_i, each in its body's own frame.
 pub fn joint_torque_regressor<'a>(
     model: &Model,
     data: &'a mut Data,
@@ -36,22 +52,17 @@ pub fn joint_torque_regressor<'a>(
     check::dofs(model, data, "a", a)?;
     forward_pass(model, data, q, Some(v), Some(a), true);
     let n = model.nv();
-    let kin = &mut data.kinematics;
+    let kin = &data.kinematics;
     let reg = &mut data.regressor;
     reg.matrix.fill(0.0);
-    // Every body block and every joint axis is taken to the base frame once; each torque entry
-    // is then a dot product, instead of carrying columns up each chain.
     for i in 0..n {
-        kin.o_m_i[i] = match model.joints[i].parent {
-            Some(p) => kin.o_m_i[p].compose(&kin.li_m_i[i]),
-            None => kin.li_m_i[i],
-        };
         let (vi, ai) = (&data.dynamics.v[i], &data.dynamics.a[i]);
         let w = &vi.angular;
         // Linear acceleration of the origin's material point, a + ω × v.
         let acc = ai.linear + w.cross(&vi.linear);
         let sw = skew(w);
-        let mut block = SMatrix::<f64, 6, 10>::zeros();
+        let block = &mut reg.body[i];
+        block.fill(0.0);
         block.fixed_view_mut::<3, 1>(0, 0).copy_from(&acc);
         block
             .fixed_view_mut::<3, 3>(0, 1)
@@ -60,36 +71,27 @@ pub fn joint_torque_regressor<'a>(
         block
             .fixed_view_mut::<3, 6>(3, 4)
             .copy_from(&(inertia_rows(&ai.angular) + sw * inertia_rows(w)));
-        let x = &kin.o_m_i[i];
-        for c in 0..PARAMS_PER_BODY {
-            let col = block.column(c);
-            let f = Force {
-                linear: Vector3::new(col[0], col[1], col[2]),
-                angular: Vector3::new(col[3], col[4], col[5]),
-            };
-            let g = x.act_force(&f);
-            block.fixed_view_mut::<3, 1>(0, c).copy_from(&g.linear);
-            block.fixed_view_mut::<3, 1>(3, c).copy_from(&g.angular);
-        }
-        reg.body[i] = block;
     }
+    // Joint j's subspace is carried down its subtree, body frame to body frame; its torque from
+    // body i's parameters is then (ⁱX_j S_j)ᵀ A_i. The blocks never leave their frames, and a
+    // 6-vector moves where a 6 × 10 block would.
     for j in 0..n {
-        let s = kin.o_m_i[j].act_motion(&model.joints[j].subspace());
-        let s = SMatrix::<f64, 1, 6>::new(
-            s.linear.x,
-            s.linear.y,
-            s.linear.z,
-            s.angular.x,
-            s.angular.y,
-            s.angular.z,
-        );
         for i in j..n {
-            if model.supports(j, i) {
-                let row = s * reg.body[i];
-                reg.matrix
-                    .view_mut((j, PARAMS_PER_BODY * i), (1, PARAMS_PER_BODY))
-                    .copy_from(&row);
-            }
+            let s = if i == j {
+                model.joints[j].subspace()
+            } else {
+                match model.joints[i].parent {
+                    Some(p) if model.supports(j, p) => {
+                        kin.li_m_i[i].act_inv_motion(&reg.axis_in_body[p])
+                    }
+                    _ => continue,
+                }
+            };
+            reg.axis_in_body[i] = s;
+            let row = torque_row(&s, &reg.body[i]);
+            reg.matrix
+                .view_mut((j, PARAMS_PER_BODY * i), (1, PARAMS_PER_BODY))
+                .copy_from(&row);
         }
     }
     let f0 = PARAMS_PER_BODY * model.nbodies();
