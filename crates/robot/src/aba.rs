@@ -1,35 +1,56 @@
 //! The articulated-body algorithm: forward dynamics q̈ = M⁻¹ (τ − C q̇ − g) in O(n).
 
 use crate::check;
-use crate::spatial::{skew, Force, Motion, Se3};
+use crate::model::{Joint, JointKind};
+use crate::spatial::{Force, Motion, Se3};
 use crate::{Data, Model, RobotError};
 use nalgebra::{DVector, Matrix3, Matrix6, Vector3, Vector6};
 
-/// Xᵀ I X for the motion transform X = [[Rᵀ, −Rᵀ[p]×], [0, Rᵀ]] of `li_m_i`: the articulated
-/// inertia carried to the parent frame, by 3×3 blocks (a third of the work of two 6×6 products).
+/// [p]× M, column by column (p × m_c): 18 products where a 3×3 product takes 27.
 #[inline(always)]
-fn to_parent(li_m_i: &Se3, ia: &Matrix6<f64>) -> Matrix6<f64> {
+fn skew_mul(p: &Vector3<f64>, m: &Matrix3<f64>) -> Matrix3<f64> {
+    Matrix3::from_columns(&[
+        p.cross(&m.column(0).into_owned()),
+        p.cross(&m.column(1).into_owned()),
+        p.cross(&m.column(2).into_owned()),
+    ])
+}
+
+/// Adds Xᵀ I X into `parent`, X = [[Rᵀ, −Rᵀ[p]×], [0, Rᵀ]] the motion transform of `li_m_i`
+/// and I = [[A, B], [Bᵀ, C]] the symmetric articulated inertia `ia`: the inertia carried to the
+/// parent frame. With Ã = R A Rᵀ, B̃ = R B Rᵀ, C̃ = R C Rᵀ and S = [p]× the blocks are
+/// Ã, B̃ − Ã S, its transpose, and C̃ + S (B̃ − Ã S) + (S B̃)ᵀ: three rotations and three skew
+/// products, two thirds of the work of carrying both block rows through X.
+#[inline(always)]
+fn add_to_parent(li_m_i: &Se3, ia: &Matrix6<f64>, parent: &mut Matrix6<f64>) {
     let r = &li_m_i.rotation;
+    let p = &li_m_i.translation;
     let rt = r.transpose();
-    let s = skew(&li_m_i.translation);
-    let a: Matrix3<f64> = ia.fixed_view::<3, 3>(0, 0).into_owned();
-    let b: Matrix3<f64> = ia.fixed_view::<3, 3>(0, 3).into_owned();
-    let bt: Matrix3<f64> = ia.fixed_view::<3, 3>(3, 0).into_owned();
-    let c: Matrix3<f64> = ia.fixed_view::<3, 3>(3, 3).into_owned();
-    // Y = I X, then Xᵀ Y = [[R Y11, R Y12], [S R Y11 + R Y21, S R Y12 + R Y22]].
-    let y11 = a * rt;
-    let y21 = bt * rt;
-    let y12 = b * rt - y11 * s;
-    let y22 = c * rt - y21 * s;
-    let (ry11, ry12) = (r * y11, r * y12);
-    let mut out = Matrix6::zeros();
-    out.fixed_view_mut::<3, 3>(0, 0).copy_from(&ry11);
-    out.fixed_view_mut::<3, 3>(0, 3).copy_from(&ry12);
-    out.fixed_view_mut::<3, 3>(3, 0)
-        .copy_from(&(s * ry11 + r * y21));
-    out.fixed_view_mut::<3, 3>(3, 3)
-        .copy_from(&(s * ry12 + r * y22));
-    out
+    let a_t = r * ia.fixed_view::<3, 3>(0, 0) * rt;
+    let b_t = r * ia.fixed_view::<3, 3>(0, 3) * rt;
+    let c_t = r * ia.fixed_view::<3, 3>(3, 3) * rt;
+    // Ã S = −(S Ã)ᵀ for the symmetric Ã.
+    let upper = b_t + skew_mul(p, &a_t).transpose();
+    let lower = c_t + skew_mul(p, &upper) + skew_mul(p, &b_t).transpose();
+    let mut add = |row: usize, col: usize, m: &Matrix3<f64>| {
+        let mut block = parent.fixed_view_mut::<3, 3>(row, col);
+        block += m;
+    };
+    add(0, 0, &a_t);
+    add(0, 3, &upper);
+    add(3, 0, &upper.transpose());
+    add(3, 3, &lower);
+}
+
+/// Where the joint's subspace S sits in a [linear; angular] 6-vector, with its sign, when S is
+/// one signed unit vector (a joint about or along ±x, ±y or ±z): Ia S is then a column of Ia.
+#[inline(always)]
+fn subspace_index(joint: &Joint) -> Option<(usize, f64)> {
+    let (k, sign) = joint.aligned_axis()?;
+    Some(match joint.kind {
+        JointKind::Prismatic => (k, sign),
+        _ => (3 + k, sign),
+    })
 }
 
 /// Forward dynamics q̈ = ABA(q, q̇, τ) (each length nv) into `data.aba.ddq`.
@@ -85,18 +106,27 @@ pub fn aba_from_kinematics<'a>(
     // Pass 2: articulated inertias and bias forces, leaves to base.
     for i in (0..n).rev() {
         let joint = &model.joints[i];
-        let s = joint.subspace().to_vector();
-        let u_vec = w.ia[i] * s;
-        let d = s.dot(&u_vec);
-        let u = tau[i] - s.dot(&w.pa[i]);
+        let (u_vec, d, u) = match subspace_index(joint) {
+            Some((k, sign)) => (
+                w.ia[i].column(k) * sign,
+                w.ia[i][(k, k)],
+                tau[i] - sign * w.pa[i][k],
+            ),
+            None => {
+                let s = joint.subspace().to_vector();
+                let u_vec = w.ia[i] * s;
+                (u_vec, s.dot(&u_vec), tau[i] - s.dot(&w.pa[i]))
+            }
+        };
         w.u_vec[i] = u_vec;
         w.d[i] = d;
         w.u[i] = u;
         if let Some(p) = joint.parent {
-            let ia = w.ia[i] - u_vec * (u_vec.transpose() / d);
-            let pa = w.pa[i] + ia * w.c[i].to_vector() + u_vec * (u / d);
-            let contribution = to_parent(&kin.li_m_i[i], &ia);
-            w.ia[p] += contribution;
+            // Ia − U Uᵀ / D, in place: body i's own inertia is not read again.
+            w.ia[i].ger(-1.0 / d, &u_vec, &u_vec, 1.0);
+            let pa = w.pa[i] + w.ia[i] * w.c[i].to_vector() + u_vec * (u / d);
+            let (head, tail) = w.ia.split_at_mut(i);
+            add_to_parent(&kin.li_m_i[i], &tail[0], &mut head[p]);
             let f = kin.li_m_i[i].act_force(&Force::from_vector(&pa));
             w.pa[p] += f.to_vector();
         }
@@ -115,8 +145,12 @@ pub fn aba_from_kinematics<'a>(
         let a_prime: Vector6<f64> = li.act_inv_motion(&a_parent).to_vector() + w.c[i].to_vector();
         let qdd = (w.u[i] - w.u_vec[i].dot(&a_prime)) / w.d[i];
         w.ddq[i] = qdd;
-        let s = joint.subspace().to_vector();
-        dynamics.a[i] = Motion::from_vector(&(a_prime + s * qdd));
+        let mut a_i = a_prime;
+        match subspace_index(joint) {
+            Some((k, sign)) => a_i[k] += sign * qdd,
+            None => a_i += joint.subspace().to_vector() * qdd,
+        }
+        dynamics.a[i] = Motion::from_vector(&a_i);
     }
     Ok(&w.ddq)
 }

@@ -44,7 +44,8 @@ pub struct DynamicsData {
 /// The articulated-body workspace and the accelerations it solves for.
 #[derive(Debug, Clone)]
 pub struct AbaData {
-    /// Articulated inertias.
+    /// Articulated inertias I^A; after ABA, a body with a parent holds I^A − U Uᵀ / D, what it
+    /// passes on.
     pub ia: Vec<Matrix6<f64>>,
     /// Articulated bias forces.
     pub pa: Vec<Vector6<f64>>,

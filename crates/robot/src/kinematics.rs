@@ -77,7 +77,7 @@ pub fn frame_jacobian_from_kinematics<'a>(
 ) -> Result<&'a OMatrix<f64, U6, Dyn>, RobotError> {
     let o_m_f = frame_placement(model, data, frame)?;
     let kin = &mut data.kinematics;
-    kin.jacobian.fill(0.0);
+    kin.jacobian.as_mut_slice().fill(0.0);
     let mut next = model.frames[frame].parent;
     while let Some(j) = next {
         let joint = &model.joints[j];

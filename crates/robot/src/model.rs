@@ -103,7 +103,7 @@ impl Joint {
 
     /// Which base axis (0, 1, 2) the joint axis is, with its sign, if it is one exactly.
     #[inline(always)]
-    fn aligned_axis(&self) -> Option<(usize, f64)> {
+    pub(crate) fn aligned_axis(&self) -> Option<(usize, f64)> {
         let a = &self.axis;
         if a.x == 0.0 && a.y == 0.0 {
             Some((2, a.z.signum()))

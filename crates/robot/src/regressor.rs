@@ -54,7 +54,8 @@ pub fn joint_torque_regressor<'a>(
     let n = model.nv();
     let kin = &data.kinematics;
     let reg = &mut data.regressor;
-    reg.matrix.fill(0.0);
+    // A slice fill is one memset; the matrix iterator steps element by element.
+    reg.matrix.as_mut_slice().fill(0.0);
     for i in 0..n {
         let (vi, ai) = (&data.dynamics.v[i], &data.dynamics.a[i]);
         let w = &vi.angular;
