@@ -2,7 +2,7 @@
 
 use crate::check;
 use crate::model::{Joint, JointKind};
-use crate::spatial::{Force, Motion, Se3};
+use crate::spatial::{AxisRotation, Force, Motion, Se3};
 use crate::{Data, Model, RobotError};
 use nalgebra::{DVector, Matrix3, Matrix6, Vector3, Vector6};
 
@@ -22,13 +22,28 @@ fn skew_mul(p: &Vector3<f64>, m: &Matrix3<f64>) -> Matrix3<f64> {
 /// Ã, B̃ − Ã S, its transpose, and C̃ + S (B̃ − Ã S) + (S B̃)ᵀ: three rotations and three skew
 /// products, two thirds of the work of carrying both block rows through X.
 #[inline(always)]
-fn add_to_parent(li_m_i: &Se3, ia: &Matrix6<f64>, parent: &mut Matrix6<f64>) {
+fn add_to_parent(li_m_i: &Se3, about: Option<usize>, ia: &Matrix6<f64>, parent: &mut Matrix6<f64>) {
     let r = &li_m_i.rotation;
     let p = &li_m_i.translation;
-    let rt = r.transpose();
-    let a_t = r * ia.fixed_view::<3, 3>(0, 0) * rt;
-    let b_t = r * ia.fixed_view::<3, 3>(0, 3) * rt;
-    let c_t = r * ia.fixed_view::<3, 3>(3, 3) * rt;
+    let block = |row: usize, col: usize| -> Matrix3<f64> { ia.fixed_view::<3, 3>(row, col).into() };
+    let (a_t, b_t, c_t) = match about {
+        Some(k) => {
+            let x = AxisRotation::about(k, r);
+            (
+                x.congruence(&block(0, 0)),
+                x.congruence(&block(0, 3)),
+                x.congruence(&block(3, 3)),
+            )
+        }
+        None => {
+            let rt = r.transpose();
+            (
+                r * block(0, 0) * rt,
+                r * block(0, 3) * rt,
+                r * block(3, 3) * rt,
+            )
+        }
+    };
     // Ã S = −(S Ã)ᵀ for the symmetric Ã.
     let upper = b_t + skew_mul(p, &a_t).transpose();
     let lower = c_t + skew_mul(p, &upper) + skew_mul(p, &b_t).transpose();
@@ -126,7 +141,12 @@ pub fn aba_from_kinematics<'a>(
             w.ia[i].ger(-1.0 / d, &u_vec, &u_vec, 1.0);
             let pa = w.pa[i] + w.ia[i] * w.c[i].to_vector() + u_vec * (u / d);
             let (head, tail) = w.ia.split_at_mut(i);
-            add_to_parent(&kin.li_m_i[i], &tail[0], &mut head[p]);
+            add_to_parent(
+                &kin.li_m_i[i],
+                joint.turns_about_parent_axis(),
+                &tail[0],
+                &mut head[p],
+            );
             let f = kin.li_m_i[i].act_force(&Force::from_vector(&pa));
             w.pa[p] += f.to_vector();
         }

@@ -101,6 +101,16 @@ impl Joint {
         self.placement.compose(&self.transform(q))
     }
 
+    /// The coordinate axis a revolute joint turns its body about when its placement carries no
+    /// rotation, so that liMi's rotation is a rotation about that axis alone.
+    #[inline(always)]
+    pub(crate) fn turns_about_parent_axis(&self) -> Option<usize> {
+        if self.kind == JointKind::Prismatic || self.placement.rotation != Matrix3::identity() {
+            return None;
+        }
+        self.aligned_axis().map(|(k, _)| k)
+    }
+
     /// Which base axis (0, 1, 2) the joint axis is, with its sign, if it is one exactly.
     #[inline(always)]
     pub(crate) fn aligned_axis(&self) -> Option<(usize, f64)> {

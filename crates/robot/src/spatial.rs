@@ -16,6 +16,63 @@ pub fn skew_product(a: &Vector3<f64>, b: &Vector3<f64>) -> Matrix3<f64> {
     b * a.transpose() - Matrix3::identity() * a.dot(b)
 }
 
+/// A rotation about coordinate axis k, by an angle of cosine `c` and sine `s`: what a joint
+/// about ±x, ±y or ±z with an unrotated placement gives. Its products touch only the two axes
+/// that turn, and agree bit for bit with the full 3×3 products.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AxisRotation {
+    /// The first of the two axes that turn (k + 1 mod 3).
+    pub i: usize,
+    /// The second (k + 2 mod 3).
+    pub j: usize,
+    /// cos of the angle.
+    pub c: f64,
+    /// sin of the angle.
+    pub s: f64,
+}
+
+impl AxisRotation {
+    /// The rotation `r` as one about axis `k`, reading its cosine and sine; the caller
+    /// guarantees that `r` is one (entries c, ±s, 0, 1 in place).
+    #[inline(always)]
+    pub fn about(k: usize, r: &Matrix3<f64>) -> Self {
+        let (i, j) = ((k + 1) % 3, (k + 2) % 3);
+        AxisRotation {
+            i,
+            j,
+            c: r[(i, i)],
+            s: r[(j, i)],
+        }
+    }
+
+    /// R M Rᵀ.
+    #[inline(always)]
+    pub fn congruence(&self, m: &Matrix3<f64>) -> Matrix3<f64> {
+        // Fixed indices per axis, so each case compiles to straight-line code.
+        match self.i {
+            1 => turn::<1, 2>(m, self.c, self.s),
+            2 => turn::<2, 0>(m, self.c, self.s),
+            _ => turn::<0, 1>(m, self.c, self.s),
+        }
+    }
+}
+
+/// R M Rᵀ for the rotation turning axis I toward axis J by (c, s).
+#[inline(always)]
+fn turn<const I: usize, const J: usize>(m: &Matrix3<f64>, c: f64, s: f64) -> Matrix3<f64> {
+    let mut t = *m;
+    for col in 0..3 {
+        t[(I, col)] = c * m[(I, col)] - s * m[(J, col)];
+        t[(J, col)] = s * m[(I, col)] + c * m[(J, col)];
+    }
+    let mut out = t;
+    for row in 0..3 {
+        out[(row, I)] = c * t[(row, I)] - s * t[(row, J)];
+        out[(row, J)] = s * t[(row, I)] + c * t[(row, J)];
+    }
+    out
+}
+
 /// A rigid placement aMb: x_a = R x_b + p.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Se3 {
@@ -403,6 +460,37 @@ mod tests {
         assert!((back.to_vector() - m.to_vector()).norm() < 1e-12);
         let mm = x.act_inv_motion_matrix() * m.to_vector();
         assert!((mm - x.act_inv_motion(&m).to_vector()).norm() < 1e-12);
+    }
+
+    #[test]
+    fn an_axis_rotation_congruence_is_the_full_product_bit_for_bit() {
+        let m = Matrix3::new(0.3, -1.2, 0.7, 2.1, 0.05, -0.4, 1.7, 0.9, -2.6);
+        for k in 0..3 {
+            for angle in [-2.9, -0.3, 0.0, 0.8, 3.1] {
+                let axis =
+                    nalgebra::Unit::new_normalize(Vector3::from_fn(
+                        |r, _| {
+                            if r == k {
+                                1.0
+                            } else {
+                                0.0
+                            }
+                        },
+                    ));
+                // The rotation as a joint's placement gives it: two identity columns mixed.
+                let (sin, cos) = f64::sin_cos(angle);
+                let mut r = Matrix3::identity();
+                let (i, j) = ((k + 1) % 3, (k + 2) % 3);
+                r[(i, i)] = cos;
+                r[(j, i)] = sin;
+                r[(i, j)] = -sin;
+                r[(j, j)] = cos;
+                let rodrigues = nalgebra::Rotation3::from_axis_angle(&axis, angle);
+                assert!((rodrigues.matrix() - r).norm() < 1e-15);
+                let full = r * m * r.transpose();
+                assert_eq!(AxisRotation::about(k, &r).congruence(&m), full);
+            }
+        }
     }
 
     #[test]
