@@ -3,8 +3,8 @@
 
 use crate::spatial::Se3;
 use crate::{
-    forward_kinematics, frame_jacobian, frame_placement, Data, FrameId, JacobianFrame, Model,
-    RobotError,
+    forward_kinematics, frame_jacobian, frame_jacobian_from_kinematics, frame_placement, Data,
+    FrameId, JacobianFrame, Model, RobotError,
 };
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
@@ -97,7 +97,8 @@ pub fn inverse_kinematics(
         if err_norm < settings.tolerance {
             return Ok(it);
         }
-        let j = frame_jacobian(model, data, q, frame, JacobianFrame::World)?;
+        // The placements at q are the ones just computed for the error.
+        let j = frame_jacobian_from_kinematics(model, data, frame, JacobianFrame::World)?;
         let jjt = damped_jjt(j, settings.damping.powi(2));
         let y = jjt
             .cholesky()
@@ -222,10 +223,10 @@ impl PressLine {
             }
             Ok(())
         };
-        self.jacobian.copy_from(frame_jacobian(
+        // The IK converged on the placements at q, so its kinematics pass serves this Jacobian.
+        self.jacobian.copy_from(frame_jacobian_from_kinematics(
             model,
             &mut self.data,
-            q,
             self.frame,
             JacobianFrame::World,
         )?);
