@@ -124,6 +124,8 @@ pub struct Relaxing<M, T> {
     f_eq: T,
     f_m: T,
     p_prev: T,
+    /// The substep (dt, 1 − e^{−dt/τ}) last used: the substep rarely changes, exp_m1 costs.
+    gain: (T, T),
 }
 
 impl<T: Real, M: MortarModel<T>> Relaxing<M, T> {
@@ -146,6 +148,7 @@ impl<T: Real, M: MortarModel<T>> Relaxing<M, T> {
             f_eq: T::zero(),
             f_m: T::zero(),
             p_prev: T::zero(),
+            gain: (T::zero(), T::zero()),
         })
     }
 
@@ -183,8 +186,11 @@ impl<T: Real, M: MortarModel<T>> MortarPlant<T> for Relaxing<M, T> {
         // dF_m/dt = k_m ṗ − F_m/τ with ṗ = dp/dt constant over the substep, solved exactly:
         // F_m(dt) = F_m e^{−dt/τ} + k_m ṗ τ (1 − e^{−dt/τ}).
         if dt > T::zero() {
-            // 1 − e^{−dt/τ} through exp_m1: exact even when dt ≪ τ.
-            let gain = -(-dt / self.tau).exp_m1();
+            if dt != self.gain.0 {
+                // 1 − e^{−dt/τ} through exp_m1: exact even when dt ≪ τ.
+                self.gain = (dt, -(-dt / self.tau).exp_m1());
+            }
+            let gain = self.gain.1;
             self.f_m = self.f_m * (T::one() - gain) + k_m * (dp / dt) * self.tau * gain;
         } else {
             self.f_m = self.f_m + k_m * dp;
