@@ -208,11 +208,7 @@ impl ArmPlant {
             let p = frame_placement(&self.truth, &self.data, self.brick)?.translation;
             let x = self.axis.dot(&(p - self.p_target));
             let f = self.contact.step(x - self.x_contact, h);
-            let x_brick = if x > self.x_contact {
-                self.x_contact + self.contact.brick_penetration()
-            } else {
-                x
-            };
+            let x_brick = self.contact.brick_position(x, self.x_contact);
             // Contact pushes the brick back along −axis: Jᵀ F with F = −f axis at the brick.
             for i in 0..n {
                 self.applied[i] = tau[i] - row[i] * f;

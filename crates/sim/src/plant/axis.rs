@@ -34,10 +34,7 @@ impl AxisPlant {
         self.state.x = cmd.x_ref;
         self.state.v = cmd.v_ref;
         self.state.f_contact = self.contact.step(self.state.x - self.x_contact, dt);
-        self.state.x_brick = self.x_contact + self.contact.brick_penetration();
-        if self.state.x < self.x_contact {
-            self.state.x_brick = self.state.x;
-        }
+        self.state.x_brick = self.contact.brick_position(self.state.x, self.x_contact);
     }
 
     /// The current state.

@@ -127,6 +127,16 @@ impl Contact {
         self.p_brick
     }
 
+    /// Where the brick is on the press axis (m) with the tool at `x_tool` and first contact at
+    /// `x_contact`: with the tool, until the mortar holds it back through the gripper.
+    pub fn brick_position(&self, x_tool: f64, x_contact: f64) -> f64 {
+        if x_tool > x_contact {
+            x_contact + self.p_brick
+        } else {
+            x_tool
+        }
+    }
+
     /// Advances to tool penetration `p_tool` (m) over `dt` (s) and returns the contact force.
     /// With a compliant gripper the brick settles where the gripper's spring force equals the
     /// mortar's: k (p_tool − p_brick) = F(p_brick), solved by a few secant steps on a copy of
