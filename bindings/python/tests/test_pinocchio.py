@@ -87,6 +87,10 @@ def compare(path: str, seed: int, states: int = 3):
         m = np.triu(m) + np.triu(m, 1).T
         close(robot.crba(q), m, f"{path}: CRBA")
         close(robot.aba(q, v, tau), pin.aba(model, data, qp, v, tau), f"{path}: ABA")
+        # Both order a body's 10 parameters [m, m c, I_xx, I_xy, I_yy, I_xz, I_yz, I_zz] (about
+        # the joint frame); trowel appends (f_c, f_v) per joint, which Pinocchio has no column for.
+        w = robot.joint_torque_regressor(q, v, a)
+        close(w[:, : 10 * robot.nv], pin.computeJointTorqueRegressor(model, data, qp, v, a), f"{path}: regressor")
 
 
 def _loadable():
