@@ -20,7 +20,9 @@ fn skew_mul(p: &Vector3<f64>, m: &Matrix3<f64>) -> Matrix3<f64> {
 /// and I = [[A, B], [Bᵀ, C]] the symmetric articulated inertia `ia`: the inertia carried to the
 /// parent frame. With Ã = R A Rᵀ, B̃ = R B Rᵀ, C̃ = R C Rᵀ and S = [p]× the blocks are
 /// Ã, B̃ − Ã S, its transpose, and C̃ + S (B̃ − Ã S) + (S B̃)ᵀ: three rotations and three skew
-/// products, two thirds of the work of carrying both block rows through X.
+/// products, two thirds of the work of carrying both block rows through X. `about` is the
+/// coordinate axis when liMi's rotation is a plane rotation about it
+/// ([`Joint::turns_about_parent_axis`]), so each rotation touches two axes.
 #[inline(always)]
 fn add_to_parent(li_m_i: &Se3, about: Option<usize>, ia: &Matrix6<f64>, parent: &mut Matrix6<f64>) {
     let r = &li_m_i.rotation;
@@ -97,7 +99,7 @@ pub fn aba_from_kinematics<'a>(
     check::dofs(model, data, "v", v)?;
     check::dofs(model, data, "tau", tau)?;
     let n = model.nv();
-    let kin = &mut data.kinematics;
+    let kin = &data.kinematics;
     let dynamics = &mut data.dynamics;
     let w = &mut data.aba;
     // Pass 1: twists, velocity-product accelerations, rigid inertias and bias forces.

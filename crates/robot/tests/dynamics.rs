@@ -226,3 +226,35 @@ fn merged_fixed_children_equal_a_hand_combined_body() {
     assert!((merged.inertias[torso].h - by_hand.h).amax() < 1e-8);
     assert!(merged.frame_id("head").is_ok() && merged.frame_id("right_tcp").is_ok());
 }
+
+#[test]
+fn the_shared_kinematics_pass_gives_what_the_standalone_calls_give() {
+    // The arm plant's substep runs forward kinematics once and hands it to the Jacobian and ABA;
+    // a pass at another q in between must not leak into either.
+    for (name, model) in models() {
+        let n = model.nv();
+        let frame = model.frames.len() - 1;
+        let (mut shared, mut alone) = (Data::new(&model), Data::new(&model));
+        let mut rng = Rng::new(5);
+        for _ in 0..20 {
+            let (q, v, tau) = (rng.vec(n, 2.0), rng.vec(n, 2.0), rng.vec(n, 5.0));
+            forward_kinematics(&model, &mut shared, &rng.vec(n, 2.0)).unwrap();
+            forward_kinematics(&model, &mut shared, &q).unwrap();
+            let j =
+                frame_jacobian_from_kinematics(&model, &mut shared, frame, JacobianFrame::World)
+                    .unwrap()
+                    .clone();
+            let expected =
+                frame_jacobian(&model, &mut alone, &q, frame, JacobianFrame::World).unwrap();
+            assert_eq!(&j, expected, "{name}: Jacobian");
+            let ddq = aba_from_kinematics(&model, &mut shared, &v, &tau)
+                .unwrap()
+                .clone();
+            assert_eq!(
+                &ddq,
+                aba(&model, &mut alone, &q, &v, &tau).unwrap(),
+                "{name}: ABA"
+            );
+        }
+    }
+}
