@@ -29,37 +29,57 @@ impl BrickReach {
 /// How far inside (activation, abort) the probes aim: relative margin.
 const PROBE_MARGIN: f64 = 1e-3;
 
-/// The range of `method` on `brick`, or `None` for a method that does not aim at a force per
-/// brick (constant velocity, feedforward playback): all of its presses count.
+/// The axis plant with an ideal load cell that reaches are measured on, built once per
+/// configuration: building it per brick would also rerun its hold test for every adaptive probe.
+#[derive(Debug, Clone)]
+pub struct ReachProbe {
+    cfg: SimConfig,
+}
+
+impl ReachProbe {
+    /// The probe for bricks of `cfg`.
+    pub fn new(cfg: &SimConfig) -> Self {
+        let mut probe = cfg.with_plant(PlantKind::Axis);
+        probe.sensor = SensorConfig {
+            resolution: 0.0,
+            noise: 0.0,
+            bias: 0.0,
+            rate_hz: 1.0 / cfg.dt(),
+            delay: 0.0,
+            filter_hz: None,
+            faults: Vec::new(),
+        };
+        // The hold test reads the load cell, which the probe replaced.
+        probe.relaxation = Default::default();
+        ReachProbe { cfg: probe }
+    }
+
+    /// The range of `method` on `brick`, or `None` for a method that does not aim at a force
+    /// per brick (constant velocity, feedforward playback): all of its presses count.
+    pub fn reach(&self, method: Method, brick: &BrickSpec) -> Result<Option<BrickReach>, SimError> {
+        if !method.regulates_force() {
+            return Ok(None);
+        }
+        let (f_act, f_abort) = (self.cfg.press.f_activation, self.cfg.press.f_abort);
+        let span = f_abort - f_act;
+        let aim = |f_d: f64| -> Result<f64, SimError> {
+            Ok(run_press(&self.cfg, method, f_d, brick, false)?
+                .summary
+                .f_max_n)
+        };
+        Ok(Some(BrickReach {
+            low: aim(f_act + PROBE_MARGIN * span)?,
+            high: aim(f_abort - PROBE_MARGIN * span)?,
+        }))
+    }
+}
+
+/// The range of `method` on one `brick` of `cfg` ([`ReachProbe::reach`] on a probe built for
+/// this call; a campaign builds its probe once).
 pub fn brick_reach(
     cfg: &SimConfig,
     method: Method,
     brick: &BrickSpec,
 ) -> Result<Option<BrickReach>, SimError> {
-    if !method.regulates_force() {
-        return Ok(None);
-    }
-    let mut probe = cfg.with_plant(PlantKind::Axis);
-    probe.sensor = SensorConfig {
-        resolution: 0.0,
-        noise: 0.0,
-        bias: 0.0,
-        rate_hz: 1.0 / cfg.dt(),
-        delay: 0.0,
-        filter_hz: None,
-        faults: Vec::new(),
-    };
-    // The hold test reads the load cell, which the probe replaced.
-    probe.relaxation = Default::default();
-    let (f_act, f_abort) = (cfg.press.f_activation, cfg.press.f_abort);
-    let span = f_abort - f_act;
-    let aim = |f_d: f64| -> Result<f64, SimError> {
-        Ok(run_press(&probe, method, f_d, brick, false)?
-            .summary
-            .f_max_n)
-    };
-    Ok(Some(BrickReach {
-        low: aim(f_act + PROBE_MARGIN * span)?,
-        high: aim(f_abort - PROBE_MARGIN * span)?,
-    }))
+    ReachProbe::new(cfg).reach(method, brick)
 }

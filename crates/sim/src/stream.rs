@@ -8,7 +8,7 @@
 use crate::campaign::{CampaignPress, CampaignSpec, CellAccumulator, CellStats};
 use crate::config::SimConfig;
 use crate::press::run_press;
-use crate::reach::brick_reach;
+use crate::reach::ReachProbe;
 use crate::SimError;
 use rayon::prelude::*;
 use serde::Serialize;
@@ -99,6 +99,7 @@ pub fn stream_campaign_bricks(
     } else {
         WAVE_BRICKS
     };
+    let probe = ReachProbe::new(cfg);
     let (first, runs) = (bricks.start, bricks.end);
     let mut next = first;
     while next < runs && !stopped() {
@@ -118,7 +119,7 @@ pub fn stream_campaign_bricks(
             if stopped() {
                 return None;
             }
-            let reach = match brick_reach(cfg, method, brick) {
+            let reach = match probe.reach(method, brick) {
                 Ok(r) => r,
                 Err(e) => return Some(Err(e)),
             };
