@@ -101,8 +101,8 @@ impl Joint {
         self.placement.compose(&self.transform(q))
     }
 
-    /// The coordinate axis a revolute joint turns its body about when its placement carries no
-    /// rotation, so that liMi's rotation is a rotation about that axis alone.
+    /// The coordinate axis a revolute or continuous joint turns its body about when its placement
+    /// carries no rotation, so that liMi's rotation is a rotation about that axis alone.
     #[inline(always)]
     pub(crate) fn turns_about_parent_axis(&self) -> Option<usize> {
         if self.kind == JointKind::Prismatic || self.placement.rotation != Matrix3::identity() {

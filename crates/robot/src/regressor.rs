@@ -23,7 +23,7 @@ fn inertia_rows(w: &Vector3<f64>) -> SMatrix<f64, 3, 6> {
 
 /// Sᵀ A for a motion subspace `s` and a body block `a` (both in the body's frame), skipping the
 /// block's zero parts: the mass column carries no moment and the rotational-inertia columns no
-/// force, so of the 60 products 42 are needed.
+/// force, so of the 60 products 39 are needed.
 #[inline(always)]
 fn torque_row(s: &Motion, a: &SMatrix<f64, 6, 10>) -> SMatrix<f64, 1, 10> {
     let mut row = SMatrix::<f64, 1, 10>::zeros();
