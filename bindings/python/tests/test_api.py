@@ -3,6 +3,7 @@
 import json
 import pathlib
 import pickle
+import signal
 import subprocess
 import threading
 import _thread
@@ -237,14 +238,19 @@ def test_a_progress_callbacks_exception_and_ctrl_c_stop_a_campaign():
 
     with pytest.raises(Stop):
         trowel.campaign(["feedback"], [8.0], runs=100_000, progress=fail, plant="axis")
-    # Ctrl-C arrives as SIGINT on the main thread while the campaign runs.
+    # Ctrl-C arrives as SIGINT on the main thread while the campaign runs. A shell that starts
+    # the suite in the background hands it SIGINT ignored, and then Python installs no handler
+    # and interrupt_main does nothing: install Python's own for the test.
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
     timer = threading.Timer(0.5, _thread.interrupt_main)
     timer.start()
     try:
         with pytest.raises(KeyboardInterrupt):
-            trowel.campaign(["feedback"], [8.0], runs=100_000, plant="axis")
+            # About 50 s of work, so the interrupt at 0.5 s always lands inside it.
+            trowel.campaign(["feedback"], [8.0], runs=20_000, plant="axis")
     finally:
         timer.cancel()
+        signal.signal(signal.SIGINT, previous)
 
 
 def test_campaign_returns_the_table_and_reports_progress():
