@@ -98,6 +98,22 @@ pub enum SimError {
 }
 
 impl SimError {
+    /// [`SimError::Output`] for `path`, with what the system or the writer said.
+    pub fn output(path: &std::path::Path, reason: impl std::fmt::Display) -> SimError {
+        SimError::Output {
+            path: path.display().to_string(),
+            reason: reason.to_string(),
+        }
+    }
+
+    /// `path.partial`: where a streamed output (MCAP log, Parquet table) is written until it is
+    /// finished and renamed, so a killed run never leaves a file that looks complete.
+    pub fn partial_path(path: &std::path::Path) -> std::path::PathBuf {
+        let mut partial = path.as_os_str().to_owned();
+        partial.push(".partial");
+        partial.into()
+    }
+
     /// Whether the error is the caller's input (a scenario, a name, a range) rather than a
     /// failure to compute or to write: the bindings raise `ValueError` for these.
     pub fn is_bad_input(&self) -> bool {

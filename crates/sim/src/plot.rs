@@ -24,13 +24,6 @@ fn fonts() {
     });
 }
 
-fn err(path: &Path, e: impl std::fmt::Display) -> SimError {
-    SimError::Output {
-        path: path.display().to_string(),
-        reason: e.to_string(),
-    }
-}
-
 /// One labelled press for [`plot_presses`].
 pub struct Series<'a> {
     /// Legend label.
@@ -57,7 +50,7 @@ pub fn plot_presses(path: &Path, title: &str, series: &[Series<'_>]) -> Result<(
     let tmp = path.with_extension("partial.png");
     {
         let root = BitMapBackend::new(&tmp, (1200, 900)).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| err(path, e))?;
+        root.fill(&WHITE).map_err(|e| SimError::output(path, e))?;
         let (top, bottom) = root.split_vertically(470);
         let t_max = series
             .iter()
@@ -80,12 +73,12 @@ pub fn plot_presses(path: &Path, title: &str, series: &[Series<'_>]) -> Result<(
             .x_label_area_size(36)
             .y_label_area_size(60)
             .build_cartesian_2d(0.0..t_max, 0.0..f_max)
-            .map_err(|e| err(path, e))?;
+            .map_err(|e| SimError::output(path, e))?;
         fc.configure_mesh()
             .x_desc("time [s]")
             .y_desc("contact force [N]")
             .draw()
-            .map_err(|e| err(path, e))?;
+            .map_err(|e| SimError::output(path, e))?;
         let single = series.len() == 1;
         for (k, s) in series.iter().enumerate() {
             let c = COLORS[k % COLORS.len()];
@@ -93,7 +86,7 @@ pub fn plot_presses(path: &Path, title: &str, series: &[Series<'_>]) -> Result<(
                 s.trace.iter().map(|r| (r.t, r.f_true)),
                 c.stroke_width(2),
             ))
-            .map_err(|e| err(path, e))?
+            .map_err(|e| SimError::output(path, e))?
             .label(if single {
                 "true force".to_string()
             } else {
@@ -109,7 +102,7 @@ pub fn plot_presses(path: &Path, title: &str, series: &[Series<'_>]) -> Result<(
                         .map(|r| (r.t, r.f_measured)),
                     m.mix(0.6),
                 ))
-                .map_err(|e| err(path, e))?
+                .map_err(|e| SimError::output(path, e))?
                 .label("measured (compensated)")
                 .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], m));
                 let e = COLORS[2];
@@ -119,7 +112,7 @@ pub fn plot_presses(path: &Path, title: &str, series: &[Series<'_>]) -> Result<(
                         .filter_map(|r| r.f_hat.map(|f| (r.t, f.min(f_max)))),
                     e.stroke_width(2),
                 ))
-                .map_err(|e| err(path, e))?
+                .map_err(|e| SimError::output(path, e))?
                 .label("estimated peak F_hat")
                 .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], e));
             }
@@ -130,36 +123,36 @@ pub fn plot_presses(path: &Path, title: &str, series: &[Series<'_>]) -> Result<(
                 4,
                 d.into(),
             ))
-            .map_err(|e| err(path, e))?;
+            .map_err(|e| SimError::output(path, e))?;
         }
         fc.configure_series_labels()
             .background_style(WHITE.mix(0.8))
             .border_style(BLACK)
             .position(SeriesLabelPosition::UpperLeft)
             .draw()
-            .map_err(|e| err(path, e))?;
+            .map_err(|e| SimError::output(path, e))?;
         let mut vc = ChartBuilder::on(&bottom)
             .margin(12)
             .x_label_area_size(36)
             .y_label_area_size(60)
             .build_cartesian_2d(0.0..t_max, 0.0..v_max)
-            .map_err(|e| err(path, e))?;
+            .map_err(|e| SimError::output(path, e))?;
         vc.configure_mesh()
             .x_desc("time [s]")
             .y_desc("velocity [mm/s]")
             .draw()
-            .map_err(|e| err(path, e))?;
+            .map_err(|e| SimError::output(path, e))?;
         for (k, s) in series.iter().enumerate() {
             let c = COLORS[k % COLORS.len()];
             vc.draw_series(LineSeries::new(
                 s.trace.iter().map(|r| (r.t, r.v * 1e3)),
                 c.stroke_width(2),
             ))
-            .map_err(|e| err(path, e))?;
+            .map_err(|e| SimError::output(path, e))?;
         }
-        root.present().map_err(|e| err(path, e))?;
+        root.present().map_err(|e| SimError::output(path, e))?;
     }
-    std::fs::rename(&tmp, path).map_err(|e| err(path, e))
+    std::fs::rename(&tmp, path).map_err(|e| SimError::output(path, e))
 }
 
 /// Peak-force distributions per method (reachable, fault-free presses), one panel per desired
@@ -175,7 +168,7 @@ pub fn plot_campaign(
     {
         let root =
             BitMapBackend::new(&tmp, (1400, 360 * forces.len().max(1) as u32)).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| err(path, e))?;
+        root.fill(&WHITE).map_err(|e| SimError::output(path, e))?;
         let panels = root.split_evenly((forces.len().max(1), 1));
         for (panel, &f_d) in panels.iter().zip(forces) {
             let vals = |m: Method| -> Vec<f64> {
@@ -214,13 +207,13 @@ pub fn plot_campaign(
                 .x_label_area_size(34)
                 .y_label_area_size(50)
                 .build_cartesian_2d(lo..hi, 0u32..peak + 1)
-                .map_err(|e| err(path, e))?;
+                .map_err(|e| SimError::output(path, e))?;
             chart
                 .configure_mesh()
                 .x_desc("peak contact force [N]")
                 .y_desc("bricks")
                 .draw()
-                .map_err(|e| err(path, e))?;
+                .map_err(|e| SimError::output(path, e))?;
             for (k, &m) in methods.iter().enumerate() {
                 let c = COLORS[k % COLORS.len()];
                 let cs = counts(&vals(m));
@@ -234,7 +227,7 @@ pub fn plot_campaign(
                                 Rectangle::new([(x0, 0), (x0 + width, n)], c.mix(0.5).filled())
                             }),
                     )
-                    .map_err(|e| err(path, e))?
+                    .map_err(|e| SimError::output(path, e))?
                     .label(m.name())
                     .legend(move |(x, y)| {
                         Rectangle::new([(x, y - 5), (x + 15, y + 5)], c.mix(0.5).filled())
@@ -247,17 +240,17 @@ pub fn plot_campaign(
                     4,
                     BLACK.into(),
                 ))
-                .map_err(|e| err(path, e))?;
+                .map_err(|e| SimError::output(path, e))?;
             chart
                 .configure_series_labels()
                 .background_style(WHITE.mix(0.8))
                 .border_style(BLACK)
                 .draw()
-                .map_err(|e| err(path, e))?;
+                .map_err(|e| SimError::output(path, e))?;
         }
-        root.present().map_err(|e| err(path, e))?;
+        root.present().map_err(|e| SimError::output(path, e))?;
     }
-    std::fs::rename(&tmp, path).map_err(|e| err(path, e))
+    std::fs::rename(&tmp, path).map_err(|e| SimError::output(path, e))
 }
 
 /// Per-brick peak force of a built wall (Fig. 18): each leg unfolded into an elevation, one
@@ -288,7 +281,7 @@ pub fn plot_wall_forces(
     {
         let root =
             BitMapBackend::new(&tmp, (1400, 320 * walls.len().max(1) as u32)).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| err(path, e))?;
+        root.fill(&WHITE).map_err(|e| SimError::output(path, e))?;
         for (panel, (name, bricks)) in root.split_evenly((walls.len().max(1), 1)).iter().zip(walls)
         {
             // Unfold: leg A (yaw 0) by x, leg B (yaw 90°) by y, placed after leg A.
@@ -329,13 +322,13 @@ pub fn plot_wall_forces(
                 .x_label_area_size(30)
                 .y_label_area_size(50)
                 .build_cartesian_2d(xmin * 1e3..xmax * 1e3, zmin * 1e3..zmax * 1e3)
-                .map_err(|e| err(path, e))?;
+                .map_err(|e| SimError::output(path, e))?;
             chart
                 .configure_mesh()
                 .x_desc("along the wall [mm]")
                 .y_desc("height [mm]")
                 .draw()
-                .map_err(|e| err(path, e))?;
+                .map_err(|e| SimError::output(path, e))?;
             for b in bricks {
                 let (x, z) = place(b);
                 let (hx, hz) = (size[0] / 2.0 * 1e3, size[2] / 2.0 * 1e3);
@@ -344,19 +337,19 @@ pub fn plot_wall_forces(
                         [(x * 1e3 - hx, z * 1e3 - hz), (x * 1e3 + hx, z * 1e3 + hz)],
                         color(b.press.f_max_n).filled(),
                     )])
-                    .map_err(|e| err(path, e))?;
+                    .map_err(|e| SimError::output(path, e))?;
                 chart
                     .draw_series([Text::new(
                         format!("{:.2}", b.press.f_max_n),
                         (x * 1e3 - hx + 2.0, z * 1e3 + 1.5),
                         ("sans-serif", 13),
                     )])
-                    .map_err(|e| err(path, e))?;
+                    .map_err(|e| SimError::output(path, e))?;
             }
         }
-        root.present().map_err(|e| err(path, e))?;
+        root.present().map_err(|e| SimError::output(path, e))?;
     }
-    std::fs::rename(&tmp, path).map_err(|e| err(path, e))
+    std::fs::rename(&tmp, path).map_err(|e| SimError::output(path, e))
 }
 
 /// The mismatch sweep: mean relative error (%) and peak-force standard deviation (N) of every
@@ -376,7 +369,7 @@ pub fn plot_mismatch(path: &Path, report: &crate::report::MismatchReport) -> Res
         .max(1.0);
     {
         let root = BitMapBackend::new(&tmp, (1200, 900)).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| err(path, e))?;
+        root.fill(&WHITE).map_err(|e| SimError::output(path, e))?;
         let (top, bottom) = root.split_vertically(450);
         type Panel<'a, A> = (&'a A, &'a str, fn(&crate::CellStats) -> f64);
         let panels: [Panel<DrawingArea<_, _>>; 2] = [
@@ -410,13 +403,13 @@ pub fn plot_mismatch(path: &Path, report: &crate::report::MismatchReport) -> Res
                 .x_label_area_size(36)
                 .y_label_area_size(60)
                 .build_cartesian_2d(0.0..x_max, 0.0..y_max.max(1e-3))
-                .map_err(|e| err(path, e))?;
+                .map_err(|e| SimError::output(path, e))?;
             chart
                 .configure_mesh()
                 .x_desc("mortar mismatch [%]")
                 .y_desc(label)
                 .draw()
-                .map_err(|e| err(path, e))?;
+                .map_err(|e| SimError::output(path, e))?;
             for (k, &m) in methods.iter().enumerate() {
                 let c = COLORS[k % COLORS.len()];
                 let points: Vec<(f64, f64)> = report
@@ -432,23 +425,23 @@ pub fn plot_mismatch(path: &Path, report: &crate::report::MismatchReport) -> Res
                     .collect();
                 chart
                     .draw_series(LineSeries::new(points.clone(), c.stroke_width(2)))
-                    .map_err(|e| err(path, e))?
+                    .map_err(|e| SimError::output(path, e))?
                     .label(m.name())
                     .legend(move |(x, y)| {
                         PathElement::new([(x, y), (x + 18, y)], c.stroke_width(2))
                     });
                 chart
                     .draw_series(points.iter().map(|&p| Circle::new(p, 4, c.filled())))
-                    .map_err(|e| err(path, e))?;
+                    .map_err(|e| SimError::output(path, e))?;
             }
             chart
                 .configure_series_labels()
                 .background_style(WHITE.mix(0.8))
                 .border_style(BLACK)
                 .draw()
-                .map_err(|e| err(path, e))?;
+                .map_err(|e| SimError::output(path, e))?;
         }
-        root.present().map_err(|e| err(path, e))?;
+        root.present().map_err(|e| SimError::output(path, e))?;
     }
-    std::fs::rename(&tmp, path).map_err(|e| err(path, e))
+    std::fs::rename(&tmp, path).map_err(|e| SimError::output(path, e))
 }

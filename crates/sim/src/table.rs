@@ -193,24 +193,15 @@ pub struct PressTable {
     path: PathBuf,
 }
 
-fn out_err(path: &Path, e: impl std::fmt::Display) -> SimError {
-    SimError::Output {
-        path: path.display().to_string(),
-        reason: e.to_string(),
-    }
-}
-
 impl PressTable {
     /// Creates `path.partial` (so an unwritable path fails before anything runs).
     pub fn create(path: &Path) -> Result<PressTable, SimError> {
-        let mut partial = path.as_os_str().to_owned();
-        partial.push(".partial");
-        let partial = PathBuf::from(partial);
-        let file = File::create(&partial).map_err(|e| out_err(path, e))?;
-        let schema = Arc::new(parse_message_type(SCHEMA).map_err(|e| out_err(path, e))?);
+        let partial = SimError::partial_path(path);
+        let file = File::create(&partial).map_err(|e| SimError::output(path, e))?;
+        let schema = Arc::new(parse_message_type(SCHEMA).map_err(|e| SimError::output(path, e))?);
         let props = Arc::new(WriterProperties::builder().build());
-        let writer =
-            SerializedFileWriter::new(file, schema, props).map_err(|e| out_err(path, e))?;
+        let writer = SerializedFileWriter::new(file, schema, props)
+            .map_err(|e| SimError::output(path, e))?;
         Ok(PressTable {
             writer,
             rows: Columns::default(),
@@ -232,7 +223,7 @@ impl PressTable {
         if self.rows.rows() > 0 {
             self.rows
                 .write(&mut self.writer)
-                .map_err(|e| out_err(&self.path, e))?;
+                .map_err(|e| SimError::output(&self.path, e))?;
             self.rows = Columns::default();
         }
         Ok(())
@@ -241,8 +232,10 @@ impl PressTable {
     /// Writes the last row group and the footer, and gives the file its final name.
     pub fn finish(mut self) -> Result<PathBuf, SimError> {
         self.flush()?;
-        self.writer.close().map_err(|e| out_err(&self.path, e))?;
-        std::fs::rename(&self.partial, &self.path).map_err(|e| out_err(&self.path, e))?;
+        self.writer
+            .close()
+            .map_err(|e| SimError::output(&self.path, e))?;
+        std::fs::rename(&self.partial, &self.path).map_err(|e| SimError::output(&self.path, e))?;
         Ok(self.path)
     }
 }

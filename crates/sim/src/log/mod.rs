@@ -70,13 +70,6 @@ pub struct McapLog {
     pub timeline_s: f64,
 }
 
-fn out_err(path: &Path, e: impl std::fmt::Display) -> SimError {
-    SimError::Output {
-        path: path.display().to_string(),
-        reason: e.to_string(),
-    }
-}
-
 /// The schema of a channel's message type, as JSON bytes.
 pub fn schema_of<T: Channel>() -> Vec<u8> {
     let mut schema = schemars::schema_for!(T);
@@ -88,10 +81,8 @@ impl McapLog {
     /// Creates `path.partial` (so an unwritable path fails before anything runs) and registers
     /// every channel with its schema.
     pub fn create(path: &Path) -> Result<McapLog, SimError> {
-        let mut partial = path.as_os_str().to_owned();
-        partial.push(".partial");
-        let partial = PathBuf::from(partial);
-        let file = File::create(&partial).map_err(|e| out_err(path, e))?;
+        let partial = SimError::partial_path(path);
+        let file = File::create(&partial).map_err(|e| SimError::output(path, e))?;
         let options = WriteOptions::new()
             .compression(Some(Compression::Zstd))
             .chunk_size(Some(CHUNK_SIZE))
@@ -99,15 +90,15 @@ impl McapLog {
             .library(LIBRARY);
         let mut writer = options
             .create(BufWriter::new(file))
-            .map_err(|e| out_err(path, e))?;
+            .map_err(|e| SimError::output(path, e))?;
         let mut channels = BTreeMap::new();
         let mut register = |topic: &'static str, name: &str, schema: Vec<u8>| {
             let schema_id = writer
                 .add_schema(name, "jsonschema", &schema)
-                .map_err(|e| out_err(path, e))?;
+                .map_err(|e| SimError::output(path, e))?;
             let id = writer
                 .add_channel(schema_id, topic, "json", &BTreeMap::new())
-                .map_err(|e| out_err(path, e))?;
+                .map_err(|e| SimError::output(path, e))?;
             channels.insert(topic, id);
             Ok::<(), SimError>(())
         };
@@ -151,7 +142,7 @@ impl McapLog {
     /// Writes one message on its channel at simulation time `t` (s).
     pub fn write<T: Channel>(&mut self, t: f64, message: &T) -> Result<(), SimError> {
         let id = self.channels[T::TOPIC];
-        let data = serde_json::to_vec(message).map_err(|e| out_err(&self.path, e))?;
+        let data = serde_json::to_vec(message).map_err(|e| SimError::output(&self.path, e))?;
         let time = (t.max(0.0) * 1e9).round() as u64;
         self.sequence += 1;
         let header = MessageHeader {
@@ -162,7 +153,7 @@ impl McapLog {
         };
         self.writer
             .write_to_known_channel(&header, &data)
-            .map_err(|e| out_err(&self.path, e))
+            .map_err(|e| SimError::output(&self.path, e))
     }
 
     /// Writes a press on the timeline after the previous one: force and state, joints, /tf and
@@ -339,19 +330,23 @@ impl McapLog {
     /// Closes the current chunk and writes it out, so a reader of the `.partial` file finds
     /// every message written so far even if the process is killed next.
     pub fn flush(&mut self) -> Result<(), SimError> {
-        self.writer.flush().map_err(|e| out_err(&self.path, e))
+        self.writer
+            .flush()
+            .map_err(|e| SimError::output(&self.path, e))
     }
 
     /// Finishes the file (summary and index records), flushes it and gives it its final name.
     pub fn finish(mut self) -> Result<PathBuf, SimError> {
-        self.writer.finish().map_err(|e| out_err(&self.path, e))?;
+        self.writer
+            .finish()
+            .map_err(|e| SimError::output(&self.path, e))?;
         let inner = self.writer.into_inner();
         inner
             .into_inner()
-            .map_err(|e| out_err(&self.path, e.error()))?
+            .map_err(|e| SimError::output(&self.path, e.error()))?
             .sync_all()
-            .map_err(|e| out_err(&self.path, e))?;
-        std::fs::rename(&self.partial, &self.path).map_err(|e| out_err(&self.path, e))?;
+            .map_err(|e| SimError::output(&self.path, e))?;
+        std::fs::rename(&self.partial, &self.path).map_err(|e| SimError::output(&self.path, e))?;
         Ok(self.path)
     }
 }
