@@ -47,7 +47,10 @@ step "cargo test --workspace (ci profile)"
 cargo test --workspace --profile ci --locked
 
 step "property tests: 100000 hostile-input cases per property"
-PROPTEST_CASES="${PROPTEST_CASES:-100000}" cargo test --profile ci --locked -p trowel-fpc --test hostile
+# hostile: limits; continuity: the command never jumps (first ticks, glitches, faults);
+# load_cell: a dead, saturated, unzeroed or lost load cell ends in its named fault.
+PROPTEST_CASES="${PROPTEST_CASES:-100000}" cargo test --profile ci --locked -p trowel-fpc \
+  --test hostile --test continuity --test load_cell
 
 step "robot with the sdp feature (physically consistent identification, clarabel + OpenBLAS)"
 cargo test --profile ci --locked -p trowel-robot --features sdp --test identification

@@ -15,7 +15,7 @@
 #define TROWEL_CONTROLLER_WORDS 64
 
 // Size of [`TrowelState`] in 64-bit words.
-#define TROWEL_STATE_WORDS 16
+#define TROWEL_STATE_WORDS 32
 
 // Bytes of a field name in [`TrowelError`], including the terminating NUL.
 #define TROWEL_FIELD_LEN 32
@@ -79,6 +79,20 @@ typedef enum TrowelFault {
   TROWEL_FAULT_BAD_DT,
   // The force exceeded the abort limit (`fault_value` = force, `fault_limit` = limit, N).
   TROWEL_FAULT_OVER_FORCE,
+  // A position read too far from the last reference (`fault_value` = measured,
+  // `fault_limit` = expected, m).
+  TROWEL_FAULT_TRACKING_ERROR,
+  // No reading above the activation force by `contact_margin` past the planned contact
+  // (`fault_value` = depth past it, m).
+  TROWEL_FAULT_NO_CONTACT,
+  // The load cell read at or above 98 % of its range (`fault_value` = force,
+  // `fault_limit` = that level, N).
+  TROWEL_FAULT_SENSOR_SATURATED,
+  // Before contact the reading left its zero (`fault_value` = force, `fault_limit` = zero, N).
+  TROWEL_FAULT_BAD_ZERO,
+  // After contact the reading fell back to its zero while pressing (`fault_value` = force,
+  // `fault_limit` = the press's peak reading, N).
+  TROWEL_FAULT_FORCE_LOST,
 } TrowelFault;
 
 // The press configuration before validation (Sec. 3.4.2 defaults from
@@ -110,6 +124,29 @@ typedef struct TrowelPressConfig {
   double dt;
   // Never command a position past x_d (true; false reproduces Table 1 as printed).
   bool overshoot_guard;
+  // Where the press starts, x_0, m: held if a fault comes before any position was read
+  // (−2.0 mm).
+  double x_start;
+  // Planned first contact x_d − (thickness − gap), m (−1.8 mm).
+  double x_contact;
+  // Travel past `x_contact` with no reading above `f_activation` before `NO_CONTACT`, m
+  // (0.5 mm; at most x_d − x_contact).
+  double contact_margin;
+  // Largest plausible distance of a position read from the last reference, m (0.05 mm).
+  double tracking_tolerance;
+  // Check positions against the last reference and move it one tick's motion at most (true;
+  // false runs Eq. (22) as printed).
+  bool tracking_guard;
+  // Load-cell range, N; 98 % of it counts as saturated (200 N, assumed).
+  double sensor_range;
+  // The reading at rest before contact, N (0: a zeroed cell).
+  double f_zero;
+  // Largest plausible distance of a reading from `f_zero` before contact, N (0.32 N).
+  double zero_tolerance;
+  // How long a load-cell fault must last before the press stops, s (30 ms).
+  double sensor_debounce;
+  // Check the load cell for no contact, saturation, a bad zero and a lost force (true).
+  bool sensor_guard;
 } TrowelPressConfig;
 
 // The identified mortar model F = (a v + b) p, Eq. (28); paper: a = 3.05e5 N·s/m²,
@@ -208,9 +245,10 @@ typedef struct TrowelOutput {
   double delta_x;
   // The fault that put the press into `TROWEL_STAGE_SAFE_STOP`.
   enum TrowelFault fault;
-  // The fault's value (δt in s or force in N), NaN otherwise.
+  // The fault's value (see [`TrowelFault`]: δt in s, a force in N or a position in m), NaN
+  // otherwise.
   double fault_value;
-  // The over-force limit, N, NaN otherwise.
+  // The fault's limit or expectation (see [`TrowelFault`]), NaN otherwise.
   double fault_limit;
   // Set on the activation tick when F_d is outside the reachable range, Eq. (7).
   bool unreachable;

@@ -42,7 +42,7 @@ pub const TROWEL_PARAMS_WORDS: usize = 24;
 /// Size of [`TrowelController`] in 64-bit words.
 pub const TROWEL_CONTROLLER_WORDS: usize = 64;
 /// Size of [`TrowelState`] in 64-bit words.
-pub const TROWEL_STATE_WORDS: usize = 16;
+pub const TROWEL_STATE_WORDS: usize = 32;
 /// Bytes of a field name in [`TrowelError`], including the terminating NUL.
 pub const TROWEL_FIELD_LEN: usize = 32;
 
@@ -128,6 +128,29 @@ pub struct TrowelPressConfig {
     pub dt: f64,
     /// Never command a position past x_d (true; false reproduces Table 1 as printed).
     pub overshoot_guard: bool,
+    /// Where the press starts, x_0, m: held if a fault comes before any position was read
+    /// (−2.0 mm).
+    pub x_start: f64,
+    /// Planned first contact x_d − (thickness − gap), m (−1.8 mm).
+    pub x_contact: f64,
+    /// Travel past `x_contact` with no reading above `f_activation` before `NO_CONTACT`, m
+    /// (0.5 mm; at most x_d − x_contact).
+    pub contact_margin: f64,
+    /// Largest plausible distance of a position read from the last reference, m (0.05 mm).
+    pub tracking_tolerance: f64,
+    /// Check positions against the last reference and move it one tick's motion at most (true;
+    /// false runs Eq. (22) as printed).
+    pub tracking_guard: bool,
+    /// Load-cell range, N; 98 % of it counts as saturated (200 N, assumed).
+    pub sensor_range: f64,
+    /// The reading at rest before contact, N (0: a zeroed cell).
+    pub f_zero: f64,
+    /// Largest plausible distance of a reading from `f_zero` before contact, N (0.32 N).
+    pub zero_tolerance: f64,
+    /// How long a load-cell fault must last before the press stops, s (30 ms).
+    pub sensor_debounce: f64,
+    /// Check the load cell for no contact, saturation, a bad zero and a lost force (true).
+    pub sensor_guard: bool,
 }
 
 /// The identified mortar model F = (a v + b) p, Eq. (28); paper: a = 3.05e5 N·s/m²,
@@ -243,6 +266,20 @@ pub enum TrowelFault {
     BadDt,
     /// The force exceeded the abort limit (`fault_value` = force, `fault_limit` = limit, N).
     OverForce,
+    /// A position read too far from the last reference (`fault_value` = measured,
+    /// `fault_limit` = expected, m).
+    TrackingError,
+    /// No reading above the activation force by `contact_margin` past the planned contact
+    /// (`fault_value` = depth past it, m).
+    NoContact,
+    /// The load cell read at or above 98 % of its range (`fault_value` = force,
+    /// `fault_limit` = that level, N).
+    SensorSaturated,
+    /// Before contact the reading left its zero (`fault_value` = force, `fault_limit` = zero, N).
+    BadZero,
+    /// After contact the reading fell back to its zero while pressing (`fault_value` = force,
+    /// `fault_limit` = the press's peak reading, N).
+    ForceLost,
 }
 
 /// Everything one tick decided (Eq. 15, 16, 18, 20, 22), SI units; NaN where a value does not
@@ -266,9 +303,10 @@ pub struct TrowelOutput {
     pub delta_x: f64,
     /// The fault that put the press into `TROWEL_STAGE_SAFE_STOP`.
     pub fault: TrowelFault,
-    /// The fault's value (δt in s or force in N), NaN otherwise.
+    /// The fault's value (see [`TrowelFault`]: δt in s, a force in N or a position in m), NaN
+    /// otherwise.
     pub fault_value: f64,
-    /// The over-force limit, N, NaN otherwise.
+    /// The fault's limit or expectation (see [`TrowelFault`]), NaN otherwise.
     pub fault_limit: f64,
     /// Set on the activation tick when F_d is outside the reachable range, Eq. (7).
     pub unreachable: bool,
@@ -607,6 +645,16 @@ fn config_from_c(c: &TrowelPressConfig) -> PressConfig<f64> {
         f_abort: c.f_abort,
         dt: c.dt,
         overshoot_guard: c.overshoot_guard,
+        x_start: c.x_start,
+        x_contact: c.x_contact,
+        contact_margin: c.contact_margin,
+        tracking_tolerance: c.tracking_tolerance,
+        tracking_guard: c.tracking_guard,
+        sensor_range: c.sensor_range,
+        f_zero: c.f_zero,
+        zero_tolerance: c.zero_tolerance,
+        sensor_debounce: c.sensor_debounce,
+        sensor_guard: c.sensor_guard,
     }
 }
 
@@ -625,6 +673,16 @@ fn config_to_c(c: &PressConfig<f64>) -> TrowelPressConfig {
         f_abort: c.f_abort,
         dt: c.dt,
         overshoot_guard: c.overshoot_guard,
+        x_start: c.x_start,
+        x_contact: c.x_contact,
+        contact_margin: c.contact_margin,
+        tracking_tolerance: c.tracking_tolerance,
+        tracking_guard: c.tracking_guard,
+        sensor_range: c.sensor_range,
+        f_zero: c.f_zero,
+        zero_tolerance: c.zero_tolerance,
+        sensor_debounce: c.sensor_debounce,
+        sensor_guard: c.sensor_guard,
     }
 }
 
@@ -658,6 +716,15 @@ fn output_to_c(o: &Output<f64>) -> TrowelOutput {
         Some(Fault::NonFinite(Signal::Force)) => (TrowelFault::NonFiniteForce, f64::NAN, f64::NAN),
         Some(Fault::BadDt(dt)) => (TrowelFault::BadDt, dt, f64::NAN),
         Some(Fault::OverForce { force, limit }) => (TrowelFault::OverForce, force, limit),
+        Some(Fault::TrackingError { measured, expected }) => {
+            (TrowelFault::TrackingError, measured, expected)
+        }
+        Some(Fault::NoContact { depth }) => (TrowelFault::NoContact, depth, f64::NAN),
+        Some(Fault::SensorSaturated { force, limit }) => {
+            (TrowelFault::SensorSaturated, force, limit)
+        }
+        Some(Fault::BadZero { force, zero }) => (TrowelFault::BadZero, force, zero),
+        Some(Fault::ForceLost { force, peak }) => (TrowelFault::ForceLost, force, peak),
     };
     TrowelOutput {
         x_ref: o.command.x_ref,

@@ -275,7 +275,7 @@ impl<T: Real> PressStrategy<T> for Adaptive<T> {
 
     fn initial_state(&self) -> AdaptiveState<T> {
         AdaptiveState {
-            press: PressState::approaching(self.params.config().v0),
+            press: PressState::at_rest(),
             estimator: MortarEstimator::idle(),
             x_prev: T::nan(),
             above_activation: T::zero(),

@@ -91,6 +91,9 @@ where
     let dt = cfg.dt;
     let x_contact = cfg.x_d - (scenario.thickness - scenario.gap);
     let mut state = strategy.initial_state();
+    // Fig. 9's press is handed over already approaching at v0. Nothing has been commanded yet,
+    // so a fault on the first tick still holds still.
+    state.as_mut().v = cfg.v0;
     plant.reset();
     let (mut x, mut v, mut f) = (x_contact - scenario.clearance, cfg.v0, T::zero());
     let (mut f_max, mut t, mut t_contact) = (T::zero(), T::zero(), None);

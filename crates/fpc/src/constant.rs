@@ -48,7 +48,7 @@ impl<T: Real> PressStrategy<T> for ConstantVelocity<T> {
     type State = PressState<T>;
 
     fn initial_state(&self) -> PressState<T> {
-        PressState::approaching(self.params.config().v0)
+        PressState::at_rest()
     }
 
     fn params(&self) -> &PressParams<T> {

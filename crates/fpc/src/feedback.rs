@@ -81,7 +81,7 @@ impl<T: Real, M: MortarModel<T>> PressStrategy<T> for Feedback<T, M> {
     type State = PressState<T>;
 
     fn initial_state(&self) -> PressState<T> {
-        PressState::approaching(self.params.config().v0)
+        PressState::at_rest()
     }
 
     fn params(&self) -> &PressParams<T> {

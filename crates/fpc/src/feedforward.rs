@@ -82,7 +82,7 @@ impl<T: Real> PressStrategy<T> for FeedforwardPlayback<T> {
     type State = PressState<T>;
 
     fn initial_state(&self) -> PressState<T> {
-        PressState::approaching(self.params.config().v0)
+        PressState::at_rest()
     }
 
     fn params(&self) -> &PressParams<T> {

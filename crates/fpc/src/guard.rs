@@ -1,6 +1,9 @@
-//! What every strategy shares: measurement screening, the over-force abort, the safe stop,
-//! velocity and acceleration clamps and the landing on x_d.
+//! What every strategy shares: measurement screening (a position the arm cannot be at, a load
+//! cell that is dead, saturated, off its zero or lost), the over-force abort, the safe stop that
+//! holds where the brick was, velocity and acceleration clamps, the reference that moves by one
+//! tick's motion at most, and the landing on x_d.
 
+use crate::params::SATURATION;
 use crate::{Command, Fault, Measurement, Output, PressParams, PressState, Real, Signal, Stage};
 
 /// What a strategy asks of the guard for one tick.
@@ -31,7 +34,15 @@ impl<T: Real> Wish<T> {
 }
 
 impl<T: Real> PressParams<T> {
-    fn screen(&self, m: &Measurement<T>, check_force: bool) -> Option<Fault> {
+    /// The faults of one reading, in the order a stop names the first: the tick's period, a
+    /// non-finite reading, a position the arm cannot be at, the over-force abort, then the
+    /// load cell's plausibility. Advances the load-cell checks' debounce clocks.
+    fn screen(
+        &self,
+        state: &mut PressState<T>,
+        m: &Measurement<T>,
+        check_force: bool,
+    ) -> Option<Fault> {
         let cfg = self.config();
         if !(m.dt > T::zero() && m.dt <= cfg.dt * T::lit(10.0)) {
             return Some(Fault::BadDt(m.dt.to_f64_lossless()));
@@ -42,10 +53,77 @@ impl<T: Real> PressParams<T> {
         if !m.f_c.is_finite() {
             return Some(Fault::NonFinite(Signal::Force));
         }
+        let pressing = matches!(
+            state.stage,
+            Stage::Approach | Stage::Playback | Stage::Regulating(_)
+        );
+        if cfg.tracking_guard && pressing && state.x_ref.is_finite() {
+            // A late or early tick moves a velocity-fed arm on or short by v (δt − dt).
+            let slack = state.v * (m.dt - cfg.dt).abs();
+            if !((m.x - state.x_ref).abs() <= cfg.tracking_tolerance + slack) {
+                return Some(Fault::TrackingError {
+                    measured: m.x.to_f64_lossless(),
+                    expected: state.x_ref.to_f64_lossless(),
+                });
+            }
+        }
         if check_force && m.f_c > cfg.f_abort {
             return Some(Fault::OverForce {
                 force: m.f_c.to_f64_lossless(),
                 limit: cfg.f_abort.to_f64_lossless(),
+            });
+        }
+        if cfg.sensor_guard && pressing {
+            return self.screen_load_cell(state, m);
+        }
+        None
+    }
+
+    /// The load cell's plausibility (no contact, saturation, zero, lost force), each but the
+    /// positional one debounced over `sensor_debounce`.
+    fn screen_load_cell(&self, state: &mut PressState<T>, m: &Measurement<T>) -> Option<Fault> {
+        let cfg = self.config();
+        let f = m.f_c;
+        let clock = |t: T, on: bool| if on { t + m.dt } else { T::zero() };
+        let saturated = cfg.sensor_range * T::lit(SATURATION);
+        state.t_saturated = clock(state.t_saturated, f >= saturated);
+        if state.t_saturated > cfg.sensor_debounce {
+            return Some(Fault::SensorSaturated {
+                force: f.to_f64_lossless(),
+                limit: saturated.to_f64_lossless(),
+            });
+        }
+        if !state.contact {
+            // In the press's first 2 debounce periods, at rest or barely moving, the reading must
+            // sit on the zero; on the way to the mortar it may rise (contact begins) but never
+            // fall below it.
+            let at_rest = state.elapsed < cfg.sensor_debounce * T::lit(2.0);
+            let off = f < cfg.f_zero - cfg.zero_tolerance
+                || (at_rest && f > cfg.f_zero + cfg.zero_tolerance);
+            state.t_off_zero = clock(state.t_off_zero, off);
+            if state.t_off_zero > cfg.sensor_debounce {
+                return Some(Fault::BadZero {
+                    force: f.to_f64_lossless(),
+                    zero: cfg.f_zero.to_f64_lossless(),
+                });
+            }
+        }
+        if f > cfg.f_activation {
+            state.contact = true;
+        }
+        let depth = m.x - cfg.x_contact;
+        let activated = state.contact && state.stage != Stage::Approach;
+        if !activated && depth > cfg.contact_margin {
+            return Some(Fault::NoContact {
+                depth: depth.to_f64_lossless(),
+            });
+        }
+        let lost = activated && f <= cfg.f_zero + cfg.zero_tolerance;
+        state.t_lost = clock(state.t_lost, lost);
+        if state.t_lost > cfg.sensor_debounce {
+            return Some(Fault::ForceLost {
+                force: f.to_f64_lossless(),
+                peak: state.f_peak.to_f64_lossless(),
             });
         }
         None
@@ -69,13 +147,16 @@ impl<T: Real> PressParams<T> {
         m: &Measurement<T>,
         check_force: bool,
     ) -> Result<(), Output<T>> {
-        if let Some(fault) = self.screen(m, check_force) {
-            if state.fault.is_none() {
-                state.fault = Some(fault);
-            }
-            state.stage = Stage::SafeStop;
-        } else {
-            state.x_last = m.x;
+        let fault = self.screen(state, m, check_force);
+        if m.f_c > state.f_peak {
+            state.f_peak = m.f_c;
+        }
+        if m.dt > T::zero() && m.dt.is_finite() {
+            state.elapsed = state.elapsed + m.dt.min(self.config().dt * T::lit(10.0));
+        }
+        match fault {
+            Some(fault) => self.latch(state, m, fault),
+            None => state.x_last = m.x,
         }
         match state.stage {
             Stage::SafeStop => Err(self.safe_stop(state, m)),
@@ -99,14 +180,53 @@ impl<T: Real> PressParams<T> {
         m: &Measurement<T>,
         fault: Fault,
     ) -> Output<T> {
-        if state.fault.is_none() {
-            state.fault = Some(fault);
-        }
-        state.stage = Stage::SafeStop;
+        self.latch(state, m, fault);
         self.safe_stop(state, m)
     }
 
-    /// Brakes at A_m from the last commanded velocity to rest, from the last finite position.
+    /// Keeps the first fault and, on entering the stop, fixes where it holds: the last position
+    /// that passed every check; else this tick's, when the fault is not about the position
+    /// (its period or its force was bad); else the press's start x_0. A stop before any command
+    /// brakes from rest.
+    fn latch(&self, state: &mut PressState<T>, m: &Measurement<T>, fault: Fault) {
+        if state.fault.is_none() {
+            state.fault = Some(fault);
+        }
+        match state.stage {
+            Stage::SafeStop => return,
+            // A finished press already holds its landing.
+            Stage::Done => state.v = T::zero(),
+            _ => {
+                let x_usable = m.x.is_finite()
+                    && !matches!(
+                        fault,
+                        Fault::NonFinite(Signal::Position) | Fault::TrackingError { .. }
+                    );
+                let cfg = self.config();
+                let held = if state.x_last.is_finite() {
+                    state.x_last
+                } else if x_usable {
+                    m.x
+                } else {
+                    cfg.x_start
+                };
+                state.x_hold = if cfg.overshoot_guard {
+                    held.min(cfg.x_d)
+                } else {
+                    held
+                };
+                if !state.x_ref.is_finite() {
+                    state.v = T::zero();
+                }
+            }
+        }
+        state.stage = Stage::SafeStop;
+    }
+
+    /// Brakes at A_m from the last commanded velocity to rest, the reference integrated from
+    /// the held position by the commanded velocity alone, so no reading can move it: it passes
+    /// the held position by at most the braking distance v²/(2 A_m). With the tracking guard
+    /// the first stop reference is, like every other, within one tick's motion of the last.
     fn safe_stop(&self, state: &mut PressState<T>, m: &Measurement<T>) -> Output<T> {
         let cfg = self.config();
         let dt = if m.dt > T::zero() && m.dt <= cfg.dt * T::lit(10.0) {
@@ -116,16 +236,17 @@ impl<T: Real> PressParams<T> {
         };
         let v = (state.v - cfg.a_m * dt).max(T::zero());
         let a = (v - state.v) / dt;
-        // With no position ever read there is nothing better to hold than the target itself.
-        let x0 = if state.x_last.is_finite() {
-            state.x_last
-        } else {
-            cfg.x_d
-        };
-        let mut x_ref = x0 + v * dt;
+        let mut x_ref = state.x_hold + v * dt;
+        if cfg.tracking_guard && state.x_ref.is_finite() {
+            // Entering the stop from a reading that lagged or led the last reference: one
+            // tick's motion at most, as on every other tick.
+            let step = self.one_tick(dt);
+            x_ref = x_ref.max(state.x_ref - step).min(state.x_ref + step);
+        }
         if cfg.overshoot_guard {
             x_ref = x_ref.min(cfg.x_d);
         }
+        state.x_hold = x_ref;
         state.v = v;
         self.output(
             state,
@@ -138,6 +259,13 @@ impl<T: Real> PressParams<T> {
             None,
             None,
         )
+    }
+
+    /// The farthest the reference may move in a tick of `dt`: v_max δt + ½ A_m δt².
+    #[inline]
+    fn one_tick(&self, dt: T) -> T {
+        let cfg = self.config();
+        cfg.v_max * dt + T::lit(0.5) * cfg.a_m * dt * dt
     }
 
     /// The velocity band one tick may command: [max(v − A_m δt, 0), min(v + A_m δt, v_max)].
@@ -233,15 +361,37 @@ impl<T: Real> PressParams<T> {
         )
     }
 
-    /// Writes the command into the state and builds the tick's output.
+    /// Writes the command into the state and builds the tick's output. With the tracking guard
+    /// the reference moves from the last one (or, on the first tick, from the reading) by at
+    /// most v_max δt + ½ A_m δt², whatever the reading did; a press whose landing that holds
+    /// back is not done yet.
     fn commit(
         &self,
         state: &mut PressState<T>,
         m: &Measurement<T>,
-        command: Command<T>,
-        stage: Stage,
+        mut command: Command<T>,
+        mut stage: Stage,
         (f_hat, x_b): (Option<T>, Option<T>),
     ) -> Output<T> {
+        let cfg = self.config();
+        if cfg.tracking_guard {
+            // The overshoot guard wins: a reading past x_d counts as x_d.
+            let from = if state.x_ref.is_finite() {
+                state.x_ref
+            } else if cfg.overshoot_guard {
+                m.x.min(cfg.x_d)
+            } else {
+                m.x
+            };
+            let step = self.one_tick(m.dt);
+            let x_ref = command.x_ref.max(from - step).min(from + step);
+            if x_ref != command.x_ref {
+                command.x_ref = x_ref;
+                if stage == Stage::Done {
+                    stage = state.stage;
+                }
+            }
+        }
         state.v = command.v_ref;
         state.stage = stage;
         if stage == Stage::Done {
@@ -250,14 +400,16 @@ impl<T: Real> PressParams<T> {
         self.output(state, m, command, f_hat, x_b)
     }
 
+    /// Builds the tick's output and remembers its reference.
     fn output(
         &self,
-        state: &PressState<T>,
+        state: &mut PressState<T>,
         m: &Measurement<T>,
         command: Command<T>,
         f_hat: Option<T>,
         x_b: Option<T>,
     ) -> Output<T> {
+        state.x_ref = command.x_ref;
         Output {
             command,
             stage: state.stage,

@@ -87,6 +87,43 @@ pub enum Fault {
         /// Abort limit, N.
         limit: f64,
     },
+    /// The position read is further from the last reference than the arm can be: an encoder
+    /// glitch, a zeroed or foreign frame (`tracking_tolerance`).
+    TrackingError {
+        /// Position read, m.
+        measured: f64,
+        /// Where the last reference put the arm, m.
+        expected: f64,
+    },
+    /// No reading passed the activation force by `contact_margin` past the planned contact:
+    /// no mortar, or a dead load cell.
+    NoContact {
+        /// Distance travelled past the planned contact, m.
+        depth: f64,
+    },
+    /// The load cell read at or above 98 % of its range for longer than the debounce.
+    SensorSaturated {
+        /// Force read, N.
+        force: f64,
+        /// 98 % of `sensor_range`, N.
+        limit: f64,
+    },
+    /// Before contact the reading left the zero by more than `zero_tolerance` for longer than
+    /// the debounce: the cell was not zeroed, or drifted.
+    BadZero {
+        /// Force read, N.
+        force: f64,
+        /// The zero it was expected at, N.
+        zero: f64,
+    },
+    /// After contact the reading fell back to the zero for longer than the debounce while the
+    /// brick was still pressing: the load cell died or came loose.
+    ForceLost {
+        /// Force read, N.
+        force: f64,
+        /// Highest reading of the press, N.
+        peak: f64,
+    },
 }
 
 impl fmt::Display for Fault {
@@ -102,6 +139,29 @@ impl fmt::Display for Fault {
                     "contact force {force:.3} N exceeded the abort limit {limit:.3} N"
                 )
             }
+            Self::TrackingError { measured, expected } => write!(
+                f,
+                "position {:.4} mm read where the reference put the arm at {:.4} mm",
+                measured * 1e3,
+                expected * 1e3
+            ),
+            Self::NoContact { depth } => write!(
+                f,
+                "no contact {:.3} mm past the planned contact: no mortar, or a dead load cell",
+                depth * 1e3
+            ),
+            Self::SensorSaturated { force, limit } => write!(
+                f,
+                "load cell saturated: {force:.3} N at or above {limit:.3} N (98 % of its range)"
+            ),
+            Self::BadZero { force, zero } => write!(
+                f,
+                "load cell reads {force:.3} N before contact where its zero is {zero:.3} N"
+            ),
+            Self::ForceLost { force, peak } => write!(
+                f,
+                "contact force fell to {force:.3} N after a peak of {peak:.3} N while pressing"
+            ),
         }
     }
 }
@@ -167,10 +227,26 @@ pub struct PressState<T> {
     /// Current stage.
     pub stage: Stage,
     /// Last commanded velocity, m/s: the regulator's v_c (equal to the measured velocity under
-    /// perfect tracking, and free of sensor noise).
+    /// perfect tracking, and free of sensor noise); 0 before the first command.
     pub v: T,
-    /// Last finite position read, m: where a safe stop starts from.
+    /// Last position read that passed every check, m: where a safe stop starts from.
     pub x_last: T,
+    /// Last commanded reference x̃, m (NaN before the first command): what the next reading
+    /// is checked against and the next reference may move from by one tick's motion only.
+    pub x_ref: T,
+    /// Time since the first tick, s.
+    pub elapsed: T,
+    /// A reading has passed the activation force.
+    pub contact: bool,
+    /// Highest force read, N.
+    pub f_peak: T,
+    /// How long the reading has been saturated, off its zero before contact, and lost after
+    /// contact, s (the load-cell checks' debounce clocks).
+    pub t_saturated: T,
+    /// See `t_saturated`.
+    pub t_off_zero: T,
+    /// See `t_saturated`.
+    pub t_lost: T,
     /// Time into a playback profile, s.
     pub t: T,
     /// Table 1's flag: Case 1 is still allowed.
@@ -183,7 +259,8 @@ pub struct PressState<T> {
     pub fault: Option<Fault>,
     /// The reachability report made at activation, kept for the report.
     pub unreachable: Option<Unreachable<T>>,
-    /// The reference held once the press is done, m.
+    /// The reference held once the press is done; in a safe stop, the stop's own reference,
+    /// integrated from the held position, m.
     pub x_hold: T,
 }
 
@@ -200,12 +277,20 @@ impl<T> AsMut<PressState<T>> for PressState<T> {
 }
 
 impl<T: Real> PressState<T> {
-    /// Approaching at `v0` from an unknown position.
-    pub fn approaching(v0: T) -> Self {
+    /// At rest at an unknown position, approach not begun: nothing commanded yet, so the first
+    /// ticks ramp to v0 at A_m and a fault before them holds still.
+    pub fn at_rest() -> Self {
         Self {
             stage: Stage::Approach,
-            v: v0,
+            v: T::zero(),
             x_last: T::nan(),
+            x_ref: T::nan(),
+            elapsed: T::zero(),
+            contact: false,
+            f_peak: T::zero(),
+            t_saturated: T::zero(),
+            t_off_zero: T::zero(),
+            t_lost: T::zero(),
             t: T::zero(),
             case1_latch: true,
             x_act: T::zero(),

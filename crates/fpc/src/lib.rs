@@ -19,7 +19,9 @@
 //! Four strategies implement [`PressStrategy`]: [`ConstantVelocity`] (the 1 mm/s baseline),
 //! [`FeedforwardPlayback`] of a solved profile (Eq. 11-12), the force-position [`Feedback`]
 //! controller, and [`Adaptive`], the same regulator on an online mortar estimate. They share one guard (`guard.rs`): velocity and acceleration clamps, the landing
-//! on x_d without overshoot, the over-force abort and the safe stop on faults.
+//! on x_d without overshoot, the over-force abort, the plausibility checks of the position
+//! (tracking) and of the load cell (no contact, saturation, zero, lost force), and the safe stop
+//! that holds where the brick was.
 //!
 //! Axis convention: x grows in the pressing direction, so the distance left is Δx = x_d − x_c
 //! (the paper presses downward and writes Δx = x_c − x_d; the sign is the only difference).
@@ -55,7 +57,7 @@ pub trait PressStrategy<T: Real> {
     /// What the strategy carries from tick to tick: [`PressState`] itself, or a state that
     /// contains it (the adaptive strategy's estimator), readable through `AsRef`.
     type State: Copy + core::fmt::Debug + AsRef<PressState<T>> + AsMut<PressState<T>>;
-    /// The state before the first tick: approaching at v0, not in contact.
+    /// The state before the first tick: at rest, nothing commanded, not in contact.
     fn initial_state(&self) -> Self::State;
     /// One control tick (O(1), no allocation, no panic): reads `m`, advances `state`.
     fn step(&self, state: &mut Self::State, m: &Measurement<T>) -> Output<T>;

@@ -2,7 +2,13 @@
 
 use crate::Real;
 use core::fmt;
-use trowel_profile::{PressLimits, ProfileError};
+use trowel_profile::{PressLimits, ProfileError, PAPER_GAP, PAPER_THICKNESS};
+
+/// The paper's nominal travel from first contact to x_d, m.
+const PAPER_TRAVEL: f64 = PAPER_THICKNESS - PAPER_GAP;
+
+/// The share of the load cell's range from which a reading counts as saturated.
+pub(crate) const SATURATION: f64 = 0.98;
 
 /// Everything a press strategy needs, in SI units, before validation. Defaults are the paper's
 /// simulation settings (Sec. 3.4.2); [`PressConfig::paper_experiment`] gives its experiment's.
@@ -34,6 +40,37 @@ pub struct PressConfig<T> {
     pub dt: T,
     /// Never command a position past x_d (default on; off reproduces Table 1 exactly).
     pub overshoot_guard: bool,
+    /// Where the press starts, x_0, m: the reference holds here if a fault comes before any
+    /// position was read (default x_d − (2.3 − 0.5) mm − 0.2 mm, the paper's nominal press).
+    pub x_start: T,
+    /// Planned first contact x_d − (thickness − gap), m (default −1.8 mm: 2.3 mm of mortar,
+    /// 0.5 mm gap).
+    pub x_contact: T,
+    /// Travel past `x_contact` with no reading above `f_activation` before the press stops
+    /// with `NoContact`, m; at most x_d − x_contact (default 0.5 mm).
+    pub contact_margin: T,
+    /// Largest plausible distance between the position read and the last reference, m
+    /// (default 0.05 mm: the paper's arm repeats to 0.02 mm; a stale frame is one tick's motion,
+    /// below 8 µm). Must exceed v_max δt.
+    pub tracking_tolerance: T,
+    /// Check every position against the last reference and move the reference by at most one
+    /// tick's motion (default on; off runs Eq. 22 as printed, x̃ = x_c + v_r δt).
+    pub tracking_guard: bool,
+    /// Range of the load cell, N: 98 % of it counts as saturated (default 200 N, an assumption:
+    /// the paper names its Hypersen HPS-FT060E cell and its 0.08 N resolution, not its range).
+    pub sensor_range: T,
+    /// The reading at rest before contact, N (default 0: the driver zeroes the cell).
+    pub f_zero: T,
+    /// Largest plausible distance of a reading from `f_zero` before contact, N (default 0.32 N:
+    /// four resolutions of the paper's cell); below `f_activation`.
+    pub zero_tolerance: T,
+    /// How long a load-cell fault (saturation, a bad zero, a lost force) must last before the
+    /// press stops, s (default 30 ms: three samples of a 100 Hz cell, so one bad sample is
+    /// bridged).
+    pub sensor_debounce: T,
+    /// Run the load-cell checks (default on; off presses on whatever the cell reads, as the
+    /// paper does).
+    pub sensor_guard: bool,
 }
 
 impl<T: Real> PressConfig<T> {
@@ -55,6 +92,16 @@ impl<T: Real> PressConfig<T> {
             f_abort: T::lit(20.0),
             dt: T::lit(1e-3),
             overshoot_guard: true,
+            x_start: T::lit(-PAPER_TRAVEL - 0.2e-3),
+            x_contact: T::lit(-PAPER_TRAVEL),
+            contact_margin: T::lit(0.5e-3),
+            tracking_tolerance: T::lit(0.05e-3),
+            tracking_guard: true,
+            sensor_range: T::lit(200.0),
+            f_zero: T::zero(),
+            zero_tolerance: T::lit(0.32),
+            sensor_debounce: T::lit(0.03),
+            sensor_guard: true,
         }
     }
 
@@ -172,8 +219,10 @@ fn below<T: Real>(
 
 impl<T: Real> PressParams<T> {
     /// Validates every field once: positive speeds, accelerations, forces and period;
-    /// v_creep <= v_min < v_max; v0 <= v_max; A_r <= A_m; f_activation < F_d < f_abort; and
-    /// v_creep <= A_m δt, so the last step from creep to rest stays within A_m.
+    /// v_creep <= v_min < v_max; v0 <= v_max; A_r <= A_m; f_activation < F_d < f_abort;
+    /// v_creep <= A_m δt, so the last step from creep to rest stays within A_m;
+    /// x_start <= x_contact < x_d; 0 < contact_margin <= x_d − x_contact; v_max δt <
+    /// tracking_tolerance; F_d below 98 % of sensor_range; 0 < zero_tolerance < f_activation.
     pub fn new(cfg: PressConfig<T>) -> Result<Self, ParamError> {
         if !cfg.x_d.is_finite() {
             return Err(ParamError::NonFinite("x_d"));
@@ -196,6 +245,53 @@ impl<T: Real> PressParams<T> {
         below("a_r", cfg.a_r, "a_m", cfg.a_m, true)?;
         below("f_activation", cfg.f_activation, "f_d", cfg.f_d, false)?;
         below("f_d", cfg.f_d, "f_abort", cfg.f_abort, false)?;
+        for (field, x) in [
+            ("x_start", cfg.x_start),
+            ("x_contact", cfg.x_contact),
+            ("f_zero", cfg.f_zero),
+        ] {
+            if !x.is_finite() {
+                return Err(ParamError::NonFinite(field));
+            }
+        }
+        below("x_start", cfg.x_start, "x_contact", cfg.x_contact, true)?;
+        below("x_contact", cfg.x_contact, "x_d", cfg.x_d, false)?;
+        positive("contact_margin", cfg.contact_margin)?;
+        below(
+            "contact_margin",
+            cfg.contact_margin,
+            "x_d - x_contact",
+            cfg.x_d - cfg.x_contact,
+            true,
+        )?;
+        positive("tracking_tolerance", cfg.tracking_tolerance)?;
+        below(
+            "v_max * dt",
+            cfg.v_max * cfg.dt,
+            "tracking_tolerance",
+            cfg.tracking_tolerance,
+            false,
+        )?;
+        positive("sensor_range", cfg.sensor_range)?;
+        let saturated = cfg.sensor_range * T::lit(SATURATION);
+        below("f_d", cfg.f_d, "98 % of sensor_range", saturated, false)?;
+        positive("zero_tolerance", cfg.zero_tolerance)?;
+        below(
+            "zero_tolerance",
+            cfg.zero_tolerance,
+            "f_activation",
+            cfg.f_activation,
+            false,
+        )?;
+        if !cfg.sensor_debounce.is_finite() {
+            return Err(ParamError::NonFinite("sensor_debounce"));
+        }
+        if !(cfg.sensor_debounce >= T::zero()) {
+            return Err(ParamError::NonPositive {
+                field: "sensor_debounce",
+                value: cfg.sensor_debounce.to_f64_lossless(),
+            });
+        }
         Ok(Self {
             cfg,
             inv_a_r: T::one() / cfg.a_r,
@@ -295,6 +391,45 @@ mod tests {
         assert!(matches!(
             rejects(|c| c.f_abort = 7.0),
             ParamError::MustBeBelow { field: "f_d", .. }
+        ));
+        assert_eq!(
+            rejects(|c| c.contact_margin = 2e-3),
+            ParamError::MustBeBelow {
+                field: "contact_margin",
+                value: 2e-3,
+                limit_field: "x_d - x_contact",
+                limit: 1.8e-3
+            }
+        );
+        assert!(matches!(
+            rejects(|c| c.tracking_tolerance = 5e-6),
+            ParamError::MustBeBelow {
+                field: "v_max * dt",
+                limit_field: "tracking_tolerance",
+                ..
+            }
+        ));
+        assert!(matches!(
+            rejects(|c| c.sensor_range = 8.0),
+            ParamError::MustBeBelow {
+                field: "f_d",
+                limit_field: "98 % of sensor_range",
+                ..
+            }
+        ));
+        assert!(matches!(
+            rejects(|c| c.x_start = -1e-3),
+            ParamError::MustBeBelow {
+                field: "x_start",
+                ..
+            }
+        ));
+        assert!(matches!(
+            rejects(|c| c.zero_tolerance = 0.6),
+            ParamError::MustBeBelow {
+                field: "zero_tolerance",
+                ..
+            }
         ));
         assert!(matches!(
             rejects(|c| c.v_creep = 0.15e-3),

@@ -206,9 +206,8 @@ pub fn run_press_at(
         cell.calibrate_zero(reading);
         plant.tick(&hold, 0.0, dt)?;
     }
+    // The brick starts at rest, as every strategy's initial state has it: it ramps to v0 at A_m.
     let mut state = strategy.initial_state();
-    // The brick starts at rest: the strategy ramps to v0 at A_m.
-    state.as_mut().v = 0.0;
     let mut trace = Vec::new();
     let (mut f_max, mut t, mut t_contact, mut t_end) = (0.0f64, 0.0, None, None);
     let mut a_cmd = 0.0;

@@ -123,6 +123,24 @@ pub struct Scenario {
     pub abort_n: f64,
     /// Never command past x_d (default on).
     pub overshoot_guard: bool,
+    /// Largest plausible distance between the position read and the last reference, mm
+    /// (default 0.05: the paper's arm repeats to 0.02 mm; one tick's motion is below 0.008).
+    pub tracking_tolerance_mm: f64,
+    /// Check every position against the last reference and move the reference by at most one
+    /// tick's motion (default on; off runs Eq. 22 as printed).
+    pub tracking_guard: bool,
+    /// Travel past the planned contact with no reading above the activation force before the
+    /// press stops with "no contact", mm (default: derived from the thinnest mortar the draw
+    /// allows; see scenarios/README.md).
+    pub contact_margin_mm: Option<f64>,
+    /// Range of the load cell, N; 98 % of it counts as saturated (default 200, assumed).
+    pub sensor_range_n: f64,
+    /// Largest plausible reading before contact, N (default 0.32: four resolutions).
+    pub zero_tolerance_n: f64,
+    /// How long a load-cell fault must last before the press stops, ms (default 30).
+    pub sensor_debounce_ms: f64,
+    /// Check the load cell for no contact, saturation, a bad zero and a lost force (default on).
+    pub sensor_guard: bool,
     /// Constant-velocity baseline speed, mm/s (paper 1, the contact speed).
     pub constant_speed_mm_s: f64,
     /// Width k_f of the adaptive strategy's tanh law, N (default 0.25; its estimate is smooth
@@ -195,6 +213,13 @@ impl Default for Scenario {
             creep_mm_s: p.v_creep / MM,
             abort_n: p.f_abort,
             overshoot_guard: p.overshoot_guard,
+            tracking_tolerance_mm: p.tracking_tolerance / MM,
+            tracking_guard: p.tracking_guard,
+            contact_margin_mm: None,
+            sensor_range_n: p.sensor_range,
+            zero_tolerance_n: p.zero_tolerance,
+            sensor_debounce_ms: p.sensor_debounce * 1e3,
+            sensor_guard: p.sensor_guard,
             constant_speed_mm_s: p.v0 / MM,
             adaptive_k_f_n: 0.25,
             adaptive_memory_s: 10.0,
@@ -470,6 +495,31 @@ impl Scenario {
             f_abort: range("abort_n", self.abort_n, FORCE_N, n)?,
             dt,
             overshoot_guard: self.overshoot_guard,
+            x_start: -(nominal - gap) - clearance,
+            x_contact: -(nominal - gap),
+            contact_margin: match self.contact_margin_mm {
+                Some(m) => range("contact_margin_mm", m, (1e-3, 20.0), mm)? * MM,
+                None => {
+                    self.default_contact_margin(&model, nominal, gap, thickness.min(), mismatch)
+                }
+            },
+            tracking_tolerance: range(
+                "tracking_tolerance_mm",
+                self.tracking_tolerance_mm,
+                (1e-4, 10.0),
+                mm,
+            )? * MM,
+            tracking_guard: self.tracking_guard,
+            sensor_range: range("sensor_range_n", self.sensor_range_n, FORCE_N, n)?,
+            f_zero: 0.0,
+            zero_tolerance: range("zero_tolerance_n", self.zero_tolerance_n, FORCE_N, n)?,
+            sensor_debounce: range(
+                "sensor_debounce_ms",
+                self.sensor_debounce_ms,
+                (0.0, 1e4),
+                " ms",
+            )? * 1e-3,
+            sensor_guard: self.sensor_guard,
         };
         PressLimits::new(press.v0, press.v_min, press.v_max, press.a_m)?;
         // Everything but F_d, which each press sets: validate with one F_d the rules allow.
@@ -584,6 +634,36 @@ impl Scenario {
             seed: self.seed,
             relaxation: Default::default(),
         })
+    }
+
+    /// The travel past the planned contact after which a press with no reading above the
+    /// activation force stops, m: how much later than planned the thinnest mortar the draw
+    /// allows is met, plus three times the penetration at which the softest mortar the
+    /// mismatch allows reaches the activation force at v0, plus the distance covered while a
+    /// reading crosses the load cell's filter, sample period and delay, plus 0.2 mm; at most
+    /// the travel to x_d.
+    fn default_contact_margin(
+        &self,
+        model: &Identified<f64>,
+        nominal: f64,
+        gap: f64,
+        thinnest: f64,
+        mismatch: f64,
+    ) -> f64 {
+        let v0 = self.v0_mm_s * MM;
+        let p_act = self.activation_n / ((model.a() * v0 + model.b()) * (1.0 - mismatch));
+        let per_s = |hz: f64| {
+            if hz.is_finite() && hz > 0.0 {
+                1.0 / hz
+            } else {
+                0.0
+            }
+        };
+        let latency = self.sensor_delay_ms.max(0.0) * 1e-3
+            + 2.0 * per_s(self.sensor_rate_hz)
+            + per_s(self.sensor_filter_hz);
+        let margin = (nominal - thinnest).max(0.0) + 3.0 * p_act + v0 * latency + 0.2e-3;
+        margin.min(nominal - gap)
     }
 
     /// This scenario with the keys of `overrides` replaced (values as in a scenario file), checked
