@@ -56,7 +56,7 @@ pub enum Command {
 /// Scenario overrides shared by every command; each sets the scenario key of the same name.
 #[derive(Args, Clone)]
 pub struct Common {
-    /// Scenario: a shipped one by name (paper, paper_experiment, realistic, faults) or a TOML
+    /// Scenario: a shipped one by name (paper, paper_experiment, realistic, faults, dead_cell) or a TOML
     /// file (keys in scenarios/README.md); flags override it. Default: the paper's simulation
     /// settings; for `campaign` and `sweep mismatch`, realistic.
     #[arg(long)]

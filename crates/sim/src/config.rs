@@ -157,6 +157,12 @@ pub enum FaultKind {
     Nan,
     /// A bias that grows linearly.
     Drift,
+    /// The reading stays at `magnitude` (0: unplugged, a broken cable, a cell that died).
+    Stuck,
+    /// The reading never exceeds `magnitude` (a range too small, an overloaded cell).
+    Saturate,
+    /// An offset of `magnitude` the zero calibration did not see (the cell was not zeroed).
+    Offset,
 }
 
 /// A load-cell fault in SI units.
@@ -166,9 +172,9 @@ pub struct SensorFault {
     pub kind: FaultKind,
     /// When it starts, s after the press starts.
     pub at: f64,
-    /// How long it lasts, s (dropout and drift).
+    /// How long it lasts, s (dropout, drift, stuck, saturate and offset).
     pub duration: f64,
-    /// Size: N for a spike, N/s for a drift.
+    /// Size: N for a spike, a stuck or saturated reading and an offset, N/s for a drift.
     pub magnitude: f64,
 }
 

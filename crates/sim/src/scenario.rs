@@ -296,7 +296,7 @@ pub const MAIN_JOB_SCENARIO: &str = "realistic";
 
 /// The shipped scenario files, by name (`--config realistic` reads `scenarios/realistic.toml`
 /// as it was built in).
-pub const SHIPPED: [(&str, &str); 4] = [
+pub const SHIPPED: [(&str, &str); 5] = [
     ("paper", include_str!("../../../scenarios/paper.toml")),
     (
         "paper_experiment",
@@ -307,10 +307,15 @@ pub const SHIPPED: [(&str, &str); 4] = [
         include_str!("../../../scenarios/realistic.toml"),
     ),
     ("faults", include_str!("../../../scenarios/faults.toml")),
+    (
+        "dead_cell",
+        include_str!("../../../scenarios/dead_cell.toml"),
+    ),
 ];
 
 impl Scenario {
-    /// A shipped scenario by name (`paper`, `paper_experiment`, `realistic`, `faults`).
+    /// A shipped scenario by name (`paper`, `paper_experiment`, `realistic`, `faults`,
+    /// `dead_cell`).
     pub fn named(name: &str) -> Result<Scenario, SimError> {
         let (_, text) =
             SHIPPED
@@ -319,7 +324,7 @@ impl Scenario {
                 .ok_or_else(|| SimError::UnknownName {
                     what: "scenario",
                     given: name.to_string(),
-                    known: "paper, paper_experiment, realistic, faults, or a TOML file",
+                    known: "paper, paper_experiment, realistic, faults, dead_cell, or a TOML file",
                 })?;
         Scenario::from_toml_str(text).map_err(|e| match e {
             SimError::Parse { reason, .. } => SimError::Parse {
@@ -524,7 +529,7 @@ impl Scenario {
         PressLimits::new(press.v0, press.v_min, press.v_max, press.a_m)?;
         // Everything but F_d, which each press sets: validate with one F_d the rules allow.
         PressParams::new(PressConfig {
-            f_d: 0.5 * (press.f_activation + press.f_abort),
+            f_d: 0.5 * (press.f_activation + press.f_abort.min(0.98 * press.sensor_range)),
             ..press
         })?;
         let constant_speed = range(

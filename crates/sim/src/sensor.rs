@@ -110,9 +110,14 @@ impl LoadCell {
         let mut out = held;
         for fault in &self.faults {
             let this_tick = t >= fault.at && t < fault.at + 1e-3 + 1e-12;
+            let active = t >= fault.at && t < fault.at + fault.duration.max(1e-9);
             match fault.kind {
                 FaultKind::Spike if this_tick => out = fault.magnitude,
                 FaultKind::Nan if this_tick => out = f64::NAN,
+                // The driver's output, after its zero: what the controller is handed.
+                FaultKind::Stuck if active => out = self.zero + fault.magnitude,
+                FaultKind::Saturate if active => out = out.min(self.zero + fault.magnitude),
+                FaultKind::Offset if active => out += fault.magnitude,
                 _ => {}
             }
         }

@@ -204,3 +204,61 @@ fn the_papers_100_hz_load_cell_still_reaches_the_force() {
         .summary;
     assert!((r.f_max_n - 8.0).abs() < 0.02 * 8.0, "{}", r.f_max_n);
 }
+
+#[test]
+fn a_faulty_load_cell_ends_in_its_named_fault_and_the_campaign_counts_it() {
+    use trowel_sim::config::FaultKind;
+    use trowel_sim::scenario::FaultSpec;
+    // The four cells of the load-cell safety issue, on the paper's axis press: dead from the
+    // start, saturating at 4 N (a 4 N cell asked for 3.5 N, which the mortar overshoots), a
+    // −5 N offset the zeroing missed, and dead after contact.
+    let cases = [
+        (FaultKind::Stuck, 0.0, 0.0, 200.0, 8.0, "no contact"),
+        (FaultKind::Saturate, 0.0, 4.0, 4.0, 3.5, "saturated"),
+        (FaultKind::Offset, 0.0, -5.0, 200.0, 8.0, "before contact"),
+        (FaultKind::Stuck, 0.5, 0.0, 200.0, 8.0, "fell to"),
+    ];
+    for (kind, at_s, magnitude_n, range_n, f_d, says) in cases {
+        for method in [
+            Method::Constant,
+            Method::Feedforward,
+            Method::Feedback,
+            Method::Adaptive,
+        ] {
+            let s = Scenario {
+                plant: PlantKind::Axis,
+                sensor_range_n: range_n,
+                faults: vec![FaultSpec {
+                    kind,
+                    at_s,
+                    duration_s: 3600.0,
+                    magnitude_n,
+                }],
+                ..Scenario::default()
+            }
+            .to_si()
+            .unwrap();
+            let r = run_press(&s, method, f_d, &brick(&s, 2.5), false)
+                .unwrap()
+                .summary;
+            assert!(!r.completed, "{kind:?} {method:?}");
+            assert_eq!(r.faults.len(), 1, "{kind:?} {method:?}: {:?}", r.faults);
+            assert!(
+                r.faults[0].contains(says),
+                "{kind:?} {method:?}: {:?}",
+                r.faults
+            );
+            assert_eq!(r.final_velocity_mm_s, 0.0, "{kind:?} {method:?}");
+        }
+    }
+    // A campaign on the shipped dead cell counts every press as faulted.
+    let dead = Scenario::named("dead_cell").unwrap().to_si().unwrap();
+    let spec = CampaignSpec {
+        methods: vec![Method::Feedback, Method::Adaptive],
+        forces_n: vec![8.0],
+        runs: 3,
+    };
+    for cell in run_campaign(&dead, &spec, false, &quiet).unwrap().cells {
+        assert_eq!(cell.faults, cell.runs, "{:?}", cell.method);
+    }
+}
