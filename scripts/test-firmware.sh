@@ -58,3 +58,14 @@ diff target/fig9_press.c.txt target/fig9_press.rust.txt ||
   { echo "the C example and the Rust run of the Fig. 9 press differ" >&2; exit 1; }
 cat target/fig9_press.c.txt
 echo "C example and Rust agree bit for bit"
+
+step "C ABI: the safety cases (first-tick stop, encoder glitch, four faulty load cells) against Rust"
+cargo build --release --locked -p trowel-c --bin safety_reference
+cc -Wall -Wextra -Werror -std=c11 -O2 -Ibindings/c/include bindings/c/examples/safety.c \
+  "$TARGET_DIR/release/libtrowel_c.a" -Wl,--gc-sections -lm -lpthread -ldl -o target/safety
+target/safety >target/safety.c.txt
+"$TARGET_DIR/release/safety_reference" >target/safety.rust.txt
+diff target/safety.c.txt target/safety.rust.txt ||
+  { echo "the C safety cases and their Rust run differ" >&2; exit 1; }
+cat target/safety.c.txt
+echo "C safety cases hold and agree with Rust bit for bit"

@@ -53,9 +53,9 @@ int main(void) {
     return 1;
   }
 
-  /* The axis press: the brick follows x_ref exactly; the mortar sees x - x_contact. */
+  /* The axis press from rest: the brick follows x_ref exactly; the mortar sees x - x_contact. */
   const double x_contact = cfg.x_d - (thickness - gap);
-  double x = x_contact - clearance, v = cfg.v0, f = 0.0, f_max = 0.0, p_prev = 0.0;
+  double x = x_contact - clearance, v = 0.0, f = 0.0, f_max = 0.0, p_prev = 0.0;
   const uint32_t max_ticks = (uint32_t)(max_time / cfg.dt);
   uint32_t ticks = 0;
   TrowelOutput out;

@@ -166,6 +166,7 @@ impl PressController {
         d.set_item("x_b", out.x_b)?;
         d.set_item("delta_x", out.delta_x)?;
         d.set_item("fault", out.fault.map(|f| f.to_string()))?;
+        d.set_item("fault_kind", out.fault.map(|f| f.name()))?;
         d.set_item("unreachable", out.unreachable.map(|u| (u.low, u.high)))?;
         Ok(d)
     }

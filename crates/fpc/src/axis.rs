@@ -12,7 +12,7 @@ pub struct AxisScenario<T> {
     pub thickness: T,
     /// Final joint gap the target position leaves, m.
     pub gap: T,
-    /// How far before contact the press starts, moving at v0, m.
+    /// How far before contact the press starts, at rest, m.
     pub clearance: T,
     /// Longest press before it is cut off, s.
     pub max_time: T,
@@ -90,12 +90,10 @@ where
     let cfg = strategy.params().config();
     let dt = cfg.dt;
     let x_contact = cfg.x_d - (scenario.thickness - scenario.gap);
+    // The brick starts at rest, as the strategy's initial state has it: it ramps to v0 at A_m.
     let mut state = strategy.initial_state();
-    // Fig. 9's press is handed over already approaching at v0. Nothing has been commanded yet,
-    // so a fault on the first tick still holds still.
-    state.as_mut().v = cfg.v0;
     plant.reset();
-    let (mut x, mut v, mut f) = (x_contact - scenario.clearance, cfg.v0, T::zero());
+    let (mut x, mut v, mut f) = (x_contact - scenario.clearance, T::zero(), T::zero());
     let (mut f_max, mut t, mut t_contact) = (T::zero(), T::zero(), None);
     let max_ticks = (scenario.max_time / dt)
         .to_f64_lossless()

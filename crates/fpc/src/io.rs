@@ -101,7 +101,8 @@ pub enum Fault {
         /// Distance travelled past the planned contact, m.
         depth: f64,
     },
-    /// The load cell read at or above 98 % of its range for longer than the debounce.
+    /// The load cell read at or above 98 % of its range for longer than the debounce (a cell
+    /// too small for F_d, or overloaded).
     SensorSaturated {
         /// Force read, N.
         force: f64,
@@ -124,6 +125,23 @@ pub enum Fault {
         /// Highest reading of the press, N.
         peak: f64,
     },
+}
+
+impl Fault {
+    /// The fault's name as logs, Python and reports write it (`tracking_error`, `no_contact`, …).
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::NonFinite(Signal::Position) => "non_finite_x",
+            Self::NonFinite(Signal::Force) => "non_finite_force",
+            Self::BadDt(_) => "bad_dt",
+            Self::OverForce { .. } => "over_force",
+            Self::TrackingError { .. } => "tracking_error",
+            Self::NoContact { .. } => "no_contact",
+            Self::SensorSaturated { .. } => "sensor_saturated",
+            Self::BadZero { .. } => "bad_zero",
+            Self::ForceLost { .. } => "force_lost",
+        }
+    }
 }
 
 impl fmt::Display for Fault {

@@ -222,7 +222,8 @@ impl<T: Real> PressParams<T> {
     /// v_creep <= v_min < v_max; v0 <= v_max; A_r <= A_m; f_activation < F_d < f_abort;
     /// v_creep <= A_m δt, so the last step from creep to rest stays within A_m;
     /// x_start <= x_contact < x_d; 0 < contact_margin <= x_d − x_contact; v_max δt <
-    /// tracking_tolerance; F_d below 98 % of sensor_range; 0 < zero_tolerance < f_activation.
+    /// tracking_tolerance; f_activation below 98 % of sensor_range; 0 < zero_tolerance <
+    /// f_activation.
     pub fn new(cfg: PressConfig<T>) -> Result<Self, ParamError> {
         if !cfg.x_d.is_finite() {
             return Err(ParamError::NonFinite("x_d"));
@@ -274,7 +275,14 @@ impl<T: Real> PressParams<T> {
         )?;
         positive("sensor_range", cfg.sensor_range)?;
         let saturated = cfg.sensor_range * T::lit(SATURATION);
-        below("f_d", cfg.f_d, "98 % of sensor_range", saturated, false)?;
+        // F_d above the range is left to the saturation check: the press stops with it.
+        below(
+            "f_activation",
+            cfg.f_activation,
+            "98 % of sensor_range",
+            saturated,
+            false,
+        )?;
         positive("zero_tolerance", cfg.zero_tolerance)?;
         below(
             "zero_tolerance",
@@ -410,9 +418,9 @@ mod tests {
             }
         ));
         assert!(matches!(
-            rejects(|c| c.sensor_range = 8.0),
+            rejects(|c| c.sensor_range = 0.5),
             ParamError::MustBeBelow {
-                field: "f_d",
+                field: "f_activation",
                 limit_field: "98 % of sensor_range",
                 ..
             }

@@ -59,9 +59,18 @@ fn the_reported_range_matches_an_independent_reachability() {
         .unreachable
         .expect("9.6 N at 2.3 mm is above the range left at activation");
     let m = Identified::<f64>::paper();
-    // The first tick at which F > 0.5 N: F grows by 3.555 N/mm · 1 µm per tick.
-    let ticks = (0.5f64 / (3.555e3 * 1e-6)).floor() + 1.0;
-    let p_act = ticks * 1e-6;
+    // The press starts at rest 0.2 mm above contact and ramps to 1 mm/s at A_m (0.1 mm/s a
+    // tick); the first tick at which F > 0.5 N, with F growing by (a v + b) dp.
+    let (mut x, mut v, mut f, mut p_act) = (-0.2e-3f64, 0.0f64, 0.0f64, 0.0f64);
+    while f <= 0.5 {
+        v = (v + 0.1 * 1e-3).min(1e-3);
+        let x_new = x + v * 1e-3;
+        if x_new > 0.0 {
+            f += (3.05e5 * v + 3.25e3) * (x_new - x.max(0.0));
+            p_act = x_new;
+        }
+        x = x_new;
+    }
     let f_act = m.force(p_act, 1e-3);
     let travel = Travel::mid_press(p_act, 1.8e-3 - p_act, f_act).unwrap();
     let r = reachability(&m, &PressLimits::paper(), &travel).unwrap();

@@ -59,7 +59,6 @@ fn four_rows<T: Real>() {
                 "saturates at 4 N",
                 PressConfig {
                     sensor_range: T::lit(4.0),
-                    f_d: T::lit(3.5),
                     ..PressConfig::paper()
                 },
                 Box::new(|_, f: f64| f.min(4.0)),
@@ -181,11 +180,11 @@ proptest! {
         let read = move |k: usize, f: f64| (f + noise[k % n]).min(range);
         let mut run = Run { above: 0.2e-3, mortar: Mortar::new(2.5e-3, (scale, scale)), read };
         let (stage, fault) = if single {
-            let cfg = PressConfig { sensor_range: range as f32, f_d: 3.5, ..PressConfig::paper() };
+            let cfg = PressConfig { sensor_range: range as f32, ..PressConfig::paper() };
             let o = ended(&with_strategy::<f32, _>(which, cfg, &mut run));
             (o.stage, o.fault)
         } else {
-            let cfg = PressConfig { sensor_range: range, f_d: 3.5, ..PressConfig::paper() };
+            let cfg = PressConfig { sensor_range: range, ..PressConfig::paper() };
             let o = ended(&with_strategy::<f64, _>(which, cfg, &mut run));
             (o.stage, o.fault)
         };

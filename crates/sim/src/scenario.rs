@@ -529,7 +529,7 @@ impl Scenario {
         PressLimits::new(press.v0, press.v_min, press.v_max, press.a_m)?;
         // Everything but F_d, which each press sets: validate with one F_d the rules allow.
         PressParams::new(PressConfig {
-            f_d: 0.5 * (press.f_activation + press.f_abort.min(0.98 * press.sensor_range)),
+            f_d: 0.5 * (press.f_activation + press.f_abort),
             ..press
         })?;
         let constant_speed = range(

@@ -210,11 +210,11 @@ fn a_faulty_load_cell_ends_in_its_named_fault_and_the_campaign_counts_it() {
     use trowel_sim::config::FaultKind;
     use trowel_sim::scenario::FaultSpec;
     // The four cells of the load-cell safety issue, on the paper's axis press: dead from the
-    // start, saturating at 4 N (a 4 N cell asked for 3.5 N, which the mortar overshoots), a
-    // −5 N offset the zeroing missed, and dead after contact.
+    // start, saturating at 4 N (a 4 N cell asked for 8 N), a −5 N offset the zeroing missed,
+    // and dead after contact.
     let cases = [
         (FaultKind::Stuck, 0.0, 0.0, 200.0, 8.0, "no contact"),
-        (FaultKind::Saturate, 0.0, 4.0, 4.0, 3.5, "saturated"),
+        (FaultKind::Saturate, 0.0, 4.0, 4.0, 8.0, "saturated"),
         (FaultKind::Offset, 0.0, -5.0, 200.0, 8.0, "before contact"),
         (FaultKind::Stuck, 0.5, 0.0, 200.0, 8.0, "fell to"),
     ];

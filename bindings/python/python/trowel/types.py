@@ -12,7 +12,7 @@ import numpy as np
 import numpy.typing as npt
 
 __all__ = [
-    "Method", "Plant", "Stage", "IdentificationMethod", "PressSummary", "PressRun", "StepOutput",
+    "Method", "Plant", "Stage", "FaultKind", "IdentificationMethod", "PressSummary", "PressRun", "StepOutput",
     "CellStats", "CampaignPress", "CampaignResult", "BaseParameters", "Excitation", "Identification",
 ]
 
@@ -24,6 +24,11 @@ Method = Literal["constant", "feedforward", "feedback", "adaptive"]
 Plant = Literal["axis", "arm"]
 #: Where a press is after a tick.
 Stage = Literal["approach", "playback", "case1", "case2", "done", "safe_stop"]
+#: The fault that stopped a press (`StepOutput.fault_kind`; `fault` says it in words).
+FaultKind = Literal[
+    "non_finite_x", "non_finite_force", "bad_dt", "over_force", "tracking_error", "no_contact",
+    "sensor_saturated", "bad_zero", "force_lost",
+]
 #: How `Robot.identify` fits.
 IdentificationMethod = Literal["least_squares", "physically_consistent"]
 
@@ -68,6 +73,7 @@ class StepOutput(TypedDict):
     x_b: Optional[float]
     delta_x: float
     fault: Optional[str]
+    fault_kind: Optional[FaultKind]
     unreachable: Optional[Tuple[float, float]]
 
 

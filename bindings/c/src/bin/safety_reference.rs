@@ -1,0 +1,138 @@
+//! The Rust side of the C safety test: the cases of `examples/safety.c` through `trowel_fpc`
+//! directly, printed in its format, so `scripts/test-firmware.sh` can compare the two outputs
+//! byte for byte (`cargo run -p trowel-c --bin safety_reference`).
+
+use trowel_fpc::{
+    ConstantVelocity, Fault, Feedback, FeedforwardPlayback, Measurement, Output, PressConfig,
+    PressParams, PressStrategy, Signal, Stage,
+};
+use trowel_mortar::Identified;
+
+/// The C ABI's fault and stage numbers (`TrowelFault`, `TrowelStage`).
+fn codes(o: &Output<f64>) -> (i32, i32) {
+    let fault = match o.fault {
+        None => 0,
+        Some(Fault::NonFinite(Signal::Position)) => 1,
+        Some(Fault::NonFinite(Signal::Force)) => 2,
+        Some(Fault::BadDt(_)) => 3,
+        Some(Fault::OverForce { .. }) => 4,
+        Some(Fault::TrackingError { .. }) => 5,
+        Some(Fault::NoContact { .. }) => 6,
+        Some(Fault::SensorSaturated { .. }) => 7,
+        Some(Fault::BadZero { .. }) => 8,
+        Some(Fault::ForceLost { .. }) => 9,
+    };
+    let stage = match o.stage {
+        Stage::Approach => 0,
+        Stage::Playback => 1,
+        Stage::Regulating(trowel_fpc::Case::Case1) => 2,
+        Stage::Regulating(trowel_fpc::Case::Case2) => 3,
+        Stage::Done => 4,
+        Stage::SafeStop => 5,
+    };
+    (fault, stage)
+}
+
+fn print(strategy: &str, name: &str, o: &Output<f64>) {
+    let (fault, stage) = codes(o);
+    println!(
+        "{strategy} {name} x_ref 0x{:016x} v_ref 0x{:016x} fault {fault} stage {stage}",
+        o.command.x_ref.to_bits(),
+        o.command.v_ref.to_bits()
+    );
+}
+
+/// What a faulty cell reads of the true force f, as in the C test.
+fn read(row: usize, f: f64) -> f64 {
+    match row {
+        0 => 0.0,
+        1 => f.min(4.0),
+        2 => f - 5.0,
+        _ => {
+            if f < 3.4e3 * 0.3e-3 {
+                f
+            } else {
+                0.0
+            }
+        }
+    }
+}
+
+fn cases<S: PressStrategy<f64>>(name: &str, build: &dyn Fn(PressConfig<f64>) -> S) {
+    let x_start = -(2.3e-3 - 0.5e-3) - 0.2e-3;
+    let x_contact = -(2.3e-3 - 0.5e-3);
+    let cfg = PressConfig::<f64>::paper();
+    let step = |s: &S, st: &mut S::State, x: f64, f_c: f64, dt: f64| {
+        s.step(st, &Measurement { x, f_c, dt })
+    };
+
+    let s = build(cfg);
+    let mut st = s.initial_state();
+    print(
+        name,
+        "first_tick_bad_dt",
+        &step(&s, &mut st, -2e-3, 0.0, 0.0),
+    );
+
+    let mut st = s.initial_state();
+    let mut o = step(&s, &mut st, f64::NAN, 0.0, cfg.dt);
+    for _ in 0..5 {
+        o = step(&s, &mut st, -1e-3, 0.0, cfg.dt);
+    }
+    print(name, "first_tick_nan_x", &o);
+
+    let mut st = s.initial_state();
+    let mut x = x_start;
+    for _ in 0..100 {
+        x = step(&s, &mut st, x, 0.0, cfg.dt).command.x_ref;
+    }
+    step(&s, &mut st, x + 1e-3, 0.0, cfg.dt);
+    print(name, "glitch", &step(&s, &mut st, x - 1e-3, 0.0, cfg.dt));
+
+    let rows = [
+        "stuck_at_0",
+        "saturates_at_4_n",
+        "offset_minus_5_n",
+        "dies_after_contact",
+    ];
+    for (row, row_name) in rows.iter().enumerate() {
+        let c = if row == 1 {
+            PressConfig {
+                sensor_range: 4.0,
+                ..cfg
+            }
+        } else {
+            cfg
+        };
+        let s = build(c);
+        let mut st = s.initial_state();
+        let mut x = x_contact - 0.4e-3;
+        let mut last = None;
+        for _ in 0..40_000 {
+            let f = if x > x_contact {
+                3.4e3 * (x - x_contact)
+            } else {
+                0.0
+            };
+            let o = step(&s, &mut st, x, read(row, f), c.dt);
+            x = o.command.x_ref;
+            last = Some(o);
+            if matches!(o.stage, Stage::Done | Stage::SafeStop) && o.command.v_ref == 0.0 {
+                break;
+            }
+        }
+        print(name, row_name, &last.expect("at least one tick"));
+    }
+}
+
+fn main() {
+    let params = |c| PressParams::new(c).expect("the paper's settings are valid");
+    let model = Identified::<f64>::paper();
+    cases("constant", &|c: PressConfig<f64>| {
+        ConstantVelocity::new(params(c), c.v0).expect("v0 is a valid speed")
+    });
+    cases("feedforward", &|c| {
+        FeedforwardPlayback::new(params(c), &model, 2.3e-3, 0.5e-3).expect("the nominal plan")
+    });
+    cases("feedback", &|c| Feedback::new(params(c), model));
+}
