@@ -4,10 +4,13 @@
 # 1. the firmware (embedded/): fmt, clippy for thumbv7em and for the host reference, the
 #    portable library's unit tests, then scripts/firmware.sh --check under QEMU with a timeout
 #    (firmware and host f32 presses bit for bit, timer calibration, worst step <= 1500
-#    instructions, flash < 32 KiB, stack < 2 KiB), the adaptive strategy's press bit for bit too;
+#    instructions, flash < 32 KiB, stack < 2 KiB), the adaptive strategy's press bit for bit too,
+#    and the safety cases (first-tick stop, encoder glitch, four faulty load cells, 1000 hostile
+#    sequences) checked on the board for every strategy, their commands bit for bit the host's;
 # 2. the C ABI (bindings/c): the staticlib built with `no-panic` (the link of the C example
 #    fails if any entry point can unwind), the C example compiled with the system cc and
-#    compared byte for byte with the Rust run of the same press.
+#    compared byte for byte with the Rust run of the same press, and the C safety cases
+#    (examples/safety.c), which check themselves and are compared byte for byte with Rust.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -46,6 +49,12 @@ a = json.load(open(sys.argv[1])).get("adaptive")
 sys.exit("adaptive: missing from the firmware run" if a is None else
          None if a.get("bit_identical") is True else "adaptive: firmware and host f32 differ")' target/firmware.json
 echo "adaptive: firmware and host f32 agree bit for bit"
+python3 -c 'import json, sys
+s = json.load(open(sys.argv[1])).get("safety") or {}
+bad = [n for n in ("constant", "feedforward", "feedback", "adaptive")
+       if not (s.get(n, {}).get("bit_identical") and s[n].get("broken") == 0)]
+sys.exit("safety cases failed or missing on the firmware: " + ", ".join(bad) if bad else None)' target/firmware.json
+echo "safety cases: every guarantee held on the firmware, commands bit for bit the host's"
 
 step "C ABI: staticlib with no-panic, the C example (cc -Wall -Wextra -Werror -std=c11) against Rust"
 cargo build --release --locked -p trowel-c --features no-panic --lib --bin fig9_reference

@@ -16,7 +16,7 @@ use std::process::ExitCode;
 use trowel_firmware::measure::{Measure, HOSTILE_INPUTS};
 use trowel_firmware::press::{F_D_N, THICKNESS_MM};
 use trowel_firmware::report::StrategyReport;
-use trowel_firmware::{fig9_strategies, Class, NoCounter};
+use trowel_firmware::{fig9_strategies, Class, NoCounter, MAX_STRATEGIES};
 
 /// The board's core clock, Hz (STM32F405 at its rated maximum, as QEMU's netduinoplus2 sets it).
 const F_CPU_HZ: f64 = 168e6;
@@ -421,6 +421,49 @@ fn run() -> Result<bool, String> {
         ));
     }
 
+    // The safety cases: the firmware's commands equal the host's (digest), every guarantee
+    // held on the board, and each case ended in its fault.
+    let mut host_safety = [trowel_firmware::safety::SafetyRecord::default(); MAX_STRATEGIES];
+    trowel_firmware::safety::run(&mut host_safety)
+        .map_err(|e| format!("safety parameters rejected: {e}"))?;
+    let mut safety = Vec::new();
+    for (h, hs) in host.iter().zip(host_safety.iter()) {
+        let n = h.press.name;
+        let digest = fw.uint(&format!("{n}.safety.digest"))?;
+        let broken = fw.uint(&format!("{n}.safety.broken"))?;
+        let ticks = fw.uint(&format!("{n}.safety.ticks"))?;
+        let identical = digest == hs.digest && ticks == u64::from(hs.ticks);
+        if !identical {
+            failures.push(format!(
+                "{n} safety: firmware commands (digest {digest:#x}, {ticks} ticks) differ from the host's ({:#x}, {} ticks)",
+                hs.digest, hs.ticks
+            ));
+        }
+        if broken != 0 || hs.broken != 0 {
+            failures.push(format!(
+                "{n} safety: {broken} guarantees broken on the firmware, {} on the host",
+                hs.broken
+            ));
+        }
+        let mut cases = Vec::new();
+        for (case, want) in trowel_firmware::safety::CASES
+            .iter()
+            .zip(trowel_firmware::safety::EXPECTED)
+        {
+            let got = fw.uint(&format!("{n}.safety.{case}"))?;
+            if got != u64::from(want) {
+                failures.push(format!(
+                    "{n} safety: {case} ended in fault {got}, expected {want}"
+                ));
+            }
+            cases.push(format!("\"{case}\": {got}"));
+        }
+        safety.push(format!(
+            "\"{n}\": {{\"bit_identical\": {identical}, \"broken\": {broken}, \"ticks\": {ticks}, \"digest\": \"{digest:#018x}\", \"fault_codes\": {{{}}}}}",
+            cases.join(", ")
+        ));
+    }
+
     // The feedback controller: the issue's figures.
     let fb = "feedback";
     let f_max = fw.float(&format!("{fb}.press.f_max"))?;
@@ -529,7 +572,7 @@ fn run() -> Result<bool, String> {
 \"cycles_168mhz\": {{{}}}, \"kernels_instructions\": {{{}}}, \
 \"flash_bytes\": {}, \"flash\": {{\"control_image\": {}, \"measurement_image\": {}}}, \
 \"stack_bytes\": {stack_max}, \"stack\": {{\"feedback_press\": {}, \"feedback_hostile\": {}, \"painted\": {}}}, \
-\"strategies\": {{{}}}, \"adaptive\": {adaptive}, \
+\"strategies\": {{{}}}, \"adaptive\": {adaptive}, \"safety\": {{{}}}, \
 \"calibration\": {{\"ticks_per_1024_instructions\": {cal_ticks}, \"expected\": {expected_ticks:.1}, \"nop_check_256\": {nop_check}}}, \
 \"checks_failed\": {}}}",
         press_json(f_max, err, ticks),
@@ -551,6 +594,7 @@ fn run() -> Result<bool, String> {
         stack[1],
         fw.uint(&format!("{fb}.stack.painted"))?,
         strategies.join(", "),
+        safety.join(", "),
         failures.len(),
         shift = args.shift,
     );

@@ -19,6 +19,7 @@ pub mod hostile;
 pub mod measure;
 pub mod press;
 pub mod report;
+pub mod safety;
 
 pub use classes::{Class, Probe};
 pub use count::{Counter, NoCounter};

@@ -223,6 +223,10 @@ fn run() -> bool {
         error(&mut out, "the Fig. 9 press parameters were rejected");
         return false;
     }
+    if trowel_firmware::safety::run(&mut measure.report.safety).is_err() {
+        error(&mut out, "the safety cases' parameters were rejected");
+        return false;
+    }
     measure.report.calibration = board.calibration;
     measure.report.kernels = kernels(&board);
     measure.report.encode(&mut out);

@@ -51,7 +51,25 @@ pub trait StrategyVisitor {
 /// `adaptive` feature, the adaptive controller (the same regulator on an online mortar
 /// estimate, started from the identified model).
 pub fn fig9_strategies<V: StrategyVisitor>(visitor: &mut V) -> Result<(), ParamError> {
-    let params = params()?;
+    strategies(params()?, visitor)
+}
+
+/// The paper's settings with a 4 N load cell (`sensor_range`): the safety case of a cell too
+/// small for F_d, which must end in `SensorSaturated`.
+pub fn saturating_params() -> Result<PressParams<f32>, ParamError> {
+    let cfg = PressConfig {
+        f_d: f32::lit(F_D_N),
+        sensor_range: f32::lit(4.0),
+        ..PressConfig::paper()
+    };
+    PressParams::new(black_box(cfg))
+}
+
+/// The strategies of [`fig9_strategies`] on `params`, handed to `visitor` in report order.
+pub fn strategies<V: StrategyVisitor>(
+    params: PressParams<f32>,
+    visitor: &mut V,
+) -> Result<(), ParamError> {
     let mortar = Identified::<f32>::paper();
     let nominal = AxisScenario::<f32>::paper();
     visitor.visit("constant", &ConstantVelocity::at_v0(params));

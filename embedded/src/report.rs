@@ -80,6 +80,8 @@ pub struct Report {
     pub calibration: Calibration,
     /// The float kernels the step calls.
     pub kernels: crate::measure::Kernels,
+    /// The safety cases, per strategy in the order of `strategies`.
+    pub safety: [crate::safety::SafetyRecord; MAX_STRATEGIES],
 }
 
 /// Decimal digits of `n`, most significant first, in `buf`; returns the used tail.
@@ -144,7 +146,7 @@ impl Report {
         sink.write(HEADER.as_bytes());
         sink.write(b"\n");
         let mut l = Lines(sink);
-        for s in self.strategies.iter().flatten() {
+        for (i, s) in self.strategies.iter().flatten().enumerate() {
             let (n, p) = (s.press.name, &s.press);
             l.float(&[n, "press", "f_max"], p.f_max);
             l.float(&[n, "press", "position_error"], p.position_error);
@@ -176,6 +178,14 @@ impl Report {
                 {
                     l.uint(&[n, "hostile", "draws", class.name()], (*k).into());
                     l.uint(&[n, "hostile", "max", class.name()], (*mx).into());
+                }
+            }
+            if let Some(r) = self.safety.get(i) {
+                l.uint(&[n, "safety", "digest"], r.digest);
+                l.uint(&[n, "safety", "broken"], r.broken.into());
+                l.uint(&[n, "safety", "ticks"], r.ticks.into());
+                for (case, f) in crate::safety::CASES.iter().zip(r.faults.iter()) {
+                    l.uint(&[n, "safety", case], crate::safety::fault_code(*f).into());
                 }
             }
             l.uint(&[n, "stack", "press"], s.stack.press.into());
