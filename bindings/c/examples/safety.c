@@ -1,5 +1,5 @@
 /* The safety guarantees through the C ABI, for each strategy it offers (constant, feedforward,
- * feedback): a fault on the first tick holds still, a one-tick encoder glitch is reported and
+ * feedback, adaptive): a fault on the first tick holds still, a one-tick encoder glitch is reported and
  * held, and a dead, saturated, unzeroed or lost load cell ends in its named fault. The program
  * checks each guarantee itself (exit 1 on the first broken one) and prints every case's last
  * command and fault; scripts/test-firmware.sh compares that output byte for byte with the Rust
@@ -17,7 +17,7 @@ static uint64_t bits(double x) {
   return u;
 }
 
-static const char *const NAMES[3] = {"constant", "feedforward", "feedback"};
+static const char *const NAMES[4] = {"constant", "feedforward", "feedback", "adaptive"};
 static int failures = 0;
 
 static void expect(int ok, const char *strategy, const char *what) {
@@ -43,8 +43,12 @@ static int build(int which, const TrowelPressConfig *cfg, TrowelController *ctrl
     s = trowel_controller_constant(&params, cfg->v0, ctrl, &err);
   } else if (which == 1) {
     s = trowel_controller_feedforward(&params, &mortar, 2.3e-3, 0.5e-3, ctrl, &err);
-  } else {
+  } else if (which == 2) {
     s = trowel_controller_feedback(&params, &mortar, ctrl, &err);
+  } else {
+    TrowelAdaptiveConfig adaptive;
+    trowel_adaptive_config_for_period(cfg->dt, &adaptive);
+    s = trowel_controller_adaptive(&params, &mortar, &adaptive, ctrl, &err);
   }
   return s != TROWEL_STATUS_OK || trowel_controller_initial_state(ctrl, state) != TROWEL_STATUS_OK;
 }
@@ -73,7 +77,7 @@ int main(void) {
   const char *rows[4] = {"stuck_at_0", "saturates_at_4_n", "offset_minus_5_n", "dies_after_contact"};
   const TrowelFault row_fault[4] = {TROWEL_FAULT_NO_CONTACT, TROWEL_FAULT_SENSOR_SATURATED,
                                     TROWEL_FAULT_BAD_ZERO, TROWEL_FAULT_FORCE_LOST};
-  for (int which = 0; which < 3; which++) {
+  for (int which = 0; which < 4; which++) {
     const char *n = NAMES[which];
     TrowelPressConfig cfg;
     TrowelController ctrl;

@@ -12,10 +12,10 @@
 #define TROWEL_PARAMS_WORDS 24
 
 // Size of [`TrowelController`] in 64-bit words.
-#define TROWEL_CONTROLLER_WORDS 64
+#define TROWEL_CONTROLLER_WORDS 128
 
-// Size of [`TrowelState`] in 64-bit words.
-#define TROWEL_STATE_WORDS 32
+// Size of [`TrowelState`] in 64-bit words (the adaptive strategy's estimator included).
+#define TROWEL_STATE_WORDS 160
 
 // Bytes of a field name in [`TrowelError`], including the terminating NUL.
 #define TROWEL_FIELD_LEN 32
@@ -26,7 +26,8 @@ typedef enum TrowelStatus {
   TROWEL_STATUS_OK = 0,
   // A required pointer was NULL.
   TROWEL_STATUS_NULL_ARGUMENT,
-  // Opaque storage that no constructor has filled (or of another kind).
+  // Opaque storage that no constructor has filled (or of another kind), or a state made by
+  // a controller of another strategy.
   TROWEL_STATUS_UNINITIALIZED,
   // An input was NaN or infinite (`field`).
   TROWEL_STATUS_NON_FINITE,
@@ -202,6 +203,39 @@ typedef struct TrowelParams {
   uint64_t opaque[TROWEL_PARAMS_WORDS];
 } TrowelParams;
 
+// How the adaptive strategy learns and what it is told about its load cell (SI units);
+// defaults from [`trowel_adaptive_config_for_period`].
+typedef struct TrowelAdaptiveConfig {
+  // Memory of the estimator, s (10 s).
+  double memory;
+  // Relative standard deviation of the prior a and b (0.3).
+  double prior_spread;
+  // a and b stay within [prior / bound, prior · bound] (3).
+  double bound;
+  // Relaxation time τ of the mortar batch from a hold test, s (0: none).
+  double relaxation_time;
+  // Share ρ of the elastic stiffness that never relaxes (1).
+  double relaxation_equilibrium;
+  // Width k_f of its tanh law, N (0: the press configuration's).
+  double k_f;
+  // Standard deviation of a reading, N (0.05 N).
+  double noise;
+  // Outlier gate, in standard deviations of the prediction (6).
+  double outlier_gate;
+  // Least motion between two updates, m (1 µm).
+  double min_excitation;
+  // Transport delay of the reading, s (0), at most 15 control periods.
+  double sensor_delay;
+  // Cut-off of the load cell's anti-aliasing filter, Hz (0: none).
+  double sensor_filter_hz;
+  // Sample rate of the load cell, Hz (the control rate).
+  double sensor_rate_hz;
+  // Time after activation before samples are learned from, s (20 ms).
+  double settle;
+  // How long a reading must stay past the activation or abort threshold, s (2 ms).
+  double debounce;
+} TrowelAdaptiveConfig;
+
 // A press strategy with its parameters, opaque (caller-allocated; fill with one of the
 // `trowel_controller_*` constructors).
 typedef struct TrowelController {
@@ -337,6 +371,26 @@ enum TrowelStatus trowel_params_new(const struct TrowelPressConfig *cfg,
                                     struct TrowelParams *out,
                                     struct TrowelError *err);
 
+// Writes the adaptive strategy's defaults for a load cell read every control period `dt` (s)
+// with no filter or delay to `out`.
+//
+// # Safety
+// `out` is NULL or valid for writes and aligned.
+enum TrowelStatus trowel_adaptive_config_for_period(double dt, struct TrowelAdaptiveConfig *out);
+
+// The adaptive controller: the regulator of Table 1 on an online estimate of the mortar under
+// this brick, started from `mortar` (the identified prior) and told of its load cell by
+// `cfg`. Its state ([`trowel_controller_initial_state`]) carries the estimator.
+//
+// # Safety
+// `params`, `mortar` and `cfg` are NULL or valid for reads; `out` and `err` NULL or valid for
+// writes; all aligned.
+enum TrowelStatus trowel_controller_adaptive(const struct TrowelParams *params,
+                                             const struct TrowelMortar *mortar,
+                                             const struct TrowelAdaptiveConfig *cfg,
+                                             struct TrowelController *out,
+                                             struct TrowelError *err);
+
 // The force-position feedback controller (Sec. 2.3, Table 1, Eq. 13-22): approach at v0;
 // above the activation force, every tick estimates F_hat (Eq. 18) over Case 1 (cruise, brake
 // at A_r) or Case 2 (brake at A_0, Eq. 21) and regulates with the tanh law.
@@ -373,7 +427,8 @@ enum TrowelStatus trowel_controller_constant(const struct TrowelParams *params,
                                              struct TrowelController *out,
                                              struct TrowelError *err);
 
-// Writes the state before the first tick (approaching at v0, not in contact) to `out`.
+// Writes the state before the first tick (at rest, nothing commanded, not in contact) to
+// `out`: the state of the strategy `ctrl` was built as.
 //
 // # Safety
 // `ctrl` is NULL or valid for reads; `out` NULL or valid for writes; both aligned.

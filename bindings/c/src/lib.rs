@@ -28,8 +28,9 @@
 use core::ffi::c_char;
 use core::mem::{align_of, size_of};
 use trowel_fpc::{
-    Case, ConstantVelocity, Fault, Feedback, FeedforwardPlayback, Measurement, Output, ParamError,
-    PressConfig, PressParams, PressState, PressStrategy, Signal, Stage,
+    Adaptive, AdaptiveConfig, AdaptiveState, Case, ConstantVelocity, Fault, Feedback,
+    FeedforwardPlayback, Measurement, Output, ParamError, PressConfig, PressParams, PressState,
+    PressStrategy, Signal, Stage,
 };
 use trowel_mortar::{Identified, ModelError};
 use trowel_profile::{PressLimits, ProfileError, Travel};
@@ -40,9 +41,9 @@ use no_panic::no_panic;
 /// Size of [`TrowelParams`] in 64-bit words.
 pub const TROWEL_PARAMS_WORDS: usize = 24;
 /// Size of [`TrowelController`] in 64-bit words.
-pub const TROWEL_CONTROLLER_WORDS: usize = 64;
-/// Size of [`TrowelState`] in 64-bit words.
-pub const TROWEL_STATE_WORDS: usize = 32;
+pub const TROWEL_CONTROLLER_WORDS: usize = 128;
+/// Size of [`TrowelState`] in 64-bit words (the adaptive strategy's estimator included).
+pub const TROWEL_STATE_WORDS: usize = 160;
 /// Bytes of a field name in [`TrowelError`], including the terminating NUL.
 pub const TROWEL_FIELD_LEN: usize = 32;
 
@@ -54,7 +55,8 @@ pub enum TrowelStatus {
     Ok = 0,
     /// A required pointer was NULL.
     NullArgument,
-    /// Opaque storage that no constructor has filled (or of another kind).
+    /// Opaque storage that no constructor has filled (or of another kind), or a state made by
+    /// a controller of another strategy.
     Uninitialized,
     /// An input was NaN or infinite (`field`).
     NonFinite,
@@ -345,24 +347,40 @@ enum Controller {
     Constant(ConstantVelocity<f64>),
     Feedforward(FeedforwardPlayback<f64>),
     Feedback(Feedback<f64, Identified<f64>>),
+    Adaptive(Adaptive<f64>),
+}
+
+/// What [`TrowelState`] holds: the press state every strategy has, or the adaptive strategy's,
+/// which carries its estimator too.
+// It lives in the caller's fixed-size storage, sized for the larger variant: boxing is neither
+// possible (no allocation) nor wanted.
+#[allow(clippy::large_enum_variant)]
+#[derive(Clone, Copy)]
+enum ControllerState {
+    Press(PressState<f64>),
+    Adaptive(AdaptiveState<f64>),
 }
 
 impl Controller {
     // A `match` per call rather than `dyn`: static calls let the optimiser see (and the
-    // `no-panic` build prove) that no path unwinds.
-    fn step(&self, state: &mut PressState<f64>, m: &Measurement<f64>) -> Output<f64> {
-        match self {
-            Controller::Constant(s) => s.step(state, m),
-            Controller::Feedforward(s) => s.step(state, m),
-            Controller::Feedback(s) => s.step(state, m),
+    // `no-panic` build prove) that no path unwinds. `None` when the state is another
+    // strategy's.
+    fn step(&self, state: &mut ControllerState, m: &Measurement<f64>) -> Option<Output<f64>> {
+        match (self, state) {
+            (Controller::Constant(s), ControllerState::Press(st)) => Some(s.step(st, m)),
+            (Controller::Feedforward(s), ControllerState::Press(st)) => Some(s.step(st, m)),
+            (Controller::Feedback(s), ControllerState::Press(st)) => Some(s.step(st, m)),
+            (Controller::Adaptive(s), ControllerState::Adaptive(st)) => Some(s.step(st, m)),
+            _ => None,
         }
     }
 
-    fn initial_state(&self) -> PressState<f64> {
+    fn initial_state(&self) -> ControllerState {
         match self {
-            Controller::Constant(s) => s.initial_state(),
-            Controller::Feedforward(s) => s.initial_state(),
-            Controller::Feedback(s) => s.initial_state(),
+            Controller::Constant(s) => ControllerState::Press(s.initial_state()),
+            Controller::Feedforward(s) => ControllerState::Press(s.initial_state()),
+            Controller::Feedback(s) => ControllerState::Press(s.initial_state()),
+            Controller::Adaptive(s) => ControllerState::Adaptive(s.initial_state()),
         }
     }
 }
@@ -396,7 +414,7 @@ impl Opaque for TrowelController {
     const TAG: u64 = 0x7472_6f77_4354_4c31; // "trowCTL1"
 }
 impl Opaque for TrowelState {
-    type Value = PressState<f64>;
+    type Value = ControllerState;
     const TAG: u64 = 0x7472_6f77_5354_4131; // "trowSTA1"
 }
 
@@ -877,6 +895,120 @@ unsafe fn store_controller(
     unsafe { finish(err, r) }
 }
 
+/// How the adaptive strategy learns and what it is told about its load cell (SI units);
+/// defaults from [`trowel_adaptive_config_for_period`].
+#[repr(C)]
+#[derive(Debug, Clone, Copy)]
+pub struct TrowelAdaptiveConfig {
+    /// Memory of the estimator, s (10 s).
+    pub memory: f64,
+    /// Relative standard deviation of the prior a and b (0.3).
+    pub prior_spread: f64,
+    /// a and b stay within [prior / bound, prior · bound] (3).
+    pub bound: f64,
+    /// Relaxation time τ of the mortar batch from a hold test, s (0: none).
+    pub relaxation_time: f64,
+    /// Share ρ of the elastic stiffness that never relaxes (1).
+    pub relaxation_equilibrium: f64,
+    /// Width k_f of its tanh law, N (0: the press configuration's).
+    pub k_f: f64,
+    /// Standard deviation of a reading, N (0.05 N).
+    pub noise: f64,
+    /// Outlier gate, in standard deviations of the prediction (6).
+    pub outlier_gate: f64,
+    /// Least motion between two updates, m (1 µm).
+    pub min_excitation: f64,
+    /// Transport delay of the reading, s (0), at most 15 control periods.
+    pub sensor_delay: f64,
+    /// Cut-off of the load cell's anti-aliasing filter, Hz (0: none).
+    pub sensor_filter_hz: f64,
+    /// Sample rate of the load cell, Hz (the control rate).
+    pub sensor_rate_hz: f64,
+    /// Time after activation before samples are learned from, s (20 ms).
+    pub settle: f64,
+    /// How long a reading must stay past the activation or abort threshold, s (2 ms).
+    pub debounce: f64,
+}
+
+fn adaptive_from_c(c: &TrowelAdaptiveConfig) -> AdaptiveConfig<f64> {
+    AdaptiveConfig {
+        memory: c.memory,
+        prior_spread: c.prior_spread,
+        bound: c.bound,
+        relaxation_time: c.relaxation_time,
+        relaxation_equilibrium: c.relaxation_equilibrium,
+        k_f: c.k_f,
+        noise: c.noise,
+        outlier_gate: c.outlier_gate,
+        min_excitation: c.min_excitation,
+        sensor_delay: c.sensor_delay,
+        sensor_filter_hz: c.sensor_filter_hz,
+        sensor_rate_hz: c.sensor_rate_hz,
+        settle: c.settle,
+        debounce: c.debounce,
+    }
+}
+
+/// Writes the adaptive strategy's defaults for a load cell read every control period `dt` (s)
+/// with no filter or delay to `out`.
+///
+/// # Safety
+/// `out` is NULL or valid for writes and aligned.
+#[no_mangle]
+#[cfg_attr(feature = "no-panic", no_panic)]
+pub unsafe extern "C" fn trowel_adaptive_config_for_period(
+    dt: f64,
+    out: *mut TrowelAdaptiveConfig,
+) -> TrowelStatus {
+    let c = AdaptiveConfig::for_period(dt);
+    let v = TrowelAdaptiveConfig {
+        memory: c.memory,
+        prior_spread: c.prior_spread,
+        bound: c.bound,
+        relaxation_time: c.relaxation_time,
+        relaxation_equilibrium: c.relaxation_equilibrium,
+        k_f: c.k_f,
+        noise: c.noise,
+        outlier_gate: c.outlier_gate,
+        min_excitation: c.min_excitation,
+        sensor_delay: c.sensor_delay,
+        sensor_filter_hz: c.sensor_filter_hz,
+        sensor_rate_hz: c.sensor_rate_hz,
+        settle: c.settle,
+        debounce: c.debounce,
+    };
+    // SAFETY: forwarded contract.
+    unsafe { write(out, v) }
+}
+
+/// The adaptive controller: the regulator of Table 1 on an online estimate of the mortar under
+/// this brick, started from `mortar` (the identified prior) and told of its load cell by
+/// `cfg`. Its state ([`trowel_controller_initial_state`]) carries the estimator.
+///
+/// # Safety
+/// `params`, `mortar` and `cfg` are NULL or valid for reads; `out` and `err` NULL or valid for
+/// writes; all aligned.
+#[no_mangle]
+#[cfg_attr(feature = "no-panic", no_panic)]
+pub unsafe extern "C" fn trowel_controller_adaptive(
+    params: *const TrowelParams,
+    mortar: *const TrowelMortar,
+    cfg: *const TrowelAdaptiveConfig,
+    out: *mut TrowelController,
+    err: *mut TrowelError,
+) -> TrowelStatus {
+    // SAFETY: forwarded contract for every pointer.
+    let r = unsafe { load(params) }.map_err(bare).and_then(|p| {
+        let m = mortar_from_c(&unsafe { read(mortar) }.map_err(bare)?)?;
+        let c = adaptive_from_c(&unsafe { read(cfg) }.map_err(bare)?);
+        Adaptive::new(*p, m, c)
+            .map(Controller::Adaptive)
+            .map_err(from_param)
+    });
+    // SAFETY: forwarded contract.
+    unsafe { store_controller(r, out, err) }
+}
+
 /// The force-position feedback controller (Sec. 2.3, Table 1, Eq. 13-22): approach at v0;
 /// above the activation force, every tick estimates F_hat (Eq. 18) over Case 1 (cruise, brake
 /// at A_r) or Case 2 (brake at A_0, Eq. 21) and regulates with the tanh law.
@@ -952,7 +1084,8 @@ pub unsafe extern "C" fn trowel_controller_constant(
     unsafe { store_controller(r, out, err) }
 }
 
-/// Writes the state before the first tick (approaching at v0, not in contact) to `out`.
+/// Writes the state before the first tick (at rest, nothing commanded, not in contact) to
+/// `out`: the state of the strategy `ctrl` was built as.
 ///
 /// # Safety
 /// `ctrl` is NULL or valid for reads; `out` NULL or valid for writes; both aligned.
@@ -1001,8 +1134,11 @@ pub unsafe extern "C" fn trowel_controller_step(
             dt: m.dt,
         },
     );
-    // SAFETY: non-null (checked), valid and aligned (caller).
-    unsafe { write(out, output_to_c(&o)) }
+    match o {
+        // SAFETY: non-null (checked), valid and aligned (caller).
+        Some(o) => unsafe { write(out, output_to_c(&o)) },
+        None => TrowelStatus::Uninitialized,
+    }
 }
 
 /// The reachable range of peak force F_R = [F_low, F_high] (Eq. 6, 7, 10) for `travel` under
@@ -1163,6 +1299,56 @@ mod tests {
         let mut out = unsafe { core::mem::zeroed::<TrowelOutput>() };
         let s = unsafe { trowel_controller_step(&ctrl, &mut state, &m, &mut out) };
         assert_eq!(s, TrowelStatus::Uninitialized);
+    }
+
+    #[test]
+    fn a_state_of_another_strategy_is_refused() {
+        let mut cfg = unsafe { core::mem::zeroed::<TrowelPressConfig>() };
+        let mut params = TrowelParams {
+            opaque: [0; TROWEL_PARAMS_WORDS],
+        };
+        let mut mortar = unsafe { core::mem::zeroed::<TrowelMortar>() };
+        let mut adaptive = unsafe { core::mem::zeroed::<TrowelAdaptiveConfig>() };
+        let mut fb = TrowelController {
+            opaque: [0; TROWEL_CONTROLLER_WORDS],
+        };
+        let mut ad = TrowelController {
+            opaque: [0; TROWEL_CONTROLLER_WORDS],
+        };
+        let mut state = TrowelState {
+            opaque: [0; TROWEL_STATE_WORDS],
+        };
+        unsafe {
+            trowel_press_config_paper(&mut cfg);
+            trowel_mortar_paper(&mut mortar);
+            trowel_adaptive_config_for_period(cfg.dt, &mut adaptive);
+            assert_eq!(
+                trowel_params_new(&cfg, &mut params, null_mut()),
+                TrowelStatus::Ok
+            );
+            assert_eq!(
+                trowel_controller_feedback(&params, &mortar, &mut fb, null_mut()),
+                TrowelStatus::Ok
+            );
+            assert_eq!(
+                trowel_controller_adaptive(&params, &mortar, &adaptive, &mut ad, null_mut()),
+                TrowelStatus::Ok
+            );
+            assert_eq!(
+                trowel_controller_initial_state(&fb, &mut state),
+                TrowelStatus::Ok
+            );
+        }
+        let m = TrowelMeasurement {
+            x: -2e-3,
+            f_c: 0.0,
+            dt: 1e-3,
+        };
+        let mut out = unsafe { core::mem::zeroed::<TrowelOutput>() };
+        let s = unsafe { trowel_controller_step(&ad, &mut state, &m, &mut out) };
+        assert_eq!(s, TrowelStatus::Uninitialized);
+        let s = unsafe { trowel_controller_step(&fb, &mut state, &m, &mut out) };
+        assert_eq!(s, TrowelStatus::Ok);
     }
 
     #[test]

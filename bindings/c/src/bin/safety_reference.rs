@@ -3,8 +3,8 @@
 //! byte for byte (`cargo run -p trowel-c --bin safety_reference`).
 
 use trowel_fpc::{
-    ConstantVelocity, Fault, Feedback, FeedforwardPlayback, Measurement, Output, PressConfig,
-    PressParams, PressStrategy, Signal, Stage,
+    Adaptive, AdaptiveConfig, ConstantVelocity, Fault, Feedback, FeedforwardPlayback, Measurement,
+    Output, PressConfig, PressParams, PressStrategy, Signal, Stage,
 };
 use trowel_mortar::Identified;
 
@@ -135,4 +135,8 @@ fn main() {
         FeedforwardPlayback::new(params(c), &model, 2.3e-3, 0.5e-3).expect("the nominal plan")
     });
     cases("feedback", &|c| Feedback::new(params(c), model));
+    cases("adaptive", &|c| {
+        Adaptive::new(params(c), model, AdaptiveConfig::for_period(c.dt))
+            .expect("the defaults are valid")
+    });
 }
