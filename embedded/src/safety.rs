@@ -1,5 +1,6 @@
 //! The safety cases on the target: a fault on the first tick, a one-tick encoder glitch, the
-//! four faulty load cells, and seeded hostile sequences, for every strategy in f32.
+//! four faulty load cells, seeded hostile sequences, and seeded random presses on quiet and
+//! saturating cells, for every strategy in f32.
 //!
 //! Each case is checked here, on the board, against the guarantees of `crates/fpc` (the
 //! reference moves by at most v_max δt + ½ A_m δt² a tick; a first-tick stop holds still; with
@@ -182,6 +183,50 @@ fn faulty_press<S: PressStrategy<f32>>(s: &S, rec: &mut SafetyRecord, row: usize
     None
 }
 
+/// Random presses per strategy and property: quiet cells, and cells saturating at 4 N.
+pub const RANDOM_PRESSES: u32 = 20;
+
+/// A press from 0.2 mm above contact with a random mortar thickness: `quiet` reads a cell that
+/// never passes the activation force (within the zero tolerance at rest), which must end in
+/// `NoContact`; otherwise the cell saturates at 4 N on a random stiffness, which must end in
+/// `SensorSaturated`.
+fn random_press<S: PressStrategy<f32>>(
+    s: &S,
+    rec: &mut SafetyRecord,
+    rng: &mut SplitMix64,
+    quiet: bool,
+) {
+    let stiffness = rng.uniform(1.0, 2.0);
+    let x_contact = -(rng.uniform(2.0e-3, 3.0e-3) - 0.5e-3);
+    let mut r = Runner::new(s, rec);
+    let dt = r.cfg.dt;
+    let mut x = x_contact - 0.2e-3;
+    for k in 0..40_000u32 {
+        let f = if x > x_contact {
+            3.555e3 * stiffness * (x - x_contact)
+        } else {
+            0.0
+        };
+        let reading = if quiet {
+            rng.uniform(-0.28, if k < 60 { 0.28 } else { 0.45 })
+        } else {
+            f.min(4.0)
+        };
+        let out = r.step(x, reading, dt);
+        x = out.command.x_ref;
+        if matches!(out.stage, Stage::Done | Stage::SafeStop) && out.command.v_ref == 0.0 {
+            let want = if quiet {
+                matches!(out.fault, Some(Fault::NoContact { .. }))
+            } else {
+                matches!(out.fault, Some(Fault::SensorSaturated { .. }))
+            };
+            r.expect(out.stage == Stage::SafeStop && want);
+            return;
+        }
+    }
+    r.expect(false);
+}
+
 /// Runs the cases of the paper's settings (all but the saturating cell) on each strategy it is
 /// shown, into `records` in visit order.
 pub struct PaperCases<'a> {
@@ -230,8 +275,11 @@ impl StrategyVisitor for PaperCases<'_> {
                 *f = fault;
             }
         }
-        // Hostile sequences from the initial state.
+        // Hostile sequences from the initial state, and quiet cells.
         let mut rng = SplitMix64::new(SEED);
+        for _ in 0..RANDOM_PRESSES {
+            random_press(s, rec, &mut rng, true);
+        }
         for _ in 0..SEQUENCES {
             let mut r = Runner::new(s, rec);
             let n = 1 + rng.below(SEQUENCE_TICKS);
@@ -261,6 +309,10 @@ impl StrategyVisitor for SaturatingCell<'_> {
     fn visit<S: PressStrategy<f32>>(&mut self, _name: &'static str, s: &S) {
         if let Some(rec) = self.records.get_mut(self.next) {
             rec.faults[4] = faulty_press(s, rec, 1);
+            let mut rng = SplitMix64::new(SEED ^ 0x5a7);
+            for _ in 0..RANDOM_PRESSES {
+                random_press(s, rec, &mut rng, false);
+            }
         }
         self.next += 1;
     }

@@ -72,6 +72,68 @@ static double read(int row, double f) {
   }
 }
 
+/* xorshift64* (Vigna 2016): the same draws in the Rust reference. */
+static uint64_t rng_state = 0x5afe57a920261217ULL;
+static double uniform(double lo, double hi) {
+  rng_state ^= rng_state >> 12;
+  rng_state ^= rng_state << 25;
+  rng_state ^= rng_state >> 27;
+  const uint64_t r = rng_state * 0x2545F4914F6CDD1DULL;
+  return lo + (hi - lo) * (double)(r >> 11) * (1.0 / 9007199254740992.0);
+}
+
+/* FNV-1a over the bits of every command. */
+static uint64_t digest = 0xcbf29ce484222325ULL;
+static void fold(double x) {
+  const uint64_t b = bits(x);
+  for (int i = 0; i < 8; i++) {
+    digest ^= (b >> (8 * i)) & 0xff;
+    digest *= 0x100000001b3ULL;
+  }
+}
+
+/* Random presses from 0.2 mm above contact: `kind` 0 reads a quiet cell that never passes the
+ * activation force (within the zero tolerance at rest), which must end in NO_CONTACT; kind 1 a
+ * cell saturating at a random range below the force on a random stiffness, which must end in
+ * SENSOR_SATURATED. Returns the presses that ended otherwise. */
+static int random_presses(int which, int kind, int presses) {
+  int wrong = 0;
+  for (int p = 0; p < presses; p++) {
+    TrowelPressConfig cfg;
+    TrowelController ctrl;
+    TrowelState state;
+    TrowelOutput o;
+    trowel_press_config_paper(&cfg);
+    const double range = uniform(3.7, 5.5), stiffness = uniform(1.0, 2.0);
+    const double x_contact = -(uniform(2.0e-3, 3.0e-3) - 0.5e-3);
+    if (kind == 1) {
+      cfg.sensor_range = range;
+    }
+    if (build(which, &cfg, &ctrl, &state)) return presses;
+    double x = x_contact - 0.2e-3;
+    for (int k = 0; k < 40000; k++) {
+      const double f = x > x_contact ? 3.555e3 * stiffness * (x - x_contact) : 0.0;
+      double r;
+      if (kind == 0) {
+        r = uniform(-0.28, k < 60 ? 0.28 : 0.45);
+      } else {
+        r = f < range ? f : range;
+      }
+      const TrowelMeasurement m = {.x = x, .f_c = r, .dt = cfg.dt};
+      trowel_controller_step(&ctrl, &state, &m, &o);
+      fold(o.x_ref);
+      fold(o.v_ref);
+      x = o.x_ref;
+      if ((o.stage == TROWEL_STAGE_DONE || o.stage == TROWEL_STAGE_SAFE_STOP) && o.v_ref == 0.0) {
+        break;
+      }
+    }
+    const TrowelFault want = kind == 0 ? TROWEL_FAULT_NO_CONTACT : TROWEL_FAULT_SENSOR_SATURATED;
+    wrong += !(o.stage == TROWEL_STAGE_SAFE_STOP && o.fault == want);
+  }
+  return wrong;
+}
+
 int main(void) {
   const double x_start = -(2.3e-3 - 0.5e-3) - 0.2e-3, x_contact = -(2.3e-3 - 0.5e-3);
   const char *rows[4] = {"stuck_at_0", "saturates_at_4_n", "offset_minus_5_n", "dies_after_contact"};
@@ -146,6 +208,17 @@ int main(void) {
                  o.x_ref <= 0.0,
              n, rows[row]);
       print(n, rows[row], &o);
+    }
+  }
+  /* The load-cell properties on seeded random presses, every strategy. */
+  for (int which = 0; which < 4; which++) {
+    for (int kind = 0; kind < 2; kind++) {
+      digest = 0xcbf29ce484222325ULL;
+      const int wrong = random_presses(which, kind, 100);
+      expect(wrong == 0, NAMES[which], kind == 0 ? "quiet cells end in no contact"
+                                                 : "saturating cells end in sensor saturated");
+      printf("%s %s presses 100 wrong %d digest 0x%016" PRIx64 "\n", NAMES[which],
+             kind == 0 ? "quiet_cells" : "saturating_cells", wrong, digest);
     }
   }
   return failures != 0;

@@ -82,3 +82,46 @@ def test_a_campaign_on_a_dead_cell_counts_every_press_as_faulted():
     result = trowel.campaign(["feedback", "adaptive"], [8.0], 2, config="dead_cell")
     for cell in result["cells"]:
         assert cell["faults"] == cell["runs"] == 2
+
+
+# Property tests through the binding (hypothesis; the 10^5-case runs of the same properties are
+# crates/fpc/tests/load_cell.rs).
+from hypothesis import given, settings, strategies as st  # noqa: E402
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    method=st.sampled_from(METHODS),
+    readings=st.lists(st.floats(-0.28, 0.45), min_size=1, max_size=50),
+    thickness=st.floats(2.0e-3, 3.0e-3),
+)
+def test_a_cell_that_never_passes_activation_ends_in_no_contact(method, readings, thickness):
+    c = trowel.PressController(method, 8.0, plant="axis")
+    x_contact = -(thickness - 0.5e-3)
+    x = x_contact - 0.2e-3
+    for k in range(40_000):
+        # At rest (the first 60 ms) the reading stays within the zero tolerance, 0.32 N.
+        f = readings[k % len(readings)]
+        out = c.step(x, min(f, 0.28) if k < 60 else f, 1e-3)
+        x = out["x_ref"]
+        if out["stage"] in ("done", "safe_stop") and out["v_ref"] == 0.0:
+            break
+    assert out["stage"] == "safe_stop" and out["fault_kind"] == "no_contact", out
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    method=st.sampled_from(METHODS),
+    range_n=st.floats(3.7, 5.5),
+    stiffness=st.floats(1.0, 2.0),
+)
+def test_a_cell_saturating_below_the_force_ends_in_sensor_saturated(method, range_n, stiffness):
+    c = trowel.PressController(method, 8.0, plant="axis", sensor_range_n=range_n)
+    x = X_CONTACT - 0.2e-3
+    for _ in range(40_000):
+        f = 3.555e3 * stiffness * max(0.0, x - X_CONTACT)
+        out = c.step(x, min(f, range_n), 1e-3)
+        x = out["x_ref"]
+        if out["stage"] in ("done", "safe_stop") and out["v_ref"] == 0.0:
+            break
+    assert out["stage"] == "safe_stop" and out["fault_kind"] == "sensor_saturated", out
