@@ -356,3 +356,110 @@ proptest! {
         prop_assert_eq!(on.last().map(|o| o.stage), Some(Stage::Done));
     }
 }
+
+/// The first-tick and glitch tables of the safety issues, exactly: a zero period holds the
+/// reading, no position holds x_0, at rest; a +1 mm then −1 mm reading after 100 good ticks is
+/// a tracking error and the reference brakes from where it was.
+struct Tables;
+
+impl<T: Real> Visit<T> for Tables {
+    type Out = Result<(), String>;
+    fn visit<S: PressStrategy<T>>(&mut self, s: &S) -> Self::Out {
+        let cfg = *s.params().config();
+        let m = |x: f64, dt: f64| Measurement {
+            x: T::lit(x),
+            f_c: T::zero(),
+            dt: T::lit(dt),
+        };
+        let mut st = s.initial_state();
+        let o = s.step(&mut st, &m(-2e-3, 0.0));
+        if !(o.command.x_ref == T::lit(-2e-3)
+            && o.command.v_ref == T::zero()
+            && matches!(o.fault, Some(Fault::BadDt(_))))
+        {
+            return Err(format!("dt = 0 on the first tick: {o:?}"));
+        }
+        let mut st = s.initial_state();
+        for x in [f64::NAN, -1e-3, -1.9e-3, 0.0] {
+            let o = s.step(&mut st, &m(x, 1e-3));
+            if !(o.command.x_ref == cfg.x_start && o.command.v_ref == T::zero()) {
+                return Err(format!("no position on the first tick, then {x}: {o:?}"));
+            }
+        }
+        // x_0 is the paper's press start: 2.3 mm of mortar, 0.5 mm gap, 0.2 mm clearance.
+        if (cfg.x_start.to_f64_lossless() + 2.0e-3).abs() > 1e-9 {
+            return Err(format!("x_0 {:?}", cfg.x_start));
+        }
+        let mut st = s.initial_state();
+        let mut x = T::lit(-2e-3);
+        let mut last = None;
+        for _ in 0..100 {
+            let o = s.step(
+                &mut st,
+                &Measurement {
+                    x,
+                    f_c: T::zero(),
+                    dt: cfg.dt,
+                },
+            );
+            x = o.command.x_ref;
+            last = Some(o.command);
+        }
+        let before = last.ok_or("no tick")?;
+        let up = s.step(
+            &mut st,
+            &Measurement {
+                x: x + T::lit(1e-3),
+                f_c: T::zero(),
+                dt: cfg.dt,
+            },
+        );
+        let down = s.step(
+            &mut st,
+            &Measurement {
+                x: x - T::lit(1e-3),
+                f_c: T::zero(),
+                dt: cfg.dt,
+            },
+        );
+        let a_m_dt = (cfg.a_m * cfg.dt).to_f64_lossless();
+        let eps = T::epsilon().to_f64_lossless();
+        let f = |t: T| t.to_f64_lossless();
+        let near = |a: f64, b: f64, scale: f64| (a - b).abs() <= 8.0 * eps * scale;
+        let ok = matches!(up.fault, Some(Fault::TrackingError { .. }))
+            && up.stage == Stage::SafeStop
+            && near(
+                f(up.command.v_ref),
+                (f(before.v_ref) - a_m_dt).max(0.0),
+                1e-3,
+            )
+            && (f(up.command.x_ref) - f(before.x_ref)).abs() <= f(cfg.v_max * cfg.dt)
+            && near(
+                f(down.command.v_ref),
+                (f(up.command.v_ref) - a_m_dt).max(0.0),
+                1e-3,
+            )
+            && near(
+                f(down.command.x_ref) - f(up.command.x_ref),
+                f(down.command.v_ref) * f(cfg.dt),
+                2e-3,
+            );
+        if !ok {
+            return Err(format!(
+                "the glitch: before {before:?}, then {up:?}, then {down:?}"
+            ));
+        }
+        Ok(())
+    }
+}
+
+#[test]
+fn the_issue_tables_hold_still_in_every_strategy() {
+    for which in 0..4 {
+        for single in [false, true] {
+            if let Err(e) = run(which, single, &mut Tables) {
+                panic!("{e:?}");
+            }
+        }
+    }
+}
