@@ -58,3 +58,57 @@ def test_a_message_that_breaks_its_schema_is_caught(trowel_cli, tmp_path):
             assert not v.is_valid({"brick": 0, "measured_n": 1.0, "estimated_n": None, "desired_n": 8.0})
             assert not v.is_valid({"brick": 0, "measured_n": "x", "true_n": 1.0, "estimated_n": None, "desired_n": 8.0})
             break
+
+
+def _official_validators():
+    """The official Foxglove JSON Schemas (`scripts/foxglove-schemas.sh` writes them; the test
+    script sets FOXGLOVE_JSONSCHEMA to their folder), by schema name."""
+    import os
+    import pathlib
+
+    folder = os.environ.get("FOXGLOVE_JSONSCHEMA")
+    if not folder:
+        pytest.skip("FOXGLOVE_JSONSCHEMA is not set: run scripts/foxglove-schemas.sh DIR and point it there")
+    out = {}
+    for path in pathlib.Path(folder).glob("*.json"):
+        doc = json.loads(path.read_text())
+        out[doc["title"]] = jsonschema.Draft202012Validator(doc)
+    assert "foxglove.SceneUpdate" in out and "foxglove.FrameTransforms" in out
+    return out
+
+
+def test_foxglove_messages_conform_to_the_official_schemas(trowel_cli, tmp_path):
+    # Not our schemas (generated from our own types) but Foxglove's: every /scene and /tf message
+    # of a press, a campaign and a wall log.
+    official = _official_validators()
+    layout = tmp_path / "two.toml"
+    layout.write_text('name = "two"\nbricks = [[400.0, 0.0, 100.0, 0.0], [445.0, 0.0, 100.0, 0.0]]\n')
+    runs = {
+        "press": ["press"],
+        "campaign": ["campaign", "--runs", "2", "--methods", "feedback", "--forces-n", "8"],
+        "wall": ["wall", "--method", "feedback", "--layout", str(layout)],
+    }
+    for name, args in runs.items():
+        path = tmp_path / f"{name}.mcap"
+        subprocess.run([trowel_cli, *args, "--mcap", str(path)], check=True, capture_output=True)
+        checked = {}
+        with open(path, "rb") as fh:
+            for schema, channel, message in reader.make_reader(fh).iter_messages():
+                if not schema.name.startswith("foxglove."):
+                    continue
+                errors = list(official[schema.name].iter_errors(json.loads(message.data)))
+                assert not errors, f"{name} {channel.topic}: {errors[0].message}"
+                checked[schema.name] = checked.get(schema.name, 0) + 1
+        if name != "campaign":
+            assert checked.get("foxglove.SceneUpdate", 0) > 0, (name, checked)
+        assert checked.get("foxglove.FrameTransforms", 0) > 0 or name == "campaign", (name, checked)
+
+
+def test_the_official_scene_schema_rejects_an_entity_without_its_primitive_arrays():
+    # What the scene sent before it conformed: the check can fail.
+    official = _official_validators()
+    entity = {"timestamp": {"sec": 0, "nsec": 0}, "frame_id": "world", "id": "brick", "lifetime": {"sec": 0, "nsec": 0},
+              "frame_locked": False, "metadata": [], "cubes": []}
+    assert not official["foxglove.SceneUpdate"].is_valid({"deletions": [], "entities": [entity]})
+    full = dict(entity, arrows=[], spheres=[], cylinders=[], lines=[], triangles=[], texts=[], models=[])
+    assert official["foxglove.SceneUpdate"].is_valid({"deletions": [], "entities": [full]})

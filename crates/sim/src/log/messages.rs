@@ -203,9 +203,27 @@ pub struct SceneEntity {
     pub frame_locked: bool,
     /// Annotations (the brick index).
     pub metadata: Vec<KeyValuePair>,
+    /// Arrows: none (the official schema requires every primitive array, empty or not).
+    pub arrows: Vec<NoPrimitive>,
     /// Its boxes.
     pub cubes: Vec<CubePrimitive>,
+    /// Spheres: none.
+    pub spheres: Vec<NoPrimitive>,
+    /// Cylinders: none.
+    pub cylinders: Vec<NoPrimitive>,
+    /// Lines: none.
+    pub lines: Vec<NoPrimitive>,
+    /// Triangle lists: none.
+    pub triangles: Vec<NoPrimitive>,
+    /// Texts: none.
+    pub texts: Vec<NoPrimitive>,
+    /// Models: none.
+    pub models: Vec<NoPrimitive>,
 }
+
+/// A primitive kind the scene never draws: its arrays stay empty.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, JsonSchema)]
+pub enum NoPrimitive {}
 
 /// Removal of an entity (foxglove.SceneEntityDeletion).
 #[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]

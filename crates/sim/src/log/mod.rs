@@ -359,6 +359,13 @@ fn cube(id: &str, t: f64, pos: [f64; 3], size: [f64; 3], rgba: [f64; 4]) -> Scen
         lifetime: Time::from_secs(0.0),
         frame_locked: false,
         metadata: Vec::new(),
+        arrows: Vec::new(),
+        spheres: Vec::new(),
+        cylinders: Vec::new(),
+        lines: Vec::new(),
+        triangles: Vec::new(),
+        texts: Vec::new(),
+        models: Vec::new(),
         cubes: vec![CubePrimitive {
             pose: Pose {
                 position: Vector3 {
