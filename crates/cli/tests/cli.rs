@@ -186,3 +186,48 @@ fn wall_builds_the_corner_and_refuses_bad_layouts() {
         "cannot read /nonexistent/layout.toml",
     );
 }
+
+#[test]
+fn the_experiments_acceleration_alone_is_accepted_and_a_conflict_names_the_key() {
+    // --accel-mm-s2 20 (Sec. 3.5) alone: the creep speed follows it (A_m δt = 0.02 mm/s). The
+    // range by hand at A_m = 20 mm/s²: decelerate 1 → 0.2 mm/s over 0.024 mm, cruise, brake over
+    // 0.001 mm; ∫v dp = 0.2 (2.2 − 0.025) + (1 − 0.008)/60 + 0.008/60 mm²/s.
+    let v = json(&trowel(&[
+        "reach",
+        "--json",
+        "--thickness-mm",
+        "2.7",
+        "--accel-mm-s2",
+        "20",
+    ]));
+    let low = 3.25 * 2.2 + 0.305 * (0.2 * (2.2 - 0.025) + 0.992 / 60.0 + 0.008 / 60.0);
+    assert!(
+        (v["f_low_n"].as_f64().unwrap() - low).abs() < 1e-9,
+        "{v} vs {low}"
+    );
+    for args in [
+        &["press", "--json", "--plant", "axis", "--accel-mm-s2", "20"][..],
+        &[
+            "feedforward",
+            "--json",
+            "--force-n",
+            "8",
+            "--accel-mm-s2",
+            "20",
+        ],
+    ] {
+        let out = trowel(args);
+        assert!(
+            out.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    // A creep speed the user set that the acceleration cannot brake from in one tick.
+    let dir = std::env::temp_dir().join(format!("trowel-creep-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("creep.toml");
+    std::fs::write(&file, "accel_mm_s2 = 20.0\ncreep_mm_s = 0.05\n").unwrap();
+    fails_with(&["reach", "--config", file.to_str().unwrap()], "creep_mm_s");
+    std::fs::remove_dir_all(&dir).ok();
+}

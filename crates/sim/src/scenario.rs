@@ -111,14 +111,14 @@ pub struct Scenario {
     pub vmax_mm_s: f64,
     /// Maximum acceleration A_m, mm/s² (paper 100).
     pub accel_mm_s2: f64,
-    /// Rated acceleration A_r, mm/s² (paper 80).
-    pub rated_accel_mm_s2: f64,
+    /// Rated acceleration A_r, mm/s² (default: the paper's 80, or accel_mm_s2 when that is lower).
+    pub rated_accel_mm_s2: Option<f64>,
     /// Force-regulating coefficient k_f, N (paper 1).
     pub k_f_n: f64,
     /// Activation force, N (paper 0.5).
     pub activation_n: f64,
-    /// Case 2 creep speed, mm/s (default 0.05).
-    pub creep_mm_s: f64,
+    /// Case 2 creep speed, mm/s (default: 0.05, or accel_mm_s2 / control_hz when that is lower).
+    pub creep_mm_s: Option<f64>,
     /// Over-force abort, N (default 20).
     pub abort_n: f64,
     /// Never command past x_d (default on).
@@ -207,10 +207,10 @@ impl Default for Scenario {
             vmin_mm_s: p.v_min / MM,
             vmax_mm_s: p.v_max / MM,
             accel_mm_s2: p.a_m / MM,
-            rated_accel_mm_s2: p.a_r / MM,
+            rated_accel_mm_s2: None,
             k_f_n: p.k_f,
             activation_n: p.f_activation,
-            creep_mm_s: p.v_creep / MM,
+            creep_mm_s: None,
             abort_n: p.f_abort,
             overshoot_guard: p.overshoot_guard,
             tracking_tolerance_mm: p.tracking_tolerance / MM,
@@ -481,6 +481,7 @@ impl Scenario {
         let model = Identified::new(a * PER_MM2, b * PER_MM)?;
         let control_hz = range("control_hz", self.control_hz, (10.0, RATE_HZ.1), " Hz")?;
         let dt = 1.0 / control_hz;
+        let accel_mm_s2_checked = range("accel_mm_s2", self.accel_mm_s2, ACCEL_MM_S2, " mm/s²")?;
         let press = PressConfig {
             x_d: 0.0,
             f_d: PressConfig::<f64>::paper().f_d,
@@ -488,15 +489,43 @@ impl Scenario {
             v_min: range("vmin_mm_s", self.vmin_mm_s, SPEED_MM_S, mm_s)? * MM,
             v_max: range("vmax_mm_s", self.vmax_mm_s, SPEED_MM_S, mm_s)? * MM,
             a_m: range("accel_mm_s2", self.accel_mm_s2, ACCEL_MM_S2, " mm/s²")? * MM,
-            a_r: range(
-                "rated_accel_mm_s2",
-                self.rated_accel_mm_s2,
-                ACCEL_MM_S2,
-                " mm/s²",
-            )? * MM,
+            a_r: match self.rated_accel_mm_s2 {
+                Some(a_r) => {
+                    range("rated_accel_mm_s2", a_r, ACCEL_MM_S2, " mm/s²")?;
+                    rule(
+                        "rated_accel_mm_s2",
+                        a_r,
+                        a_r <= accel_mm_s2_checked,
+                        "must not exceed accel_mm_s2; leave it unset to follow accel_mm_s2",
+                    )?;
+                    a_r * MM
+                }
+                // The paper's A_r, or A_m itself when that is lower.
+                None => PressConfig::<f64>::paper()
+                    .a_r
+                    .min(accel_mm_s2_checked * MM),
+            },
             k_f: range("k_f_n", self.k_f_n, FORCE_N, n)?,
             f_activation: range("activation_n", self.activation_n, FORCE_N, n)?,
-            v_creep: range("creep_mm_s", self.creep_mm_s, SPEED_MM_S, mm_s)? * MM,
+            v_creep: match self.creep_mm_s {
+                Some(creep) => {
+                    let v = range("creep_mm_s", creep, SPEED_MM_S, mm_s)? * MM;
+                    rule(
+                        "creep_mm_s",
+                        creep,
+                        v <= accel_mm_s2_checked * MM * dt * (1.0 + 1e-12),
+                        "must be at most accel_mm_s2 / control_hz, so the last step from creep to \
+                         rest stays within the acceleration limit; leave it unset to follow \
+                         accel_mm_s2",
+                    )?;
+                    v
+                }
+                // The paper's creep speed, or what A_m allows in one control period when that
+                // is less: a lower accel_mm_s2 alone stays valid (0.02 mm/s at 20 mm/s²).
+                None => PressConfig::<f64>::paper()
+                    .v_creep
+                    .min(accel_mm_s2_checked * MM * dt),
+            },
             f_abort: range("abort_n", self.abort_n, FORCE_N, n)?,
             dt,
             overshoot_guard: self.overshoot_guard,
@@ -772,10 +801,14 @@ mod tests {
             .to_string()
             .contains("sensor_rate_hz"));
         let bad = Scenario {
-            rated_accel_mm_s2: 200.0,
+            rated_accel_mm_s2: Some(200.0),
             ..Scenario::default()
         };
-        assert!(bad.to_si().unwrap_err().to_string().contains("a_r"));
+        assert!(bad
+            .to_si()
+            .unwrap_err()
+            .to_string()
+            .contains("rated_accel_mm_s2"));
     }
 
     #[test]
