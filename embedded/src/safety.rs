@@ -11,7 +11,7 @@
 use crate::hostile::{measurement, SplitMix64};
 use crate::press::{params, saturating_params, strategies, StrategyVisitor, MAX_STRATEGIES};
 use trowel_fpc::ParamError;
-use trowel_fpc::{Fault, Measurement, Output, PressConfig, PressStrategy, Signal, Stage};
+use trowel_fpc::{Fault, Measurement, Output, PressConfig, PressStrategy, Stage};
 
 /// Hostile sequences drawn per strategy.
 pub const SEQUENCES: u32 = 1_000;
@@ -46,29 +46,7 @@ pub struct SafetyRecord {
 
 /// The fault's number (the C ABI's `TrowelFault`, 0 for none).
 pub fn fault_code(f: Option<Fault>) -> u32 {
-    match f {
-        None => 0,
-        Some(Fault::NonFinite(Signal::Position)) => 1,
-        Some(Fault::NonFinite(Signal::Force)) => 2,
-        Some(Fault::BadDt(_)) => 3,
-        Some(Fault::OverForce { .. }) => 4,
-        Some(Fault::TrackingError { .. }) => 5,
-        Some(Fault::NoContact { .. }) => 6,
-        Some(Fault::SensorSaturated { .. }) => 7,
-        Some(Fault::BadZero { .. }) => 8,
-        Some(Fault::ForceLost { .. }) => 9,
-    }
-}
-
-fn stage_code(s: Stage) -> u32 {
-    match s {
-        Stage::Approach => 0,
-        Stage::Playback => 1,
-        Stage::Regulating(trowel_fpc::Case::Case1) => 2,
-        Stage::Regulating(trowel_fpc::Case::Case2) => 3,
-        Stage::Done => 4,
-        Stage::SafeStop => 5,
-    }
+    f.map_or(0, |f| f.code().into())
 }
 
 /// Steps a strategy from its initial state, checks every tick and folds it into the record.
@@ -129,7 +107,7 @@ impl<'a, S: PressStrategy<f32>> Runner<'a, S> {
         self.fold(c.x_ref.to_bits());
         self.fold(c.v_ref.to_bits());
         self.fold(fault_code(out.fault));
-        self.fold(stage_code(out.stage));
+        self.fold(out.stage.code().into());
         out
     }
 
@@ -227,27 +205,28 @@ fn random_press<S: PressStrategy<f32>>(
     r.expect(false);
 }
 
-/// Runs the cases of the paper's settings (all but the saturating cell) on each strategy it is
-/// shown, into `records` in visit order.
-pub struct PaperCases<'a> {
-    /// One record per strategy.
-    pub records: &'a mut [SafetyRecord],
+/// Runs the cases on each strategy it is shown, into `records` in visit order: on the paper's
+/// settings every case but the saturating cell, on a 4 N `sensor_range` that one.
+struct Cases<'a> {
+    records: &'a mut [SafetyRecord],
     next: usize,
+    saturating: bool,
 }
 
-impl<'a> PaperCases<'a> {
-    /// Fills `records` in visit order.
-    pub fn new(records: &'a mut [SafetyRecord]) -> Self {
-        Self { records, next: 0 }
-    }
-}
-
-impl StrategyVisitor for PaperCases<'_> {
+impl StrategyVisitor for Cases<'_> {
     fn visit<S: PressStrategy<f32>>(&mut self, _name: &'static str, s: &S) {
         let Some(rec) = self.records.get_mut(self.next) else {
             return;
         };
         self.next += 1;
+        if self.saturating {
+            rec.faults[4] = faulty_press(s, rec, 1);
+            let mut rng = SplitMix64::new(SEED ^ 0x5a7);
+            for _ in 0..RANDOM_PRESSES {
+                random_press(s, rec, &mut rng, false);
+            }
+            return;
+        }
         let dt = s.params().config().dt;
         let x_start = s.params().config().x_start;
         // A zero period on the first tick, and no position on it.
@@ -291,38 +270,18 @@ impl StrategyVisitor for PaperCases<'_> {
     }
 }
 
-/// Runs the saturating cell on each strategy configured with a 4 N `sensor_range`.
-pub struct SaturatingCell<'a> {
-    /// One record per strategy.
-    pub records: &'a mut [SafetyRecord],
-    next: usize,
-}
-
-impl<'a> SaturatingCell<'a> {
-    /// Fills `records` in visit order.
-    pub fn new(records: &'a mut [SafetyRecord]) -> Self {
-        Self { records, next: 0 }
-    }
-}
-
-impl StrategyVisitor for SaturatingCell<'_> {
-    fn visit<S: PressStrategy<f32>>(&mut self, _name: &'static str, s: &S) {
-        if let Some(rec) = self.records.get_mut(self.next) {
-            rec.faults[4] = faulty_press(s, rec, 1);
-            let mut rng = SplitMix64::new(SEED ^ 0x5a7);
-            for _ in 0..RANDOM_PRESSES {
-                random_press(s, rec, &mut rng, false);
-            }
-        }
-        self.next += 1;
-    }
-}
-
 /// The fault each case must end in ([`CASES`] order).
 pub const EXPECTED: [u32; 7] = [3, 1, 5, 6, 7, 8, 9];
 
 /// Runs every safety case on every strategy of the firmware into `records` (visit order).
 pub fn run(records: &mut [SafetyRecord; MAX_STRATEGIES]) -> Result<(), ParamError> {
-    strategies(params()?, &mut PaperCases::new(records))?;
-    strategies(saturating_params()?, &mut SaturatingCell::new(records))
+    for (params, saturating) in [(params()?, false), (saturating_params()?, true)] {
+        let mut cases = Cases {
+            records,
+            next: 0,
+            saturating,
+        };
+        strategies(params, &mut cases)?;
+    }
+    Ok(())
 }

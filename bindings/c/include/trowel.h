@@ -9,7 +9,7 @@
 #include <stdint.h>
 
 // Size of [`TrowelParams`] in 64-bit words.
-#define TROWEL_PARAMS_WORDS 24
+#define TROWEL_PARAMS_WORDS 32
 
 // Size of [`TrowelController`] in 64-bit words.
 #define TROWEL_CONTROLLER_WORDS 128

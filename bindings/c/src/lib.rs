@@ -39,7 +39,7 @@ use trowel_profile::{PressLimits, ProfileError, Travel};
 use no_panic::no_panic;
 
 /// Size of [`TrowelParams`] in 64-bit words.
-pub const TROWEL_PARAMS_WORDS: usize = 24;
+pub const TROWEL_PARAMS_WORDS: usize = 32;
 /// Size of [`TrowelController`] in 64-bit words.
 pub const TROWEL_CONTROLLER_WORDS: usize = 128;
 /// Size of [`TrowelState`] in 64-bit words (the adaptive strategy's estimator included).
@@ -949,19 +949,8 @@ fn adaptive_from_c(c: &TrowelAdaptiveConfig) -> AdaptiveConfig<f64> {
     }
 }
 
-/// Writes the adaptive strategy's defaults for a load cell read every control period `dt` (s)
-/// with no filter or delay to `out`.
-///
-/// # Safety
-/// `out` is NULL or valid for writes and aligned.
-#[no_mangle]
-#[cfg_attr(feature = "no-panic", no_panic)]
-pub unsafe extern "C" fn trowel_adaptive_config_for_period(
-    dt: f64,
-    out: *mut TrowelAdaptiveConfig,
-) -> TrowelStatus {
-    let c = AdaptiveConfig::for_period(dt);
-    let v = TrowelAdaptiveConfig {
+fn adaptive_to_c(c: &AdaptiveConfig<f64>) -> TrowelAdaptiveConfig {
+    TrowelAdaptiveConfig {
         memory: c.memory,
         prior_spread: c.prior_spread,
         bound: c.bound,
@@ -976,7 +965,21 @@ pub unsafe extern "C" fn trowel_adaptive_config_for_period(
         sensor_rate_hz: c.sensor_rate_hz,
         settle: c.settle,
         debounce: c.debounce,
-    };
+    }
+}
+
+/// Writes the adaptive strategy's defaults for a load cell read every control period `dt` (s)
+/// with no filter or delay to `out`.
+///
+/// # Safety
+/// `out` is NULL or valid for writes and aligned.
+#[no_mangle]
+#[cfg_attr(feature = "no-panic", no_panic)]
+pub unsafe extern "C" fn trowel_adaptive_config_for_period(
+    dt: f64,
+    out: *mut TrowelAdaptiveConfig,
+) -> TrowelStatus {
+    let v = adaptive_to_c(&AdaptiveConfig::for_period(dt));
     // SAFETY: forwarded contract.
     unsafe { write(out, v) }
 }
@@ -1299,6 +1302,60 @@ mod tests {
         let mut out = unsafe { core::mem::zeroed::<TrowelOutput>() };
         let s = unsafe { trowel_controller_step(&ctrl, &mut state, &m, &mut out) };
         assert_eq!(s, TrowelStatus::Uninitialized);
+    }
+
+    #[test]
+    fn the_fault_and_stage_numbers_are_the_cores() {
+        // C sees `TrowelFault` and `TrowelStage`; the firmware's report and the Rust reference
+        // of the C test print `Fault::code` and `Stage::code`: the same numbers.
+        let faults = [
+            Fault::NonFinite(Signal::Position),
+            Fault::NonFinite(Signal::Force),
+            Fault::BadDt(0.0),
+            Fault::OverForce {
+                force: 0.0,
+                limit: 0.0,
+            },
+            Fault::TrackingError {
+                measured: 0.0,
+                expected: 0.0,
+            },
+            Fault::NoContact { depth: 0.0 },
+            Fault::SensorSaturated {
+                force: 0.0,
+                limit: 0.0,
+            },
+            Fault::BadZero {
+                force: 0.0,
+                zero: 0.0,
+            },
+            Fault::ForceLost {
+                force: 0.0,
+                peak: 0.0,
+            },
+        ];
+        for f in faults {
+            let o = Output {
+                command: Default::default(),
+                stage: Stage::SafeStop,
+                f_hat: None,
+                x_b: None,
+                delta_x: 0.0,
+                fault: Some(f),
+                unreachable: None,
+            };
+            assert_eq!(output_to_c(&o).fault as u8, f.code(), "{f:?}");
+        }
+        for stage in [
+            Stage::Approach,
+            Stage::Playback,
+            Stage::Regulating(Case::Case1),
+            Stage::Regulating(Case::Case2),
+            Stage::Done,
+            Stage::SafeStop,
+        ] {
+            assert_eq!(stage_to_c(stage) as u8, stage.code(), "{stage:?}");
+        }
     }
 
     #[test]

@@ -50,7 +50,7 @@ def test_a_one_tick_encoder_glitch_is_reported_and_held(method):
 def _press(method, read, **scenario):
     """A press 0.4 mm above first contact on mortar of about 3.4 N/mm, tracked perfectly, with
     the load cell reading `read(true force)`; returns the last output."""
-    c = trowel.PressController(method, scenario.pop("force", 8.0), plant="axis", **scenario)
+    c = trowel.PressController(method, 8.0, plant="axis", **scenario)
     x = X_CONTACT - 0.4e-3
     for _ in range(40_000):
         f = 3.4e3 * max(0.0, x - X_CONTACT)

@@ -3,7 +3,6 @@
 //! holds where the brick was, velocity and acceleration clamps, the reference that moves by one
 //! tick's motion at most, and the landing on x_d.
 
-use crate::params::SATURATION;
 use crate::{Command, Fault, Measurement, Output, PressParams, PressState, Real, Signal, Stage};
 
 /// What a strategy asks of the guard for one tick.
@@ -44,7 +43,7 @@ impl<T: Real> PressParams<T> {
         check_force: bool,
     ) -> Option<Fault> {
         let cfg = self.config();
-        if !(m.dt > T::zero() && m.dt <= cfg.dt * T::lit(10.0)) {
+        if !self.period_ok(m.dt) {
             return Some(Fault::BadDt(m.dt.to_f64_lossless()));
         }
         if !m.x.is_finite() {
@@ -85,19 +84,18 @@ impl<T: Real> PressParams<T> {
         let cfg = self.config();
         let f = m.f_c;
         let clock = |t: T, on: bool| if on { t + m.dt } else { T::zero() };
-        let saturated = cfg.sensor_range * T::lit(SATURATION);
-        state.t_saturated = clock(state.t_saturated, f >= saturated);
+        state.t_saturated = clock(state.t_saturated, f >= self.f_saturated);
         if state.t_saturated > cfg.sensor_debounce {
             return Some(Fault::SensorSaturated {
                 force: f.to_f64_lossless(),
-                limit: saturated.to_f64_lossless(),
+                limit: self.f_saturated.to_f64_lossless(),
             });
         }
-        if !state.contact {
-            // In the press's first 2 debounce periods, at rest or barely moving, the reading must
-            // sit on the zero; on the way to the mortar it may rise (contact begins) but never
-            // fall below it.
-            let at_rest = state.elapsed < cfg.sensor_debounce * T::lit(2.0);
+        if !(state.f_peak > cfg.f_activation) {
+            // Before contact: in the press's first 2 debounce periods, at rest or barely moving,
+            // the reading must sit on the zero; on the way to the mortar it may rise (contact
+            // begins) but never fall below it.
+            let at_rest = state.elapsed < self.t_at_rest;
             let off = f < cfg.f_zero - cfg.zero_tolerance
                 || (at_rest && f > cfg.f_zero + cfg.zero_tolerance);
             state.t_off_zero = clock(state.t_off_zero, off);
@@ -108,11 +106,12 @@ impl<T: Real> PressParams<T> {
                 });
             }
         }
-        if f > cfg.f_activation {
-            state.contact = true;
+        // A compare, not `max`: on the Cortex-M4F `fmaxf` is a call.
+        if f > state.f_peak {
+            state.f_peak = f;
         }
         let depth = m.x - cfg.x_contact;
-        let activated = state.contact && state.stage != Stage::Approach;
+        let activated = state.f_peak > cfg.f_activation && state.stage != Stage::Approach;
         if !activated && depth > cfg.contact_margin {
             return Some(Fault::NoContact {
                 depth: depth.to_f64_lossless(),
@@ -148,9 +147,6 @@ impl<T: Real> PressParams<T> {
         check_force: bool,
     ) -> Result<(), Output<T>> {
         let fault = self.screen(state, m, check_force);
-        if m.f_c > state.f_peak {
-            state.f_peak = m.f_c;
-        }
         if m.dt > T::zero() && m.dt.is_finite() {
             state.elapsed = state.elapsed + m.dt.min(self.config().dt * T::lit(10.0));
         }
@@ -194,8 +190,8 @@ impl<T: Real> PressParams<T> {
         }
         match state.stage {
             Stage::SafeStop => return,
-            // A finished press already holds its landing.
-            Stage::Done => state.v = T::zero(),
+            // A finished press already holds its landing, at rest.
+            Stage::Done => {}
             _ => {
                 let x_usable = m.x.is_finite()
                     && !matches!(
@@ -229,19 +225,14 @@ impl<T: Real> PressParams<T> {
     /// the first stop reference is, like every other, within one tick's motion of the last.
     fn safe_stop(&self, state: &mut PressState<T>, m: &Measurement<T>) -> Output<T> {
         let cfg = self.config();
-        let dt = if m.dt > T::zero() && m.dt <= cfg.dt * T::lit(10.0) {
-            m.dt
-        } else {
-            cfg.dt
-        };
+        let dt = if self.period_ok(m.dt) { m.dt } else { cfg.dt };
         let v = (state.v - cfg.a_m * dt).max(T::zero());
         let a = (v - state.v) / dt;
         let mut x_ref = state.x_hold + v * dt;
         if cfg.tracking_guard && state.x_ref.is_finite() {
             // Entering the stop from a reading that lagged or led the last reference: one
             // tick's motion at most, as on every other tick.
-            let step = self.one_tick(dt);
-            x_ref = x_ref.max(state.x_ref - step).min(state.x_ref + step);
+            x_ref = self.within_one_tick(x_ref, state.x_ref, dt);
         }
         if cfg.overshoot_guard {
             x_ref = x_ref.min(cfg.x_d);
@@ -261,11 +252,18 @@ impl<T: Real> PressParams<T> {
         )
     }
 
-    /// The farthest the reference may move in a tick of `dt`: v_max δt + ½ A_m δt².
+    /// Whether a tick's period δt lies in (0, 10 dt].
     #[inline]
-    fn one_tick(&self, dt: T) -> T {
+    fn period_ok(&self, dt: T) -> bool {
+        dt > T::zero() && dt <= self.config().dt * T::lit(10.0)
+    }
+
+    /// `x_ref` moved from `from` by at most what a tick of `dt` allows: v_max δt + ½ A_m δt².
+    #[inline]
+    fn within_one_tick(&self, x_ref: T, from: T, dt: T) -> T {
         let cfg = self.config();
-        cfg.v_max * dt + T::lit(0.5) * cfg.a_m * dt * dt
+        let step = cfg.v_max * dt + T::lit(0.5) * cfg.a_m * dt * dt;
+        x_ref.max(from - step).min(from + step)
     }
 
     /// The velocity band one tick may command: [max(v − A_m δt, 0), min(v + A_m δt, v_max)].
@@ -383,8 +381,7 @@ impl<T: Real> PressParams<T> {
             } else {
                 m.x
             };
-            let step = self.one_tick(m.dt);
-            let x_ref = command.x_ref.max(from - step).min(from + step);
+            let x_ref = self.within_one_tick(command.x_ref, from, m.dt);
             if x_ref != command.x_ref {
                 command.x_ref = x_ref;
                 if stage == Stage::Done {

@@ -52,6 +52,20 @@ pub enum Stage {
     SafeStop,
 }
 
+impl Stage {
+    /// The stage's number, as the C ABI's `TrowelStage` and the firmware's report give it.
+    pub fn code(self) -> u8 {
+        match self {
+            Self::Approach => 0,
+            Self::Playback => 1,
+            Self::Regulating(Case::Case1) => 2,
+            Self::Regulating(Case::Case2) => 3,
+            Self::Done => 4,
+            Self::SafeStop => 5,
+        }
+    }
+}
+
 /// Which reading of a [`Measurement`] a fault is about.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -128,6 +142,22 @@ pub enum Fault {
 }
 
 impl Fault {
+    /// The fault's number, as the C ABI's `TrowelFault` and the firmware's report give it
+    /// (0 is no fault there).
+    pub fn code(&self) -> u8 {
+        match self {
+            Self::NonFinite(Signal::Position) => 1,
+            Self::NonFinite(Signal::Force) => 2,
+            Self::BadDt(_) => 3,
+            Self::OverForce { .. } => 4,
+            Self::TrackingError { .. } => 5,
+            Self::NoContact { .. } => 6,
+            Self::SensorSaturated { .. } => 7,
+            Self::BadZero { .. } => 8,
+            Self::ForceLost { .. } => 9,
+        }
+    }
+
     /// The fault's name as logs, Python and reports write it (`tracking_error`, `no_contact`, …).
     pub fn name(&self) -> &'static str {
         match self {
@@ -254,9 +284,8 @@ pub struct PressState<T> {
     pub x_ref: T,
     /// Time since the first tick, s.
     pub elapsed: T,
-    /// A reading has passed the activation force.
-    pub contact: bool,
-    /// Highest force read, N.
+    /// Highest force read while pressing, N: above the activation force, the brick is in
+    /// contact.
     pub f_peak: T,
     /// How long the reading has been saturated, off its zero before contact, and lost after
     /// contact, s (the load-cell checks' debounce clocks).
@@ -304,7 +333,6 @@ impl<T: Real> PressState<T> {
             x_last: T::nan(),
             x_ref: T::nan(),
             elapsed: T::zero(),
-            contact: false,
             f_peak: T::zero(),
             t_saturated: T::zero(),
             t_off_zero: T::zero(),

@@ -8,7 +8,7 @@ use trowel_profile::{PressLimits, ProfileError, PAPER_GAP, PAPER_THICKNESS};
 const PAPER_TRAVEL: f64 = PAPER_THICKNESS - PAPER_GAP;
 
 /// The share of the load cell's range from which a reading counts as saturated.
-pub(crate) const SATURATION: f64 = 0.98;
+const SATURATION: f64 = 0.98;
 
 /// Everything a press strategy needs, in SI units, before validation. Defaults are the paper's
 /// simulation settings (Sec. 3.4.2); [`PressConfig::paper_experiment`] gives its experiment's.
@@ -183,6 +183,10 @@ pub struct PressParams<T> {
     /// 1/A_r and 1/k_f, derived once so the control step multiplies instead of dividing.
     pub(crate) inv_a_r: T,
     pub(crate) inv_k_f: T,
+    /// 98 % of the load cell's range, N: a reading from here on counts as saturated.
+    pub(crate) f_saturated: T,
+    /// How long the press counts as at rest for the zero check, s: two debounce periods.
+    pub(crate) t_at_rest: T,
 }
 
 fn positive<T: Real>(field: &'static str, x: T) -> Result<T, ParamError> {
@@ -303,6 +307,8 @@ impl<T: Real> PressParams<T> {
         Ok(Self {
             cfg,
             inv_a_r: T::one() / cfg.a_r,
+            f_saturated: saturated,
+            t_at_rest: cfg.sensor_debounce * T::lit(2.0),
             inv_k_f: T::one() / cfg.k_f,
         })
     }

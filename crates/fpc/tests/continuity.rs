@@ -203,17 +203,9 @@ impl<T: Real> Visit<T> for FirstTicks<'_> {
                 f_c: T::lit(f_c),
                 dt: T::lit(dt),
             };
-            let st = *state.as_ref();
+            let before = *state.as_ref();
             let out = s.step(&mut state, &m);
-            let t = Tick {
-                k,
-                m,
-                out,
-                v_prev: st.v,
-                x_ref_prev: st.x_ref,
-                stage_prev: st.stage,
-                fault_prev: st.fault,
-            };
+            let t = Tick::new(k, m, out, &before);
             if !check.tick(&cfg, &t) {
                 break;
             }

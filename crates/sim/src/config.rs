@@ -178,6 +178,14 @@ pub struct SensorFault {
     pub magnitude: f64,
 }
 
+impl SensorFault {
+    /// Whether the fault is on at `t` (s after the press starts): for its duration, and for a
+    /// fault without one for an instant.
+    pub fn active_at(&self, t: f64) -> bool {
+        t >= self.at && t < self.at + self.duration.max(1e-9)
+    }
+}
+
 /// The wrist load cell and its driver.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SensorConfig {

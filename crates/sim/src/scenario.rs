@@ -481,29 +481,27 @@ impl Scenario {
         let model = Identified::new(a * PER_MM2, b * PER_MM)?;
         let control_hz = range("control_hz", self.control_hz, (10.0, RATE_HZ.1), " Hz")?;
         let dt = 1.0 / control_hz;
-        let accel_mm_s2_checked = range("accel_mm_s2", self.accel_mm_s2, ACCEL_MM_S2, " mm/s²")?;
+        let accel_mm_s2 = range("accel_mm_s2", self.accel_mm_s2, ACCEL_MM_S2, " mm/s²")?;
         let press = PressConfig {
             x_d: 0.0,
             f_d: PressConfig::<f64>::paper().f_d,
             v0: range("v0_mm_s", self.v0_mm_s, SPEED_MM_S, mm_s)? * MM,
             v_min: range("vmin_mm_s", self.vmin_mm_s, SPEED_MM_S, mm_s)? * MM,
             v_max: range("vmax_mm_s", self.vmax_mm_s, SPEED_MM_S, mm_s)? * MM,
-            a_m: range("accel_mm_s2", self.accel_mm_s2, ACCEL_MM_S2, " mm/s²")? * MM,
+            a_m: accel_mm_s2 * MM,
             a_r: match self.rated_accel_mm_s2 {
                 Some(a_r) => {
                     range("rated_accel_mm_s2", a_r, ACCEL_MM_S2, " mm/s²")?;
                     rule(
                         "rated_accel_mm_s2",
                         a_r,
-                        a_r <= accel_mm_s2_checked,
+                        a_r <= accel_mm_s2,
                         "must not exceed accel_mm_s2; leave it unset to follow accel_mm_s2",
                     )?;
                     a_r * MM
                 }
                 // The paper's A_r, or A_m itself when that is lower.
-                None => PressConfig::<f64>::paper()
-                    .a_r
-                    .min(accel_mm_s2_checked * MM),
+                None => PressConfig::<f64>::paper().a_r.min(accel_mm_s2 * MM),
             },
             k_f: range("k_f_n", self.k_f_n, FORCE_N, n)?,
             f_activation: range("activation_n", self.activation_n, FORCE_N, n)?,
@@ -513,7 +511,7 @@ impl Scenario {
                     rule(
                         "creep_mm_s",
                         creep,
-                        v <= accel_mm_s2_checked * MM * dt * (1.0 + 1e-12),
+                        v <= accel_mm_s2 * MM * dt * (1.0 + 1e-12),
                         "must be at most accel_mm_s2 / control_hz, so the last step from creep to \
                          rest stays within the acceleration limit; leave it unset to follow \
                          accel_mm_s2",
@@ -524,7 +522,7 @@ impl Scenario {
                 // is less: a lower accel_mm_s2 alone stays valid (0.02 mm/s at 20 mm/s²).
                 None => PressConfig::<f64>::paper()
                     .v_creep
-                    .min(accel_mm_s2_checked * MM * dt),
+                    .min(accel_mm_s2 * MM * dt),
             },
             f_abort: range("abort_n", self.abort_n, FORCE_N, n)?,
             dt,

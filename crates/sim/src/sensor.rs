@@ -77,7 +77,7 @@ impl LoadCell {
         let mut drift = 0.0;
         let mut dropped = false;
         for fault in &self.faults {
-            let active = t >= fault.at && t < fault.at + fault.duration.max(1e-9);
+            let active = fault.active_at(t);
             match fault.kind {
                 FaultKind::Dropout if active => dropped = true,
                 FaultKind::Drift if t >= fault.at => {
@@ -110,7 +110,7 @@ impl LoadCell {
         let mut out = held;
         for fault in &self.faults {
             let this_tick = t >= fault.at && t < fault.at + 1e-3 + 1e-12;
-            let active = t >= fault.at && t < fault.at + fault.duration.max(1e-9);
+            let active = fault.active_at(t);
             match fault.kind {
                 FaultKind::Spike if this_tick => out = fault.magnitude,
                 FaultKind::Nan if this_tick => out = f64::NAN,

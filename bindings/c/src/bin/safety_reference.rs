@@ -4,37 +4,12 @@
 
 use trowel_fpc::{
     Adaptive, AdaptiveConfig, ConstantVelocity, Fault, Feedback, FeedforwardPlayback, Measurement,
-    Output, PressConfig, PressParams, PressStrategy, Signal, Stage,
+    Output, PressConfig, PressParams, PressStrategy, Stage,
 };
 use trowel_mortar::Identified;
 
-/// The C ABI's fault and stage numbers (`TrowelFault`, `TrowelStage`).
-fn codes(o: &Output<f64>) -> (i32, i32) {
-    let fault = match o.fault {
-        None => 0,
-        Some(Fault::NonFinite(Signal::Position)) => 1,
-        Some(Fault::NonFinite(Signal::Force)) => 2,
-        Some(Fault::BadDt(_)) => 3,
-        Some(Fault::OverForce { .. }) => 4,
-        Some(Fault::TrackingError { .. }) => 5,
-        Some(Fault::NoContact { .. }) => 6,
-        Some(Fault::SensorSaturated { .. }) => 7,
-        Some(Fault::BadZero { .. }) => 8,
-        Some(Fault::ForceLost { .. }) => 9,
-    };
-    let stage = match o.stage {
-        Stage::Approach => 0,
-        Stage::Playback => 1,
-        Stage::Regulating(trowel_fpc::Case::Case1) => 2,
-        Stage::Regulating(trowel_fpc::Case::Case2) => 3,
-        Stage::Done => 4,
-        Stage::SafeStop => 5,
-    };
-    (fault, stage)
-}
-
 fn print(strategy: &str, name: &str, o: &Output<f64>) {
-    let (fault, stage) = codes(o);
+    let (fault, stage) = (o.fault.map_or(0, |f| f.code()), o.stage.code());
     println!(
         "{strategy} {name} x_ref 0x{:016x} v_ref 0x{:016x} fault {fault} stage {stage}",
         o.command.x_ref.to_bits(),

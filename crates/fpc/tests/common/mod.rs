@@ -4,7 +4,7 @@
 
 use trowel_fpc::{
     Adaptive, AdaptiveConfig, ConstantVelocity, Feedback, FeedforwardPlayback, Measurement, Output,
-    PressConfig, PressParams, PressStrategy, Real,
+    PressConfig, PressParams, PressState, PressStrategy, Real,
 };
 use trowel_mortar::Identified;
 
@@ -109,6 +109,21 @@ pub struct Tick<T> {
     pub fault_prev: Option<trowel_fpc::Fault>,
 }
 
+impl<T: Real> Tick<T> {
+    /// Tick `k`: reading `m` turned `before` into `out`.
+    pub fn new(k: usize, m: Measurement<T>, out: Output<T>, before: &PressState<T>) -> Self {
+        Self {
+            k,
+            m,
+            out,
+            v_prev: before.v,
+            x_ref_prev: before.x_ref,
+            stage_prev: before.stage,
+            fault_prev: before.fault,
+        }
+    }
+}
+
 /// Runs a press from `start` (m) on `mortar` with the arm moving to x̃ each tick, short of it
 /// by the share `lag(k)` of the step (0: perfect tracking), the force read through
 /// `read(k, true force)` and corrupted by `inject`; `on_tick` sees every tick and may stop the
@@ -138,17 +153,9 @@ pub fn press<T: Real, S: PressStrategy<T>>(
             f_c: T::lit(raw.1),
             dt: T::lit(raw.2),
         };
-        let st = *state.as_ref();
+        let before = *state.as_ref();
         let out = s.step(&mut state, &m);
-        let tick = Tick {
-            k,
-            m,
-            out,
-            v_prev: st.v,
-            x_ref_prev: st.x_ref,
-            stage_prev: st.stage,
-            fault_prev: st.fault,
-        };
+        let tick = Tick::new(k, m, out, &before);
         if !on_tick(&tick) {
             return;
         }
