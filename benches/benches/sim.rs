@@ -8,7 +8,9 @@ use std::ops::ControlFlow;
 use std::time::Duration;
 use trowel_fpc::{Feedback, Measurement, PressStrategy};
 use trowel_sim::plant::{target_pose, ArmPlant};
-use trowel_sim::{run_campaign, run_press, BrickSpec, CampaignSpec, Method, PlantKind, Scenario};
+use trowel_sim::{
+    run_campaign, run_press, BrickSpec, Calibration, CampaignSpec, Method, PlantKind, Scenario,
+};
 
 fn presses(c: &mut Criterion) {
     let arm = Scenario::default().to_si().expect("paper scenario");
@@ -20,15 +22,29 @@ fn presses(c: &mut Criterion) {
     let mut g = c.benchmark_group("sim");
     g.bench_function("axis_press_feedback", |b| {
         b.iter(|| {
-            run_press(black_box(&axis), Method::Feedback, 8.0, &brick, false)
-                .map(|r| r.summary.f_max_n)
+            run_press(
+                black_box(&axis),
+                &Calibration::none(),
+                Method::Feedback,
+                8.0,
+                &brick,
+                false,
+            )
+            .map(|r| r.summary.f_max_n)
         })
     });
     g.sample_size(20);
     g.bench_function("arm_press_feedback", |b| {
         b.iter(|| {
-            run_press(black_box(&arm), Method::Feedback, 8.0, &brick, false)
-                .map(|r| r.summary.f_max_n)
+            run_press(
+                black_box(&arm),
+                &Calibration::none(),
+                Method::Feedback,
+                8.0,
+                &brick,
+                false,
+            )
+            .map(|r| r.summary.f_max_n)
         })
     });
     // One control tick in mid-press: 10 substeps of ABA + contact + sensor, plus IK and control.

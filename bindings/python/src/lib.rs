@@ -30,6 +30,7 @@ fn _trowel(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(press::feedforward, m)?)?;
     m.add_class::<press::PressController>()?;
     m.add_function(wrap_pyfunction!(press::simulate_press, m)?)?;
+    m.add_function(wrap_pyfunction!(press::calibrate_cell, m)?)?;
     m.add_function(wrap_pyfunction!(campaign::campaign, m)?)?;
     m.add_function(wrap_pyfunction!(campaign::campaign_chunk, m)?)?;
     m.add_function(wrap_pyfunction!(campaign::campaign_cells, m)?)?;

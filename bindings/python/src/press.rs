@@ -12,7 +12,7 @@ use trowel_mortar::Identified;
 use trowel_profile::{PressLimits, TrapezoidProfile, Travel};
 use trowel_sim::press::StageName;
 use trowel_sim::strategy::StrategyState;
-use trowel_sim::{Method, Scenario, Strategy};
+use trowel_sim::{Calibration, Method, Scenario, Strategy};
 
 /// [F_low, F_high] (Eq. 7) for a travel of thickness − gap, SI units.
 #[pyfunction]
@@ -129,22 +129,52 @@ pub struct PressController {
     strategy: Strategy,
     state: StrategyState,
     scenario: Scenario,
+    calibration: Calibration,
     force: f64,
+}
+
+/// The cell's calibration experiments (the mortar batch's hold test, 30 simulated seconds) on
+/// the scenario; the GIL is released while they run.
+#[pyfunction]
+#[pyo3(signature = (config=None, **scenario))]
+pub fn calibrate_cell<'py>(
+    py: Python<'py>,
+    config: Option<&str>,
+    scenario: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let cfg = convert::config(config, scenario)?;
+    let c = py.detach(|| Calibration::run(&cfg)).map_err(sim)?;
+    to_py(py, &c)
+}
+
+/// `given` as a [`Calibration`], or, when absent, the experiments `method` needs run now.
+fn calibration_for(
+    given: Option<&Bound<'_, PyAny>>,
+    cfg: &trowel_sim::SimConfig,
+    method: Method,
+) -> PyResult<Calibration> {
+    match given {
+        Some(c) => pythonize::depythonize(c).map_err(input),
+        None => Calibration::for_methods(cfg, &[method]).map_err(sim),
+    }
 }
 
 #[pymethods]
 impl PressController {
     #[new]
-    #[pyo3(signature = (method, force, config=None, **scenario))]
+    #[pyo3(signature = (method, force, config=None, calibration=None, **scenario))]
     fn new(
         method: &str,
         force: f64,
         config: Option<&str>,
+        calibration: Option<&Bound<'_, PyAny>>,
         scenario: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<Self> {
         let s = convert::scenario(config, scenario)?;
         let method: Method = method.parse().map_err(sim)?;
-        Self::build(method, force, s)
+        let cfg = s.to_si().map_err(sim)?;
+        let calibration = calibration_for(calibration, &cfg, method)?;
+        Self::build(method, force, s, calibration)
     }
     /// One tick: position x (m, target 0), contact force f_c (N), period dt (s).
     fn step<'py>(
@@ -188,10 +218,12 @@ impl PressController {
         method: &str,
         force: f64,
         scenario: &Bound<'_, PyAny>,
+        calibration: &Bound<'_, PyAny>,
         state: &Bound<'_, PyAny>,
     ) -> PyResult<Self> {
         let s: Scenario = pythonize::depythonize(scenario).map_err(input)?;
-        let mut c = Self::build(method.parse().map_err(sim)?, force, s)?;
+        let calibration: Calibration = pythonize::depythonize(calibration).map_err(input)?;
+        let mut c = Self::build(method.parse().map_err(sim)?, force, s, calibration)?;
         c.state = pythonize::depythonize(state).map_err(input)?;
         Ok(c)
     }
@@ -204,23 +236,36 @@ impl PressController {
             c.strategy.method().name().to_string(),
             c.force,
             to_py(py, &c.scenario)?,
+            to_py(py, &c.calibration)?,
             to_py(py, &c.state)?,
         );
         Ok((slf.get_type().getattr("_from_state")?, args))
     }
 }
 
-/// What a pickled controller is rebuilt from: method, F_d, scenario and press state.
-type Reduced<'py> = (String, f64, Bound<'py, PyAny>, Bound<'py, PyAny>);
+/// What a pickled controller is rebuilt from: method, F_d, scenario, calibration and state.
+type Reduced<'py> = (
+    String,
+    f64,
+    Bound<'py, PyAny>,
+    Bound<'py, PyAny>,
+    Bound<'py, PyAny>,
+);
 
 impl PressController {
-    fn build(method: Method, force: f64, scenario: Scenario) -> PyResult<Self> {
+    fn build(
+        method: Method,
+        force: f64,
+        scenario: Scenario,
+        calibration: Calibration,
+    ) -> PyResult<Self> {
         let cfg = scenario.to_si().map_err(sim)?;
-        let strategy = Strategy::build(&cfg, method, force).map_err(sim)?;
+        let strategy = Strategy::build(&cfg, &calibration, method, force).map_err(sim)?;
         Ok(Self {
             state: strategy.initial_state(),
             strategy,
             scenario,
+            calibration,
             force,
         })
     }
@@ -229,7 +274,8 @@ impl PressController {
 /// One simulated press of brick `brick` (its thickness `thickness` in m when given): the summary
 /// and per-tick arrays. The GIL is released while it runs.
 #[pyfunction]
-#[pyo3(signature = (method, force, thickness=None, brick=0, config=None, **scenario))]
+#[pyo3(signature = (method, force, thickness=None, brick=0, config=None, calibration=None, **scenario))]
+#[allow(clippy::too_many_arguments)] // Python's keywords, one each.
 pub fn simulate_press<'py>(
     py: Python<'py>,
     method: &str,
@@ -237,17 +283,19 @@ pub fn simulate_press<'py>(
     thickness: Option<f64>,
     brick: u64,
     config: Option<&str>,
+    calibration: Option<&Bound<'py, PyAny>>,
     scenario: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let cfg = convert::config(config, scenario)?;
     let method: Method = method.parse().map_err(sim)?;
+    let calibration = calibration_for(calibration, &cfg, method)?;
     let spec = match thickness {
         Some(t) => cfg.brick_with_thickness(brick, t),
         None => cfg.brick(brick),
     }
     .map_err(sim)?;
     let run = py
-        .detach(|| trowel_sim::run_press(&cfg, method, force, &spec, true))
+        .detach(|| trowel_sim::run_press(&cfg, &calibration, method, force, &spec, true))
         .map_err(sim)?;
     let d = PyDict::new(py);
     d.set_item("summary", to_py(py, &run.summary)?)?;

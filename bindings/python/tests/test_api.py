@@ -147,6 +147,25 @@ def test_pickles_continue_the_running_press_and_estimate():
     assert back.update(3e-4, 1e-3, 1.0) == rls.update(3e-4, 1e-3, 1.0)
 
 
+def test_the_cells_calibration_runs_once_and_travels_with_the_controller():
+    relaxing = dict(plant="axis", plant_mortar="relaxing", relaxation_time_s=5.0, relaxation_equilibrium=0.6)
+    cal = trowel.calibrate_cell(**relaxing)
+    # The hold test sees the plant's own 5 s relaxation through the load cell alone.
+    assert abs(cal["relaxation"]["tau"] - 5.0) < 0.5
+    assert trowel.calibrate_cell(plant="axis")["relaxation"] is None
+    given = trowel.simulate_press("adaptive", 8.0, calibration=cal, **relaxing)["summary"]
+    assert trowel.simulate_press("adaptive", 8.0, **relaxing)["summary"] == given
+    # A controller told of no relaxation presses differently: the calibration is used.
+    blind = trowel.simulate_press("adaptive", 8.0, calibration={"relaxation": None}, **relaxing)["summary"]
+    assert blind["f_max_n"] != given["f_max_n"]
+    c = trowel.PressController("adaptive", 8.0, calibration=cal, **relaxing)
+    _, x, f = _axis_press(c, 600)
+    copy = pickle.loads(pickle.dumps(c))
+    assert _axis_press(c, 300, x, f)[0] == _axis_press(copy, 300, x, f)[0]
+    with pytest.raises(trowel.TrowelError, match="relaxation"):
+        trowel.PressController("adaptive", 8.0, calibration={"relaxation": {"tau": "soon"}})
+
+
 def test_everything_pickles():
     objs = [trowel.IdentifiedMortar(1e5, 2e3), trowel.HuntCrossleyMortar(3e3, 300.0, 1.5), trowel.feedforward(8.0), trowel.Robot.arm(), trowel.PressController("feedforward", 7.0), trowel.MortarRls(1.0, 2.0, 1.0, 1.0)]
     for o in objs:

@@ -28,7 +28,15 @@ fn press(a: &PressArgs) -> Result<(), SimError> {
     let cfg = s.to_si()?;
     let outputs = render::Outputs::open(&a.out.mcap, &a.out.plot)?;
     let brick = cfg.brick(a.brick)?;
-    let run = trowel_sim::run_press(&cfg, a.method, a.force_n, &brick, outputs.any())?;
+    let calibration = trowel_sim::Calibration::for_methods(&cfg, &[a.method])?;
+    let run = trowel_sim::run_press(
+        &cfg,
+        &calibration,
+        a.method,
+        a.force_n,
+        &brick,
+        outputs.any(),
+    )?;
     outputs.press(&cfg, &run, a.force_n, brick.thickness)?;
     render::press(&run.summary, a.common.json);
     Ok(())

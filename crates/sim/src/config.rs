@@ -244,11 +244,6 @@ pub struct SimConfig {
     pub(crate) max_time: f64,
     pub(crate) plant: PlantKind,
     pub(crate) seed: u64,
-    /// The mortar batch's hold test ([`crate::hold_test`]), run once on first use: it depends
-    /// on the mortar, the load cell, the rates and the seed only, and a campaign would
-    /// otherwise repeat its 30 simulated seconds for every adaptive press. A change of any of
-    /// those inputs must reset it (`OnceLock::new()`).
-    pub(crate) relaxation: std::sync::OnceLock<Option<crate::hold_test::Relaxation>>,
 }
 
 /// One brick of a campaign: what is pressed, into what.
@@ -373,17 +368,6 @@ impl SimConfig {
         let mut cfg = self.clone();
         cfg.mortar.mismatch = mismatch;
         Ok(cfg)
-    }
-
-    /// The relaxation the hold test of this configuration's mortar batch finds (cached).
-    pub fn relaxation(&self) -> Result<Option<crate::hold_test::Relaxation>, SimError> {
-        if let Some(r) = self.relaxation.get() {
-            return Ok(*r);
-        }
-        let r = crate::hold_test::hold_test(self)?;
-        // Another thread may have set it meanwhile: the same test gives the same value.
-        let _ = self.relaxation.set(r);
-        Ok(r)
     }
 
     /// The same configuration on another plant.

@@ -18,7 +18,8 @@ const ZERO_S: f64 = 0.5;
 const TAU_GRID: usize = 240;
 
 /// What the hold test found.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[cfg_attr(feature = "mcap", derive(schemars::JsonSchema))]
 pub struct Relaxation {
     /// Relaxation time τ, s.
     pub tau: f64,

@@ -9,6 +9,7 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+pub mod calibration;
 pub mod campaign;
 pub mod config;
 mod error;
@@ -31,6 +32,7 @@ pub mod sweep;
 pub mod table;
 pub mod wall;
 
+pub use calibration::Calibration;
 pub use campaign::{
     fold_cells, run_campaign, CampaignPress, CampaignResult, CampaignSpec, CellStats,
 };

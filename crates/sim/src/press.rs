@@ -1,5 +1,6 @@
 //! One simulated press: load cell -> press strategy -> plant, every control tick.
 
+use crate::calibration::Calibration;
 use crate::config::{BrickSpec, BrickStream, PlantKind, SimConfig};
 use crate::plant::{target_pose, ArmPlant, AxisPlant, Contact, PlantState, G_ALONG_AXIS};
 use crate::sensor::LoadCell;
@@ -150,29 +151,31 @@ pub struct PressRun {
     pub trace: Vec<TraceRow>,
 }
 
-/// Runs one press of `brick` with `method` toward `f_d` (N) at the default placement. With
-/// `record`, keeps every tick.
+/// Runs one press of `brick` with `method` toward `f_d` (N) at the default placement, the
+/// strategy given what `calibration` found. With `record`, keeps every tick.
 pub fn run_press(
     cfg: &SimConfig,
+    calibration: &Calibration,
     method: Method,
     f_d: f64,
     brick: &BrickSpec,
     record: bool,
 ) -> Result<PressRun, SimError> {
-    run_press_at(cfg, method, f_d, brick, record, target_pose())
+    run_press_at(cfg, calibration, method, f_d, brick, record, target_pose())
 }
 
 /// As [`run_press`], with the arm pressing onto `target` (brick centre at the end of the press,
 /// tool axis along the press); the axis plant ignores it.
 pub fn run_press_at(
     cfg: &SimConfig,
+    calibration: &Calibration,
     method: Method,
     f_d: f64,
     brick: &BrickSpec,
     record: bool,
     target: Se3,
 ) -> Result<PressRun, SimError> {
-    let strategy = Strategy::build(cfg, method, f_d)?;
+    let strategy = Strategy::build(cfg, calibration, method, f_d)?;
     let dt = cfg.dt();
     let mortar = &cfg.mortar;
     let mut plant = match cfg.plant {

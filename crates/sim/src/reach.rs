@@ -4,6 +4,7 @@
 //! peak forces the method gives on that brick's own plant mortar, thickness and gripper when it
 //! aims as low and as high as its parameters allow, on the axis plant with an ideal load cell.
 
+use crate::calibration::Calibration;
 use crate::config::{BrickSpec, PlantKind, SensorConfig, SimConfig};
 use crate::press::run_press;
 use crate::strategy::Method;
@@ -30,15 +31,16 @@ impl BrickReach {
 const PROBE_MARGIN: f64 = 1e-3;
 
 /// The axis plant with an ideal load cell that reaches are measured on, built once per
-/// configuration: building it per brick would also rerun its hold test for every adaptive probe.
+/// configuration with its own calibration (the hold test reads the probe's ideal cell).
 #[derive(Debug, Clone)]
 pub struct ReachProbe {
     cfg: SimConfig,
+    calibration: Calibration,
 }
 
 impl ReachProbe {
-    /// The probe for bricks of `cfg`.
-    pub fn new(cfg: &SimConfig) -> Self {
+    /// The probe for bricks of `cfg` pressed by `methods`, calibrated for them.
+    pub fn new(cfg: &SimConfig, methods: &[Method]) -> Result<Self, SimError> {
         let mut probe = cfg.with_plant(PlantKind::Axis);
         probe.sensor = SensorConfig {
             resolution: 0.0,
@@ -49,9 +51,16 @@ impl ReachProbe {
             filter_hz: None,
             faults: Vec::new(),
         };
-        // The hold test reads the load cell, which the probe replaced.
-        probe.relaxation = Default::default();
-        ReachProbe { cfg: probe }
+        let methods: Vec<Method> = methods
+            .iter()
+            .copied()
+            .filter(|m| m.regulates_force())
+            .collect();
+        let calibration = Calibration::for_methods(&probe, &methods)?;
+        Ok(ReachProbe {
+            cfg: probe,
+            calibration,
+        })
     }
 
     /// The range of `method` on `brick`, or `None` for a method that does not aim at a force
@@ -63,9 +72,11 @@ impl ReachProbe {
         let (f_act, f_abort) = (self.cfg.press.f_activation, self.cfg.press.f_abort);
         let span = f_abort - f_act;
         let aim = |f_d: f64| -> Result<f64, SimError> {
-            Ok(run_press(&self.cfg, method, f_d, brick, false)?
-                .summary
-                .f_max_n)
+            Ok(
+                run_press(&self.cfg, &self.calibration, method, f_d, brick, false)?
+                    .summary
+                    .f_max_n,
+            )
         };
         Ok(Some(BrickReach {
             low: aim(f_act + PROBE_MARGIN * span)?,
@@ -81,5 +92,5 @@ pub fn brick_reach(
     method: Method,
     brick: &BrickSpec,
 ) -> Result<Option<BrickReach>, SimError> {
-    ReachProbe::new(cfg).reach(method, brick)
+    ReachProbe::new(cfg, &[method])?.reach(method, brick)
 }

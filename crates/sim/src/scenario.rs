@@ -664,7 +664,6 @@ impl Scenario {
             max_time,
             plant: self.plant,
             seed: self.seed,
-            relaxation: Default::default(),
         })
     }
 

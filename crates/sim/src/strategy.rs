@@ -1,6 +1,7 @@
 //! The press strategies by name, and one static dispatch over them, so the simulator, the CLI
 //! and the Python bindings build and step a strategy the same way.
 
+use crate::calibration::Calibration;
 use crate::config::SimConfig;
 use crate::SimError;
 use serde::{Deserialize, Serialize};
@@ -38,6 +39,12 @@ impl Method {
     /// can be out of its reach; open-loop methods give what the mortar gives.
     pub fn regulates_force(self) -> bool {
         matches!(self, Method::Feedback | Method::Adaptive)
+    }
+
+    /// Whether the method is given the results of the cell's calibration experiments
+    /// ([`Calibration`]): the adaptive strategy takes the hold test's relaxation.
+    pub fn uses_calibration(self) -> bool {
+        matches!(self, Method::Adaptive)
     }
 
     /// The name used in flags, files, logs and Python.
@@ -116,10 +123,15 @@ impl AsMut<PressState<f64>> for StrategyState {
 }
 
 impl Strategy {
-    /// `method` aiming at desired peak force `f_d` (N) with `cfg`'s limits and mortar model;
-    /// the feedforward plan uses the nominal thickness. Fails with the reason when F_d is
-    /// outside what the parameters allow or the plan can reach.
-    pub fn build(cfg: &SimConfig, method: Method, f_d: f64) -> Result<Strategy, SimError> {
+    /// `method` aiming at desired peak force `f_d` (N) with `cfg`'s limits and mortar model and
+    /// what `calibration` found; the feedforward plan uses the nominal thickness. Fails with the
+    /// reason when F_d is outside what the parameters allow or the plan can reach.
+    pub fn build(
+        cfg: &SimConfig,
+        calibration: &Calibration,
+        method: Method,
+        f_d: f64,
+    ) -> Result<Strategy, SimError> {
         let params: PressParams<f64> = cfg.press_params(f_d)?;
         let model = cfg.mortar().model;
         Ok(match method {
@@ -133,9 +145,11 @@ impl Strategy {
                 cfg.mortar().gap,
             )?),
             Method::Feedback => Strategy::Feedback(Feedback::new(params, model)),
-            Method::Adaptive => {
-                Strategy::Adaptive(Adaptive::new(params, model, adaptive_config(cfg)?)?)
-            }
+            Method::Adaptive => Strategy::Adaptive(Adaptive::new(
+                params,
+                model,
+                adaptive_config(cfg, calibration),
+            )?),
         })
     }
 
@@ -151,13 +165,13 @@ impl Strategy {
 }
 
 /// What the adaptive strategy is told: the load cell's rate, filter and delay (the integrator
-/// knows its sensor chain) and its noise; the mortar batch's relaxation from a hold test
-/// ([`crate::hold_test`]); activation and abort debounced over one and a half samples, so a
-/// single wild sample neither activates nor aborts.
-pub fn adaptive_config(cfg: &SimConfig) -> Result<AdaptiveConfig<f64>, SimError> {
+/// knows its sensor chain) and its noise; the mortar batch's relaxation from the hold test of
+/// `calibration`; activation and abort debounced over one and a half samples, so a single wild
+/// sample neither activates nor aborts.
+pub fn adaptive_config(cfg: &SimConfig, calibration: &Calibration) -> AdaptiveConfig<f64> {
     let sensor = cfg.sensor();
-    let relaxation = cfg.relaxation()?;
-    Ok(AdaptiveConfig {
+    let relaxation = calibration.relaxation;
+    AdaptiveConfig {
         noise: sensor.effective_noise().max(0.01),
         sensor_delay: sensor.delay,
         sensor_filter_hz: sensor.filter_hz.unwrap_or(0.0),
@@ -168,7 +182,7 @@ pub fn adaptive_config(cfg: &SimConfig) -> Result<AdaptiveConfig<f64>, SimError>
         k_f: cfg.adaptive_k_f,
         memory: cfg.adaptive_memory,
         ..AdaptiveConfig::for_period(cfg.dt())
-    })
+    }
 }
 
 impl PressStrategy<f64> for Strategy {

@@ -5,6 +5,7 @@
 //! log, a per-press table). A time limit or a stop from `progress` ends the campaign after the
 //! last brick whose presses are all done, with the statistics so far marked partial.
 
+use crate::calibration::Calibration;
 use crate::campaign::{CampaignPress, CampaignSpec, CellAccumulator, CellStats};
 use crate::config::SimConfig;
 use crate::press::run_press;
@@ -99,7 +100,9 @@ pub fn stream_campaign_bricks(
     } else {
         WAVE_BRICKS
     };
-    let probe = ReachProbe::new(cfg);
+    let probe = ReachProbe::new(cfg, methods)?;
+    // The cell's calibration experiments, once per campaign, for the methods that use them.
+    let calibration = Calibration::for_methods(cfg, methods)?;
     let (first, runs) = (bricks.start, bricks.end);
     let mut next = first;
     while next < runs && !stopped() {
@@ -128,7 +131,7 @@ pub fn stream_campaign_bricks(
                 if stopped() {
                     return None;
                 }
-                let run = match run_press(cfg, method, f_d, brick, keep_traces) {
+                let run = match run_press(cfg, &calibration, method, f_d, brick, keep_traces) {
                     Ok(r) => r,
                     Err(e) => return Some(Err(e)),
                 };

@@ -125,6 +125,7 @@ pub struct SweepRun {
 /// Runs every press of `sweep` on `cfg`'s plant, press `k` on brick `k` of the scenario (its
 /// plant mortar and noise) with the sweep's thickness.
 pub fn run_sweep(cfg: &SimConfig, sweep: &Sweep) -> Result<Vec<SweepRun>, SimError> {
+    let calibration = crate::Calibration::for_methods(cfg, &[sweep.method])?;
     sweep
         .points
         .iter()
@@ -134,7 +135,7 @@ pub fn run_sweep(cfg: &SimConfig, sweep: &Sweep) -> Result<Vec<SweepRun>, SimErr
                 thickness: point.thickness,
                 ..cfg.brick(k as u64)?
             };
-            let run = run_press(cfg, sweep.method, point.f_d_n, &brick, true)?;
+            let run = run_press(cfg, &calibration, sweep.method, point.f_d_n, &brick, true)?;
             Ok(SweepRun { point: *point, run })
         })
         .collect()

@@ -4,7 +4,8 @@
 
 use std::ops::ControlFlow;
 use trowel_sim::{
-    run_campaign, run_press, BrickSpec, CampaignSpec, Method, PlantKind, Scenario, SimConfig,
+    run_campaign, run_press, BrickSpec, Calibration, CampaignSpec, Method, PlantKind, Scenario,
+    SimConfig,
 };
 
 fn brick(cfg: &SimConfig, mm: f64) -> BrickSpec {
@@ -34,9 +35,16 @@ fn fig9_on_the_axis_plant_with_the_load_cell() {
         (7.0, 2.3),
         (9.0, 2.3),
     ] {
-        let r = run_press(&s, Method::Feedback, f_d, &brick(&s, l), false)
-            .unwrap()
-            .summary;
+        let r = run_press(
+            &s,
+            &Calibration::none(),
+            Method::Feedback,
+            f_d,
+            &brick(&s, l),
+            false,
+        )
+        .unwrap()
+        .summary;
         assert!(
             (r.f_max_n - f_d).abs() <= 0.01 * f_d,
             "F_d {f_d} at {l} mm: {}",
@@ -180,9 +188,16 @@ fn sensor_faults_end_in_a_reported_safe_stop() {
         }
         .to_si()
         .unwrap();
-        let r = run_press(&s, Method::Feedback, 8.0, &brick(&s, 2.5), false)
-            .unwrap()
-            .summary;
+        let r = run_press(
+            &s,
+            &Calibration::none(),
+            Method::Feedback,
+            8.0,
+            &brick(&s, 2.5),
+            false,
+        )
+        .unwrap()
+        .summary;
         assert!(!r.completed, "{kind:?}");
         assert_eq!(r.faults.len(), 1, "{kind:?}: {:?}", r.faults);
         assert_eq!(r.final_velocity_mm_s, 0.0);
@@ -199,9 +214,16 @@ fn the_papers_100_hz_load_cell_still_reaches_the_force() {
     }
     .to_si()
     .unwrap();
-    let r = run_press(&s, Method::Feedback, 8.0, &brick(&s, 2.5), false)
-        .unwrap()
-        .summary;
+    let r = run_press(
+        &s,
+        &Calibration::none(),
+        Method::Feedback,
+        8.0,
+        &brick(&s, 2.5),
+        false,
+    )
+    .unwrap()
+    .summary;
     assert!((r.f_max_n - 8.0).abs() < 0.02 * 8.0, "{}", r.f_max_n);
 }
 
@@ -238,9 +260,16 @@ fn a_faulty_load_cell_ends_in_its_named_fault_and_the_campaign_counts_it() {
             }
             .to_si()
             .unwrap();
-            let r = run_press(&s, method, f_d, &brick(&s, 2.5), false)
-                .unwrap()
-                .summary;
+            let r = run_press(
+                &s,
+                &Calibration::run(&s).unwrap(),
+                method,
+                f_d,
+                &brick(&s, 2.5),
+                false,
+            )
+            .unwrap()
+            .summary;
             assert!(!r.completed, "{kind:?} {method:?}");
             assert_eq!(r.faults.len(), 1, "{kind:?} {method:?}: {:?}", r.faults);
             assert!(

@@ -31,13 +31,13 @@ from ._trowel import (
     Robot,
     TrowelError,
 )
-from .types import CampaignResult, Method, PressRun
+from .types import Calibration, CampaignResult, Method, PressRun
 
 __version__ = _trowel.__version__
 #: Whether this wheel includes physically consistent identification (the ``sdp`` feature).
 HAS_SDP: bool = _trowel.HAS_SDP
 __all__ = [
-    "ConvergenceError", "Fit", "HuntCrossleyMortar", "IdentifiedMortar", "MAIN_JOB", "MortarRls", "PAPER",
+    "ConvergenceError", "Fit", "HuntCrossleyMortar", "calibrate_cell", "IdentifiedMortar", "MAIN_JOB", "MortarRls", "PAPER",
     "PressController", "Profile", "Robot", "TrowelError", "campaign", "feedforward", "fit_mortar",
     "force", "reachability", "run_press", "sample_profile", "simulate_press",
 ]
@@ -104,12 +104,21 @@ def sample_profile(profile: Profile, t: ArrayLike):
 
 
 def simulate_press(method: Method = "feedback", force: float = 8.0, thickness: Optional[float] = None,
-                   brick: int = 0, config: Optional[str] = None, **scenario) -> PressRun:
+                   brick: int = 0, config: Optional[str] = None, calibration: Optional[Calibration] = None,
+                   **scenario) -> PressRun:
     """One simulated press of brick `brick` of the scenario (its drawn mortar; `thickness` in m
     overrides its thickness) with `method` toward the desired peak `force` (N). Scenario keys
-    override the paper's settings (or the TOML file `config`). Returns the summary and per-tick
-    arrays t, x, v, x_ref, v_ref, f_true, f_measured, f_hat."""
-    return _trowel.simulate_press(method, force, thickness, brick, config, **scenario)
+    override the paper's settings (or the TOML file `config`). `calibration` is what
+    `calibrate_cell` found; when omitted, the experiments `method` uses are run first (the
+    adaptive strategy's hold test). Returns the summary and per-tick arrays t, x, v, x_ref,
+    v_ref, f_true, f_measured, f_hat."""
+    return _trowel.simulate_press(method, force, thickness, brick, config, calibration, **scenario)
+
+
+def calibrate_cell(config: Optional[str] = None, **scenario) -> Calibration:
+    """The cell's calibration experiments on the scenario (the mortar batch's hold test, 30
+    simulated seconds), to pass to `simulate_press` or `PressController` so they run once."""
+    return _trowel.calibrate_cell(config, **scenario)
 
 
 def run_press(method: Method = "feedback", force: float = 8.0, thickness: Optional[float] = 2.3e-3, **scenario) -> PressRun:

@@ -8,6 +8,7 @@ from typing_extensions import Self, final
 
 from trowel.types import (
     BaseParameters,
+    Calibration,
     CampaignPress,
     CampaignResult,
     CellStats,
@@ -22,7 +23,7 @@ from trowel.types import (
 
 __all__ = [
     "ConvergenceError", "HAS_SDP", "HuntCrossleyMortar", "IdentifiedMortar", "MAIN_JOB", "MortarRls",
-    "PAPER", "PressController", "Profile", "Robot", "TrowelError", "__version__", "campaign",
+    "PAPER", "PressController", "Profile", "Robot", "TrowelError", "__version__", "calibrate_cell", "campaign",
     "campaign_cells", "campaign_chunk",
     "feedforward", "fit_mortar_arrays", "reachability", "simulate_press",
 ]
@@ -93,9 +94,9 @@ def feedforward(force: float, thickness: float, gap: float, v0: float, v_min: fl
 
 @final
 class PressController:
-    """A press strategy stepped one control tick at a time (scenario keys as keyword overrides);
-    pickles its running press."""
-    def __new__(cls, method: Method, force: float, config: Optional[str] = None, **scenario: object) -> Self: ...
+    """A press strategy stepped one control tick at a time (scenario keys as keyword overrides),
+    given `calibration` (from `calibrate_cell`; run now when omitted); pickles its running press."""
+    def __new__(cls, method: Method, force: float, config: Optional[str] = None, calibration: Optional[Calibration] = None, **scenario: object) -> Self: ...
     def step(self, x: float, f_c: float, dt: float) -> StepOutput: ...
     def reset(self) -> None: ...
     @property
@@ -103,7 +104,8 @@ class PressController:
     @property
     def stage(self) -> Stage: ...
 
-def simulate_press(method: Method, force: float, thickness: Optional[float] = None, brick: int = 0, config: Optional[str] = None, **scenario: object) -> PressRun: ...
+def simulate_press(method: Method, force: float, thickness: Optional[float] = None, brick: int = 0, config: Optional[str] = None, calibration: Optional[Calibration] = None, **scenario: object) -> PressRun: ...
+def calibrate_cell(config: Optional[str] = None, **scenario: object) -> Calibration: ...
 def campaign(methods: Sequence[Method], forces: Sequence[float], runs: int, progress: Optional[Callable[[int, int], object]] = None, config: Optional[str] = None, **scenario: object) -> CampaignResult: ...
 def campaign_chunk(methods: Sequence[Method], forces: Sequence[float], first: int, count: int, config: Optional[str] = None, **scenario: object) -> List[CampaignPress]: ...
 def campaign_cells(methods: Sequence[Method], forces: Sequence[float], presses: Sequence[CampaignPress]) -> List[CellStats]: ...

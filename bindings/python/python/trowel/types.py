@@ -13,7 +13,7 @@ import numpy.typing as npt
 
 __all__ = [
     "Method", "Plant", "Stage", "FaultKind", "IdentificationMethod", "PressSummary", "PressRun", "StepOutput",
-    "CellStats", "CampaignPress", "CampaignResult", "BaseParameters", "Excitation", "Identification",
+    "CellStats", "CampaignPress", "Relaxation", "Calibration", "CampaignResult", "BaseParameters", "Excitation", "Identification",
 ]
 
 Array = npt.NDArray[np.float64]
@@ -46,6 +46,19 @@ class PressSummary(TypedDict):
     faults: List[str]
     unreachable: Optional[Tuple[float, float]]
     completed: bool
+
+
+class Relaxation(TypedDict):
+    """What the hold test found: relaxation time ``tau`` (s) and the equilibrium share of b."""
+
+    tau: float
+    equilibrium: float
+
+
+class Calibration(TypedDict):
+    """The results of the cell's calibration experiments a controller may be given."""
+
+    relaxation: Optional[Relaxation]
 
 
 class PressRun(TypedDict):

@@ -212,6 +212,7 @@ pub fn build_wall(
     let a_max = vec![settings.joint_acceleration; model.nv()];
     let mut q = home.to_vec();
     let mut bricks = Vec::new();
+    let calibration = crate::Calibration::for_methods(cfg, &[method])?;
     for (i, (b, (q_above, pose))) in layout.bricks.iter().zip(&targets).enumerate() {
         // Dip and scrape: this brick's mortar thickness and plant mortar.
         let spec = cfg.brick(i as u64)?;
@@ -248,7 +249,7 @@ pub fn build_wall(
             settings.grip_std * rng.gauss() + settings.basket_std * rng.gauss(),
             0.0,
         );
-        let run = run_press_at(cfg, method, f_d, &spec, true, *pose)?;
+        let run = run_press_at(cfg, &calibration, method, f_d, &spec, true, *pose)?;
         // The press ends at x = position_error along the press axis (down).
         let actual = [
             b.center[0] + lateral.x,
