@@ -146,3 +146,17 @@ pub fn campaign_cells<'py>(
     let cells = trowel_sim::fold_cells(&spec, &presses).map_err(sim)?;
     to_py(py, &cells)
 }
+
+/// The rows of the per-press table of `presses` (one dict per press, the columns of
+/// `trowel_sim::row::PressRow`): what `trowel.table` builds its tables from.
+#[pyfunction]
+pub fn press_rows<'py>(
+    py: Python<'py>,
+    presses: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let presses: Vec<CampaignPress> =
+        pythonize::depythonize(presses).map_err(|e| crate::errors::bad(format!("presses: {e}")))?;
+    let rows: Vec<trowel_sim::row::PressRow> =
+        presses.iter().map(trowel_sim::row::PressRow::of).collect();
+    to_py(py, &rows)
+}

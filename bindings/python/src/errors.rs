@@ -1,12 +1,17 @@
 //! The one place Rust errors become Python exceptions. Bad input raises `trowel.TrowelError`
 //! (a `ValueError`); a routine that found no answer raises `trowel.ConvergenceError` (a
-//! `RuntimeError`); a file that cannot be read raises `OSError` (`FileNotFoundError` when it is
-//! missing); a run stopped by Ctrl-C re-raises `KeyboardInterrupt`.
+//! `RuntimeError`); a file that cannot be read raises the `OSError` subclass of its
+//! `std::io::ErrorKind` (`FileNotFoundError`, `PermissionError`, …) with its errno and file
+//! name; a run stopped by Ctrl-C re-raises `KeyboardInterrupt`.
 
 use pyo3::create_exception;
-use pyo3::exceptions::{PyFileNotFoundError, PyOSError, PyRuntimeError, PyValueError};
+use pyo3::exceptions::{
+    PyFileNotFoundError, PyIsADirectoryError, PyNotADirectoryError, PyOSError, PyPermissionError,
+    PyRuntimeError, PyValueError,
+};
 use pyo3::PyErr;
-use trowel_robot::RobotError;
+use std::io::ErrorKind;
+use trowel_robot::{IoError, RobotError};
 use trowel_sim::SimError;
 
 create_exception!(
@@ -23,19 +28,27 @@ create_exception!(
     "A routine stopped without an answer (IK, planning, a solver); the message says which."
 );
 
-fn os_error(path: &str, reason: &str) -> PyErr {
-    let msg = format!("cannot read {path}: {reason}");
-    if reason.contains("No such file") || reason.contains("not found") {
-        PyFileNotFoundError::new_err(msg)
-    } else {
-        PyOSError::new_err(msg)
+/// The `OSError` subclass Python itself raises for `source`'s kind, as `(errno, strerror,
+/// filename)` so `e.errno` and `e.filename` are set.
+fn os_error(path: &std::path::Path, source: &IoError, message: String) -> PyErr {
+    let args = (
+        source.raw_os_error().unwrap_or(0),
+        message,
+        path.display().to_string(),
+    );
+    match source.kind() {
+        ErrorKind::NotFound => PyFileNotFoundError::new_err(args),
+        ErrorKind::PermissionDenied => PyPermissionError::new_err(args),
+        ErrorKind::IsADirectory => PyIsADirectoryError::new_err(args),
+        ErrorKind::NotADirectory => PyNotADirectoryError::new_err(args),
+        _ => PyOSError::new_err(args),
     }
 }
 
 /// A robot-crate error as its Python exception.
 pub fn robot(e: RobotError) -> PyErr {
     match &e {
-        RobotError::Io { path, reason } => os_error(path, reason),
+        RobotError::Io { path, source } => os_error(path, source, e.to_string()),
         _ if e.is_convergence_failure() => ConvergenceError::new_err(e.to_string()),
         _ => TrowelError::new_err(e.to_string()),
     }
@@ -44,11 +57,15 @@ pub fn robot(e: RobotError) -> PyErr {
 /// A simulator error as its Python exception.
 pub fn sim(e: SimError) -> PyErr {
     match e {
-        SimError::Io { path, reason } => os_error(&path, &reason),
+        SimError::Io {
+            ref path,
+            ref source,
+        } => os_error(path, source, e.to_string()),
         SimError::Robot(r) => robot(r),
         SimError::Output { .. } => PyOSError::new_err(e.to_string()),
         SimError::Cancelled => pyo3::exceptions::PyKeyboardInterrupt::new_err(e.to_string()),
-        other => TrowelError::new_err(other.to_string()),
+        other if other.is_bad_input() => TrowelError::new_err(other.to_string()),
+        other => PyRuntimeError::new_err(other.to_string()),
     }
 }
 

@@ -34,6 +34,16 @@ fn _trowel(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(campaign::campaign, m)?)?;
     m.add_function(wrap_pyfunction!(campaign::campaign_chunk, m)?)?;
     m.add_function(wrap_pyfunction!(campaign::campaign_cells, m)?)?;
+    m.add_function(wrap_pyfunction!(campaign::press_rows, m)?)?;
+    let schemas = pyo3::types::PyDict::new(py);
+    for (name, schema) in trowel_sim::schema::json_schemas() {
+        schemas.set_item(name, convert::to_py(py, &schema)?)?;
+    }
+    m.add("JSON_SCHEMAS", schemas)?;
+    m.add(
+        "PRESS_COLUMNS",
+        convert::to_py(py, &trowel_sim::row::PressRow::COLUMNS)?,
+    )?;
     m.add_class::<robot::Robot>()?;
     m.add("PAPER", press::paper(py)?)?;
     let main_job = convert::to_py(py, &trowel_sim::CampaignSpec::paper())?;

@@ -154,7 +154,11 @@ fn calibration_for(
     method: Method,
 ) -> PyResult<Calibration> {
     match given {
-        Some(c) => pythonize::depythonize(c).map_err(input),
+        Some(c) => pythonize::depythonize(c).map_err(|e| {
+            crate::errors::bad(format!(
+                "calibration: {e} (pass what trowel.calibrate_cell returned, or omit it)"
+            ))
+        }),
         None => Calibration::for_methods(cfg, &[method]).map_err(sim),
     }
 }

@@ -1,6 +1,8 @@
 """The Python API against the paper, the Rust CLI, and its own promises (pickling, errors)."""
 
+import errno
 import json
+import os
 import pathlib
 import pickle
 import signal
@@ -162,7 +164,7 @@ def test_the_cells_calibration_runs_once_and_travels_with_the_controller():
     _, x, f = _axis_press(c, 600)
     copy = pickle.loads(pickle.dumps(c))
     assert _axis_press(c, 300, x, f)[0] == _axis_press(copy, 300, x, f)[0]
-    with pytest.raises(trowel.TrowelError, match="relaxation"):
+    with pytest.raises(trowel.TrowelError, match="calibration: .*calibrate_cell"):
         trowel.PressController("adaptive", 8.0, calibration={"relaxation": {"tau": "soon"}})
 
 
@@ -203,11 +205,22 @@ def test_bad_input_raises_value_error_with_the_reason(call, message):
     assert issubclass(trowel.TrowelError, ValueError)
 
 
-def test_missing_files_raise_os_errors_and_no_answer_raises_a_runtime_error():
+def test_missing_files_raise_os_errors_and_no_answer_raises_a_runtime_error(tmp_path):
     with pytest.raises(FileNotFoundError, match="nonexistent.urdf"):
         trowel.Robot.from_urdf("/nonexistent.urdf")
-    with pytest.raises(FileNotFoundError, match="nope.toml"):
+    with pytest.raises(FileNotFoundError, match="nope.toml") as missing:
         trowel.simulate_press(config="/nonexistent/nope.toml")
+    assert missing.value.errno == errno.ENOENT and missing.value.filename == "/nonexistent/nope.toml"
+    # The kind comes from the OS error, not the message: a directory is not a scenario file.
+    with pytest.raises(IsADirectoryError) as directory:
+        trowel.simulate_press(config=str(tmp_path))
+    assert directory.value.errno == errno.EISDIR
+    if os.geteuid() != 0:  # root reads anything
+        locked = tmp_path / "locked.toml"
+        locked.write_text("plant = 'axis'\n")
+        locked.chmod(0)
+        with pytest.raises(PermissionError):
+            trowel.simulate_press(config=str(locked))
     far = np.eye(4)
     far[:3, 3] = [3.0, 0.0, 0.5]
     with pytest.raises(trowel.ConvergenceError, match="inverse kinematics did not converge") as e:

@@ -288,7 +288,8 @@ pub fn press(s: &PressSummary, as_json: bool) {
     let faults = if s.faults.is_empty() {
         "none".to_string()
     } else {
-        s.faults.join("; ")
+        let prose: Vec<String> = s.faults.iter().map(ToString::to_string).collect();
+        prose.join("; ")
     };
     let unreachable = s.unreachable.map_or("no".into(), |(l, h)| {
         format!("F_d outside [{l:.3}, {h:.3}] N")

@@ -86,9 +86,17 @@ impl Signal {
     }
 }
 
-/// A fault that stops the press.
+/// A fault that stops the press. Serialised tagged by its [`Fault::name`]
+/// (`{"kind": "over_force", "force": 9.2, "limit": 9.0}`), see `record.rs`.
 #[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(
+        into = "crate::record::FaultRecord",
+        from = "crate::record::FaultRecord"
+    )
+)]
 pub enum Fault {
     /// A measurement was NaN or infinite.
     NonFinite(Signal),

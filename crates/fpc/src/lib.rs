@@ -29,6 +29,8 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+#[cfg(feature = "schemars")]
+extern crate alloc;
 #[cfg(test)]
 extern crate std;
 
@@ -43,6 +45,8 @@ mod guard;
 mod io;
 mod params;
 mod predict;
+#[cfg(feature = "serde")]
+mod record;
 
 pub use adaptive::{Adaptive, AdaptiveConfig, AdaptiveState};
 pub use constant::ConstantVelocity;

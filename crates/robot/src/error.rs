@@ -1,17 +1,62 @@
 //! The robot crate's error type: one variant per cause, naming the element at fault.
 
+use std::path::PathBuf;
+use std::sync::Arc;
 use thiserror::Error;
+
+/// What the operating system said when a file could not be read: the `std::io::Error` itself
+/// (its [`std::io::ErrorKind`] and OS error number), shared so the errors that carry it stay
+/// `Clone`, and compared by kind and message.
+#[derive(Debug, Clone)]
+pub struct IoError(Arc<std::io::Error>);
+
+impl IoError {
+    /// The kind of failure (`NotFound`, `PermissionDenied`, …): what callers branch on.
+    pub fn kind(&self) -> std::io::ErrorKind {
+        self.0.kind()
+    }
+
+    /// The operating system's error number, when it gave one (errno).
+    pub fn raw_os_error(&self) -> Option<i32> {
+        self.0.raw_os_error()
+    }
+}
+
+impl From<std::io::Error> for IoError {
+    fn from(e: std::io::Error) -> Self {
+        IoError(Arc::new(e))
+    }
+}
+
+impl PartialEq for IoError {
+    fn eq(&self, other: &Self) -> bool {
+        self.kind() == other.kind() && self.0.to_string() == other.0.to_string()
+    }
+}
+
+impl std::fmt::Display for IoError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        self.0.fmt(f)
+    }
+}
+
+impl std::error::Error for IoError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        Some(&*self.0)
+    }
+}
 
 /// Why a model could not be built or a query could not be answered.
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum RobotError {
     /// The file could not be read.
-    #[error("cannot read URDF file `{path}`: {reason}")]
+    #[error("cannot read URDF file `{}`: {source}", path.display())]
     Io {
         /// The path given.
-        path: String,
+        path: PathBuf,
         /// What the operating system said.
-        reason: String,
+        #[source]
+        source: IoError,
     },
     /// The XML is not a URDF robot.
     #[error("invalid URDF: {0}")]

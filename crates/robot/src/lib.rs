@@ -39,7 +39,7 @@ mod urdf;
 pub use aba::{aba, aba_from_kinematics};
 pub use crba::crba;
 pub use data::{AbaData, Data, DynamicsData, KinematicsData, RegressorData};
-pub use error::RobotError;
+pub use error::{IoError, RobotError};
 pub use friction::friction;
 pub use kinematics::{
     forward_kinematics, frame_jacobian, frame_jacobian_from_kinematics, frame_placement,

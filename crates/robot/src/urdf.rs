@@ -15,8 +15,8 @@ impl Model {
     pub fn from_urdf_file(path: impl AsRef<Path>) -> Result<Model, RobotError> {
         let path = path.as_ref();
         let xml = std::fs::read_to_string(path).map_err(|e| RobotError::Io {
-            path: path.display().to_string(),
-            reason: e.to_string(),
+            path: path.to_path_buf(),
+            source: e.into(),
         })?;
         Model::from_urdf_str(&xml)
     }

@@ -199,10 +199,15 @@ fn each_defect_is_named() {
         Model::from_urdf_str("<robot><link"),
         Err(RobotError::Parse(_))
     ));
-    assert!(matches!(
-        Model::from_urdf_file("/nonexistent/arm.urdf"),
-        Err(RobotError::Io { .. })
-    ));
+    let missing = Model::from_urdf_file("/nonexistent/arm.urdf");
+    assert!(
+        matches!(&missing, Err(RobotError::Io { path, source })
+            if source.kind() == std::io::ErrorKind::NotFound && path.ends_with("arm.urdf")),
+        "{missing:?}"
+    );
+    let e = missing.unwrap_err();
+    let inner = std::error::Error::source(&e).expect("the OS error is the source");
+    assert!(inner.downcast_ref::<trowel_robot::IoError>().is_some());
 }
 
 #[test]

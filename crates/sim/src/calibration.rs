@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 
 /// The results of the cell's calibration experiments that a controller may be given.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
-#[cfg_attr(feature = "mcap", derive(schemars::JsonSchema))]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Calibration {
     /// The mortar batch's relaxation from the hold test ([`crate::hold_test`]); `None` when
     /// the test was not run or found no measurable relaxation.

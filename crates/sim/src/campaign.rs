@@ -69,6 +69,7 @@ impl CampaignSpec {
 
 /// Statistics of one (method, force) cell: a row of Table 3.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct CellStats {
     /// Strategy.
     pub method: Method,
@@ -101,6 +102,7 @@ pub struct CellStats {
 
 /// One press of a campaign.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct CampaignPress {
     /// Brick index.
     pub brick: u64,
@@ -119,6 +121,7 @@ pub struct CampaignPress {
 
 /// A finished campaign held in memory: the table and every press, in (method, force, brick)
 /// order. For campaigns too large to hold, [`crate::stream_campaign`] streams the presses.
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct CampaignResult {
     /// One row per (method, force).

@@ -57,12 +57,13 @@ pub enum SimError {
         known: &'static str,
     },
     /// A scenario or layout file could not be read.
-    #[error("cannot read {path}: {reason}")]
+    #[error("cannot read {}: {source}", path.display())]
     Io {
         /// The path.
-        path: String,
-        /// What the system said.
-        reason: String,
+        path: std::path::PathBuf,
+        /// What the operating system said: its kind and error number.
+        #[source]
+        source: trowel_robot::IoError,
     },
     /// A scenario or layout file could not be parsed.
     #[error("{path}: {reason}")]
@@ -98,6 +99,14 @@ pub enum SimError {
 }
 
 impl SimError {
+    /// [`SimError::Io`] for `path`, carrying the operating system's error.
+    pub fn read(path: &std::path::Path, e: std::io::Error) -> SimError {
+        SimError::Io {
+            path: path.to_path_buf(),
+            source: e.into(),
+        }
+    }
+
     /// [`SimError::Output`] for `path`, with what the system or the writer said.
     pub fn output(path: &std::path::Path, reason: impl std::fmt::Display) -> SimError {
         SimError::Output {

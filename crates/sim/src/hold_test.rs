@@ -19,7 +19,7 @@ const TAU_GRID: usize = 240;
 
 /// What the hold test found.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
-#[cfg_attr(feature = "mcap", derive(schemars::JsonSchema))]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Relaxation {
     /// Relaxation time τ, s.
     pub tau: f64,

@@ -13,6 +13,7 @@ pub mod calibration;
 pub mod campaign;
 pub mod config;
 mod error;
+pub mod fault;
 pub mod hold_test;
 #[cfg(feature = "mcap")]
 pub mod log;
@@ -22,7 +23,10 @@ pub mod plot;
 pub mod press;
 pub mod reach;
 pub mod report;
+pub mod row;
 pub mod scenario;
+#[cfg(feature = "schema")]
+pub mod schema;
 pub mod sensor;
 pub mod stats;
 pub mod strategy;
@@ -38,6 +42,7 @@ pub use campaign::{
 };
 pub use config::{BrickSpec, PlantKind, SimConfig};
 pub use error::SimError;
+pub use fault::PressFault;
 pub use press::{run_press, run_press_at, PressRun, PressSummary, TraceRow};
 pub use scenario::Scenario;
 pub use strategy::{Method, Strategy};

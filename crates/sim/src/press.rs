@@ -39,7 +39,7 @@ impl Plant {
 
 /// Where a press is, by the names logs use.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[cfg_attr(feature = "mcap", derive(schemars::JsonSchema))]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum StageName {
     /// Approaching the mortar.
@@ -116,7 +116,7 @@ pub struct TraceRow {
 
 /// What a press achieved.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[cfg_attr(feature = "mcap", derive(schemars::JsonSchema))]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct PressSummary {
     /// Strategy.
     pub method: Method,
@@ -135,7 +135,7 @@ pub struct PressSummary {
     /// Time from first contact to the end of the press, s.
     pub duration_s: f64,
     /// Faults that stopped the press.
-    pub faults: Vec<String>,
+    pub faults: Vec<crate::fault::PressFault>,
     /// The reachable range [low, high] at activation when F_d was outside it, N.
     pub unreachable: Option<(f64, f64)>,
     /// Whether the press ended at the target (Done).
@@ -272,10 +272,12 @@ pub fn run_press_at(
     let mut faults = Vec::new();
     let state = *state.as_ref();
     if let Some(f) = state.fault {
-        faults.push(f.to_string());
+        faults.push(f.into());
     }
     if t_end.is_none() {
-        faults.push(format!("press did not finish within {} s", cfg.max_time));
+        faults.push(crate::fault::PressFault::Timeout {
+            max_time_s: cfg.max_time,
+        });
     }
     let end = plant.state();
     Ok(PressRun {

@@ -13,6 +13,7 @@ use serde::{Deserialize, Serialize};
 
 /// The peak forces a method can give on one brick, N.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct BrickReach {
     /// Peak force when aiming as low as the parameters allow, N.
     pub low: f64,

@@ -356,10 +356,7 @@ impl Scenario {
     /// [`Scenario::to_si`].
     pub fn from_toml_file(path: &std::path::Path) -> Result<Scenario, SimError> {
         let shown = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| SimError::Io {
-            path: shown.clone(),
-            reason: e.to_string(),
-        })?;
+        let text = std::fs::read_to_string(path).map_err(|e| SimError::read(path, e))?;
         let s = Scenario::from_toml_str(&text).map_err(|e| match e {
             SimError::Parse { reason, .. } => SimError::Parse {
                 path: shown,

@@ -13,7 +13,7 @@ use trowel_mortar::Identified;
 
 /// A press strategy, by the names the CLI and Python use.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
-#[cfg_attr(feature = "mcap", derive(schemars::JsonSchema))]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "lowercase")]
 pub enum Method {
     /// Constant-velocity pressing (the 1 mm/s baseline of Sec. 3.5).

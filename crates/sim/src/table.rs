@@ -1,17 +1,18 @@
 //! The per-press table of a campaign as Parquet (feature `parquet`): one typed row per press,
 //! written incrementally in row groups so it streams like the campaign, to `NAME.partial`
-//! until finished. The columns match Python's `trowel.presses_table`.
+//! until finished. The columns are [`PressRow::COLUMNS`], which Python's `trowel.table` reads too.
 //!
 //! The `parquet` crate's column writers are used without its Arrow layer: the table is flat
 //! and the rows arrive one at a time, so buffering columns and writing them per row group is
 //! all that is needed, and the Arrow crates would double the build.
 
 use crate::campaign::CampaignPress;
-use crate::plant::PlantMortar;
+use crate::row::{Cell, ColumnKind, PressRow};
 use crate::SimError;
 use parquet::data_type::{BoolType, ByteArray, ByteArrayType, DoubleType, Int64Type};
+use parquet::errors::ParquetError;
 use parquet::file::properties::WriterProperties;
-use parquet::file::writer::SerializedFileWriter;
+use parquet::file::writer::{SerializedColumnWriter, SerializedFileWriter};
 use parquet::schema::parser::parse_message_type;
 use std::fs::File;
 use std::path::{Path, PathBuf};
@@ -20,165 +21,111 @@ use std::sync::Arc;
 /// Rows per row group: a few MB of columns in memory at most.
 const ROW_GROUP_ROWS: usize = 65_536;
 
-/// The table's schema; the order of the columns is the order [`Columns::write`] writes them.
-const SCHEMA: &str = "
-message press {
-  REQUIRED INT64 brick;
-  REQUIRED INT64 seed (INTEGER(64,false));
-  REQUIRED BYTE_ARRAY method (UTF8);
-  REQUIRED DOUBLE f_d_n;
-  REQUIRED DOUBLE thickness_mm;
-  REQUIRED BYTE_ARRAY mortar_law (UTF8);
-  OPTIONAL DOUBLE mortar_a_n_s_per_m2;
-  OPTIONAL DOUBLE mortar_b_n_per_m;
-  OPTIONAL DOUBLE mortar_tau_s;
-  OPTIONAL DOUBLE mortar_ratio;
-  OPTIONAL DOUBLE mortar_k;
-  OPTIONAL DOUBLE mortar_c;
-  OPTIONAL DOUBLE mortar_n;
-  REQUIRED DOUBLE f_max_n;
-  REQUIRED DOUBLE position_error_mm;
-  REQUIRED DOUBLE duration_s;
-  REQUIRED BOOLEAN reachable;
-  OPTIONAL DOUBLE reach_low_n;
-  OPTIONAL DOUBLE reach_high_n;
-  REQUIRED BOOLEAN completed;
-  REQUIRED BYTE_ARRAY faults (UTF8);
-}";
-
-/// A nullable double column: values and definition levels (1 present, 0 null).
-#[derive(Default)]
-struct Nullable {
-    values: Vec<f64>,
-    defined: Vec<i16>,
+/// The Parquet schema of [`PressRow::COLUMNS`], in their order.
+fn schema() -> String {
+    let mut s = String::from("message press {\n");
+    for c in PressRow::COLUMNS {
+        let ty = match c.kind {
+            ColumnKind::Int64 => "REQUIRED INT64",
+            // Parquet has no unsigned physical type: the bits of the u64, annotated unsigned.
+            ColumnKind::UInt64 => "REQUIRED INT64",
+            ColumnKind::Float64 => "REQUIRED DOUBLE",
+            ColumnKind::NullableFloat64 => "OPTIONAL DOUBLE",
+            ColumnKind::Bool => "REQUIRED BOOLEAN",
+            ColumnKind::Utf8 => "REQUIRED BYTE_ARRAY",
+        };
+        let note = match c.kind {
+            ColumnKind::UInt64 => " (INTEGER(64,false))",
+            ColumnKind::Utf8 => " (UTF8)",
+            _ => "",
+        };
+        s.push_str(&format!("  {ty} {}{note};\n", c.name));
+    }
+    s.push('}');
+    s
 }
 
-impl Nullable {
-    fn push(&mut self, v: Option<f64>) {
-        match v {
-            Some(v) => {
-                self.values.push(v);
-                self.defined.push(1);
+/// One column of the current row group: values, and definition levels when nullable.
+enum Buffer {
+    Int64(Vec<i64>),
+    Double(Vec<f64>),
+    Nullable(Vec<f64>, Vec<i16>),
+    Bool(Vec<bool>),
+    Text(Vec<ByteArray>),
+}
+
+impl Buffer {
+    fn new(kind: ColumnKind) -> Buffer {
+        match kind {
+            ColumnKind::Int64 | ColumnKind::UInt64 => Buffer::Int64(Vec::new()),
+            ColumnKind::Float64 => Buffer::Double(Vec::new()),
+            ColumnKind::NullableFloat64 => Buffer::Nullable(Vec::new(), Vec::new()),
+            ColumnKind::Bool => Buffer::Bool(Vec::new()),
+            ColumnKind::Utf8 => Buffer::Text(Vec::new()),
+        }
+    }
+
+    fn push(&mut self, cell: Cell<'_>) {
+        match (self, cell) {
+            (Buffer::Int64(v), Cell::Int64(x)) => v.push(x),
+            (Buffer::Int64(v), Cell::UInt64(x)) => v.push(x as i64),
+            (Buffer::Double(v), Cell::Float64(x)) => v.push(x),
+            (Buffer::Nullable(v, d), Cell::NullableFloat64(x)) => {
+                if let Some(x) = x {
+                    v.push(x);
+                }
+                d.push(i16::from(x.is_some()));
             }
-            None => self.defined.push(0),
+            (Buffer::Bool(v), Cell::Bool(x)) => v.push(x),
+            (Buffer::Text(v), Cell::Utf8(x)) => v.push(x.into()),
+            // Both sides come from PressRow::COLUMNS and PressRow::cells, generated together.
+            _ => unreachable!("a cell of another column's type"),
+        }
+    }
+
+    fn write(&self, col: &mut SerializedColumnWriter<'_>) -> Result<usize, ParquetError> {
+        match self {
+            Buffer::Int64(v) => col.typed::<Int64Type>().write_batch(v, None, None),
+            Buffer::Double(v) => col.typed::<DoubleType>().write_batch(v, None, None),
+            Buffer::Nullable(v, d) => col.typed::<DoubleType>().write_batch(v, Some(d), None),
+            Buffer::Bool(v) => col.typed::<BoolType>().write_batch(v, None, None),
+            Buffer::Text(v) => col.typed::<ByteArrayType>().write_batch(v, None, None),
         }
     }
 }
 
 /// The current row group, column by column.
-#[derive(Default)]
 struct Columns {
-    brick: Vec<i64>,
-    seed: Vec<i64>,
-    method: Vec<ByteArray>,
-    f_d: Vec<f64>,
-    thickness: Vec<f64>,
-    law: Vec<ByteArray>,
-    mortar: [Nullable; 7],
-    f_max: Vec<f64>,
-    position_error: Vec<f64>,
-    duration: Vec<f64>,
-    reachable: Vec<bool>,
-    reach: [Nullable; 2],
-    completed: Vec<bool>,
-    faults: Vec<ByteArray>,
+    buffers: Vec<Buffer>,
+    rows: usize,
 }
 
 impl Columns {
-    fn push(&mut self, p: &CampaignPress) {
-        let s = &p.summary;
-        self.brick.push(p.brick as i64);
-        // Parquet has no unsigned physical type: the bits of the u64, annotated unsigned.
-        self.seed.push(p.seed as i64);
-        self.method.push(s.method.name().into());
-        self.f_d.push(s.f_d_n);
-        self.thickness.push(s.thickness_mm);
-        let (law, params) = match s.mortar {
-            PlantMortar::Identified { a, b } => (
-                "identified",
-                [Some(a), Some(b), None, None, None, None, None],
-            ),
-            PlantMortar::Relaxing { a, b, tau, ratio } => (
-                "relaxing",
-                [Some(a), Some(b), Some(tau), Some(ratio), None, None, None],
-            ),
-            PlantMortar::HuntCrossley { k, c, n } => (
-                "hunt_crossley",
-                [None, None, None, None, Some(k), Some(c), Some(n)],
-            ),
-        };
-        self.law.push(law.into());
-        for (col, v) in self.mortar.iter_mut().zip(params) {
-            col.push(v);
+    fn new() -> Columns {
+        Columns {
+            buffers: PressRow::COLUMNS
+                .iter()
+                .map(|c| Buffer::new(c.kind))
+                .collect(),
+            rows: 0,
         }
-        self.f_max.push(s.f_max_n);
-        self.position_error.push(s.position_error_mm);
-        self.duration.push(s.duration_s);
-        self.reachable.push(p.reachable);
-        self.reach[0].push(p.reach.map(|r| r.low));
-        self.reach[1].push(p.reach.map(|r| r.high));
-        self.completed.push(s.completed);
-        self.faults.push(s.faults.join("; ").as_str().into());
     }
 
-    fn rows(&self) -> usize {
-        self.brick.len()
+    fn push(&mut self, row: &PressRow) {
+        for (b, cell) in self.buffers.iter_mut().zip(row.cells()) {
+            b.push(cell);
+        }
+        self.rows += 1;
     }
 
-    fn write(&self, w: &mut SerializedFileWriter<File>) -> parquet::errors::Result<()> {
+    fn write(&self, w: &mut SerializedFileWriter<File>) -> Result<(), ParquetError> {
         let mut rg = w.next_row_group()?;
-        let mut k = 0;
+        let mut buffers = self.buffers.iter();
         while let Some(mut col) = rg.next_column()? {
-            match k {
-                0 => col
-                    .typed::<Int64Type>()
-                    .write_batch(&self.brick, None, None)?,
-                1 => col
-                    .typed::<Int64Type>()
-                    .write_batch(&self.seed, None, None)?,
-                2 => col
-                    .typed::<ByteArrayType>()
-                    .write_batch(&self.method, None, None)?,
-                3 => col
-                    .typed::<DoubleType>()
-                    .write_batch(&self.f_d, None, None)?,
-                4 => col
-                    .typed::<DoubleType>()
-                    .write_batch(&self.thickness, None, None)?,
-                5 => col
-                    .typed::<ByteArrayType>()
-                    .write_batch(&self.law, None, None)?,
-                6..=12 => {
-                    let m = &self.mortar[k - 6];
-                    col.typed::<DoubleType>()
-                        .write_batch(&m.values, Some(&m.defined), None)?
-                }
-                13 => col
-                    .typed::<DoubleType>()
-                    .write_batch(&self.f_max, None, None)?,
-                14 => col
-                    .typed::<DoubleType>()
-                    .write_batch(&self.position_error, None, None)?,
-                15 => col
-                    .typed::<DoubleType>()
-                    .write_batch(&self.duration, None, None)?,
-                16 => col
-                    .typed::<BoolType>()
-                    .write_batch(&self.reachable, None, None)?,
-                17 | 18 => {
-                    let r = &self.reach[k - 17];
-                    col.typed::<DoubleType>()
-                        .write_batch(&r.values, Some(&r.defined), None)?
-                }
-                19 => col
-                    .typed::<BoolType>()
-                    .write_batch(&self.completed, None, None)?,
-                _ => col
-                    .typed::<ByteArrayType>()
-                    .write_batch(&self.faults, None, None)?,
-            };
+            if let Some(b) = buffers.next() {
+                b.write(&mut col)?;
+            }
             col.close()?;
-            k += 1;
         }
         rg.close()?;
         Ok(())
@@ -198,13 +145,14 @@ impl PressTable {
     pub fn create(path: &Path) -> Result<PressTable, SimError> {
         let partial = SimError::partial_path(path);
         let file = File::create(&partial).map_err(|e| SimError::output(path, e))?;
-        let schema = Arc::new(parse_message_type(SCHEMA).map_err(|e| SimError::output(path, e))?);
+        let schema =
+            Arc::new(parse_message_type(&schema()).map_err(|e| SimError::output(path, e))?);
         let props = Arc::new(WriterProperties::builder().build());
         let writer = SerializedFileWriter::new(file, schema, props)
             .map_err(|e| SimError::output(path, e))?;
         Ok(PressTable {
             writer,
-            rows: Columns::default(),
+            rows: Columns::new(),
             partial,
             path: path.to_path_buf(),
         })
@@ -212,19 +160,19 @@ impl PressTable {
 
     /// Adds one press; a full row group is written out.
     pub fn push(&mut self, p: &CampaignPress) -> Result<(), SimError> {
-        self.rows.push(p);
-        if self.rows.rows() >= ROW_GROUP_ROWS {
+        self.rows.push(&PressRow::of(p));
+        if self.rows.rows >= ROW_GROUP_ROWS {
             self.flush()?;
         }
         Ok(())
     }
 
     fn flush(&mut self) -> Result<(), SimError> {
-        if self.rows.rows() > 0 {
+        if self.rows.rows > 0 {
             self.rows
                 .write(&mut self.writer)
                 .map_err(|e| SimError::output(&self.path, e))?;
-            self.rows = Columns::default();
+            self.rows = Columns::new();
         }
         Ok(())
     }

@@ -235,10 +235,10 @@ fn a_faulty_load_cell_ends_in_its_named_fault_and_the_campaign_counts_it() {
     // start, saturating at 4 N (a 4 N cell asked for 8 N), a −5 N offset the zeroing missed,
     // and dead after contact.
     let cases = [
-        (FaultKind::Stuck, 0.0, 0.0, 200.0, 8.0, "no contact"),
-        (FaultKind::Saturate, 0.0, 4.0, 4.0, 8.0, "saturated"),
-        (FaultKind::Offset, 0.0, -5.0, 200.0, 8.0, "before contact"),
-        (FaultKind::Stuck, 0.5, 0.0, 200.0, 8.0, "fell to"),
+        (FaultKind::Stuck, 0.0, 0.0, 200.0, 8.0, "no_contact"),
+        (FaultKind::Saturate, 0.0, 4.0, 4.0, 8.0, "sensor_saturated"),
+        (FaultKind::Offset, 0.0, -5.0, 200.0, 8.0, "bad_zero"),
+        (FaultKind::Stuck, 0.5, 0.0, 200.0, 8.0, "force_lost"),
     ];
     for (kind, at_s, magnitude_n, range_n, f_d, says) in cases {
         for method in [
@@ -272,11 +272,7 @@ fn a_faulty_load_cell_ends_in_its_named_fault_and_the_campaign_counts_it() {
             .summary;
             assert!(!r.completed, "{kind:?} {method:?}");
             assert_eq!(r.faults.len(), 1, "{kind:?} {method:?}: {:?}", r.faults);
-            assert!(
-                r.faults[0].contains(says),
-                "{kind:?} {method:?}: {:?}",
-                r.faults
-            );
+            assert_eq!(r.faults[0].name(), says, "{kind:?} {method:?}");
             assert_eq!(r.final_velocity_mm_s, 0.0, "{kind:?} {method:?}");
         }
     }

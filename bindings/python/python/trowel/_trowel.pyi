@@ -24,7 +24,7 @@ from trowel.types import (
 __all__ = [
     "ConvergenceError", "HAS_SDP", "HuntCrossleyMortar", "IdentifiedMortar", "MAIN_JOB", "MortarRls",
     "PAPER", "PressController", "Profile", "Robot", "TrowelError", "__version__", "calibrate_cell", "campaign",
-    "campaign_cells", "campaign_chunk",
+    "JSON_SCHEMAS", "PRESS_COLUMNS", "campaign_cells", "campaign_chunk", "press_rows",
     "feedforward", "fit_mortar_arrays", "reachability", "simulate_press",
 ]
 __version__: str
@@ -108,6 +108,9 @@ def simulate_press(method: Method, force: float, thickness: Optional[float] = No
 def calibrate_cell(config: Optional[str] = None, **scenario: object) -> Calibration: ...
 def campaign(methods: Sequence[Method], forces: Sequence[float], runs: int, progress: Optional[Callable[[int, int], object]] = None, config: Optional[str] = None, **scenario: object) -> CampaignResult: ...
 def campaign_chunk(methods: Sequence[Method], forces: Sequence[float], first: int, count: int, config: Optional[str] = None, **scenario: object) -> List[CampaignPress]: ...
+def press_rows(presses: Sequence[CampaignPress]) -> List[Dict[str, object]]: ...
+PRESS_COLUMNS: List[Dict[str, str]]
+JSON_SCHEMAS: Dict[str, Dict[str, object]]
 def campaign_cells(methods: Sequence[Method], forces: Sequence[float], presses: Sequence[CampaignPress]) -> List[CellStats]: ...
 
 @final

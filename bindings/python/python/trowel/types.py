@@ -12,7 +12,7 @@ import numpy as np
 import numpy.typing as npt
 
 __all__ = [
-    "Method", "Plant", "Stage", "FaultKind", "IdentificationMethod", "PressSummary", "PressRun", "StepOutput",
+    "Method", "Plant", "Stage", "FaultKind", "IdentificationMethod", "PlantMortar", "PressFault", "PressRow", "PressSummary", "PressRun", "StepOutput",
     "CellStats", "CampaignPress", "Relaxation", "Calibration", "CampaignResult", "BaseParameters", "Excitation", "Identification",
 ]
 
@@ -33,17 +33,50 @@ FaultKind = Literal[
 IdentificationMethod = Literal["least_squares", "physically_consistent"]
 
 
+class PressFault(TypedDict, total=False):
+    """Why a press stopped short: ``source`` is ``"core"`` (the controller's guard; ``kind`` is a
+    `FaultKind` and the other keys its numbers, SI) or ``"timeout"`` (``max_time_s``)."""
+
+    source: Literal["core", "timeout"]
+    kind: FaultKind
+    dt: float
+    force: float
+    limit: float
+    measured: float
+    expected: float
+    depth: float
+    zero: float
+    peak: float
+    max_time_s: float
+
+
+class PlantMortar(TypedDict, total=False):
+    """The law a brick's plant mortar follows (``law``) and its parameters, SI: ``a``, ``b`` of
+    the identified and relaxing laws, ``tau``, ``ratio`` of the relaxing one, ``k``, ``c``, ``n``
+    of Hunt-Crossley."""
+
+    law: Literal["identified", "hunt_crossley", "relaxing"]
+    a: float
+    b: float
+    tau: float
+    ratio: float
+    k: float
+    c: float
+    n: float
+
+
 class PressSummary(TypedDict):
     """What one press achieved."""
 
     method: Method
     f_d_n: float
     thickness_mm: float
+    mortar: PlantMortar
     f_max_n: float
     position_error_mm: float
     final_velocity_mm_s: float
     duration_s: float
-    faults: List[str]
+    faults: List[PressFault]
     unreachable: Optional[Tuple[float, float]]
     completed: bool
 
@@ -132,6 +165,33 @@ class CampaignResult(TypedDict):
     scenario: str
     cells: List[CellStats]
     presses: List[CampaignPress]
+
+
+class PressRow(TypedDict):
+    """One press as a row of the per-press table (`trowel.table`, the CLI's Parquet file)."""
+
+    brick: int
+    seed: int
+    method: Method
+    f_d_n: float
+    thickness_mm: float
+    mortar_law: str
+    mortar_a_n_s_per_m2: Optional[float]
+    mortar_b_n_per_m: Optional[float]
+    mortar_tau_s: Optional[float]
+    mortar_ratio: Optional[float]
+    mortar_k: Optional[float]
+    mortar_c: Optional[float]
+    mortar_n: Optional[float]
+    f_max_n: float
+    position_error_mm: float
+    duration_s: float
+    reachable: bool
+    reach_low_n: Optional[float]
+    reach_high_n: Optional[float]
+    completed: bool
+    faults: str
+    fault_messages: str
 
 
 class BaseParameters(TypedDict):

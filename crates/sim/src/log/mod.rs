@@ -236,7 +236,7 @@ impl McapLog {
                 &Event {
                     brick,
                     kind: EventKind::Fault,
-                    detail: fault.clone(),
+                    detail: fault.to_string(),
                 },
             )?;
         }

@@ -12,7 +12,7 @@ const COMPLIANCE_ITERATIONS: usize = 6;
 
 /// The law one brick's mortar follows in the simulation, with its parameters (SI).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[cfg_attr(feature = "mcap", derive(schemars::JsonSchema))]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(tag = "law", rename_all = "snake_case")]
 pub enum PlantMortar {
     /// The rate form (Eq. 30) of F = (a v + b) p.

@@ -74,10 +74,8 @@ impl Layout {
         let text = if name_or_path == "corner" {
             CORNER_TOML.to_string()
         } else {
-            std::fs::read_to_string(name_or_path).map_err(|e| SimError::Io {
-                path: name_or_path.into(),
-                reason: e.to_string(),
-            })?
+            std::fs::read_to_string(name_or_path)
+                .map_err(|e| SimError::read(std::path::Path::new(name_or_path), e))?
         };
         let file: LayoutFile = toml::from_str(&text).map_err(|e| SimError::Parse {
             path: name_or_path.into(),
