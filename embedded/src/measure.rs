@@ -9,7 +9,7 @@ use crate::classes::{Class, Probe, Sample};
 use crate::count::{count_step, step_once, Counter, NoCounter};
 use crate::hostile;
 use crate::press::{press, PressRecord, StrategyVisitor};
-use crate::report::{Report, StackUse, StrategyReport};
+use crate::report::{Kernels, Report, StackUse, StrategyReport};
 use trowel_fpc::axis::PressSummary;
 use trowel_fpc::{Measurement, PressStrategy};
 
@@ -29,19 +29,6 @@ impl Board for NoCounter {
     fn stack_of<R>(&self, f: impl FnOnce() -> R) -> (R, u32, u32) {
         (f(), 0, 0)
     }
-}
-
-/// Instructions of the float kernels the control step calls out of line on a Cortex-M4F.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Kernels {
-    /// `tanh` (libm's `tanhf`, through `expm1f`) at 0.3: the tanh law of Table 1.
-    pub tanh: u32,
-    /// `sqrt` (libm's `sqrtf`; the FPU's VSQRT is not used): v_fit and the trapezoid peak.
-    pub sqrt: u32,
-    /// `f32::max` (`fmaxf`; FPv4 has no VMAXNM): the guard's clamps.
-    pub max: u32,
-    /// One f32 division (VDIV, inline), for comparison.
-    pub div: u32,
 }
 
 /// Counts each kernel once on an opaque argument.

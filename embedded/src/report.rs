@@ -42,6 +42,19 @@ pub struct StackUse {
     pub painted: u32,
 }
 
+/// Instructions of the float kernels the control step calls out of line on a Cortex-M4F.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Kernels {
+    /// `tanh` (libm's `tanhf`, through `expm1f`) at 0.3: the tanh law of Table 1.
+    pub tanh: u32,
+    /// `sqrt` (libm's `sqrtf`; the FPU's VSQRT is not used): v_fit and the trapezoid peak.
+    pub sqrt: u32,
+    /// `f32::max` (`fmaxf`; FPv4 has no VMAXNM): the guard's clamps.
+    pub max: u32,
+    /// One f32 division (VDIV, inline), for comparison.
+    pub div: u32,
+}
+
 /// Everything measured for one strategy.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StrategyReport {
@@ -79,7 +92,7 @@ pub struct Report {
     /// Timer calibration.
     pub calibration: Calibration,
     /// The float kernels the step calls.
-    pub kernels: crate::measure::Kernels,
+    pub kernels: Kernels,
     /// The safety cases, per strategy in the order of `strategies`.
     pub safety: [crate::safety::SafetyRecord; MAX_STRATEGIES],
 }
