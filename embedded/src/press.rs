@@ -23,6 +23,9 @@ pub const F_D_N: f64 = 8.0;
 pub const THICKNESS_MM: f64 = 2.5;
 /// Room in a report for this many strategies: constant, feedforward, feedback, adaptive.
 pub const MAX_STRATEGIES: usize = 4;
+/// The strategies' names in visit order, as the report writes them; the report's reader knows
+/// a strategy by them (an image without the adaptive strategy just never writes the last).
+pub const NAMES: [&str; MAX_STRATEGIES] = ["constant", "feedforward", "feedback", "adaptive"];
 
 /// The axis scenario: [`THICKNESS_MM`] of mortar, the paper's 0.5 mm gap and 0.2 mm approach.
 pub fn scenario() -> AxisScenario<f32> {
@@ -72,16 +75,18 @@ pub fn strategies<V: StrategyVisitor>(
 ) -> Result<(), ParamError> {
     let mortar = Identified::<f32>::paper();
     let nominal = AxisScenario::<f32>::paper();
-    visitor.visit("constant", &ConstantVelocity::at_v0(params));
+    #[cfg_attr(not(feature = "adaptive"), allow(unused_variables))]
+    let [constant, feedforward, feedback, adaptive] = NAMES;
+    visitor.visit(constant, &ConstantVelocity::at_v0(params));
     visitor.visit(
-        "feedforward",
+        feedforward,
         &FeedforwardPlayback::new(params, &mortar, nominal.thickness, nominal.gap)?,
     );
-    visitor.visit("feedback", &Feedback::new(params, mortar));
+    visitor.visit(feedback, &Feedback::new(params, mortar));
     // Behind a feature until the core's estimator is panic-free (Cargo.toml, README.md).
     #[cfg(feature = "adaptive")]
     visitor.visit(
-        "adaptive",
+        adaptive,
         &Adaptive::new(params, mortar, adaptive_config(&params))?,
     );
     Ok(())

@@ -3,7 +3,7 @@
 //! Floats go out as their IEEE-754 bit patterns (`0x41000000`), so the host compares the
 //! firmware's numbers with its own bit for bit and no float formatting (whose panic paths would
 //! break the firmware's no-panic link) is needed on the target. Integers are decimal. The host
-//! reference (`examples/host.rs`) reads the lines back and renders the JSON.
+//! reference (`examples/host/`) reads the lines back with [`Report::decode`] and renders the JSON.
 
 use crate::classes::Class;
 use crate::hostile::Worst;
@@ -225,6 +225,9 @@ pub fn error<W: Sink>(sink: &mut W, what: &str) {
     sink.write(what.as_bytes());
     sink.write(b"\n");
 }
+
+mod decode;
+pub use decode::DecodeError;
 
 #[cfg(test)]
 mod tests {
