@@ -2,11 +2,12 @@
 # The microcontroller and C checks of scripts/test.sh (issue 11), callable alone:
 #   ./scripts/test-firmware.sh
 # 1. the firmware (embedded/): fmt, clippy for thumbv7em and for the host reference, the
-#    portable library's unit tests, then scripts/firmware.sh --check under QEMU with a timeout
-#    (firmware and host f32 presses bit for bit, timer calibration, worst step <= 1500
-#    instructions, flash < 32 KiB, stack < 2 KiB), the adaptive strategy's press bit for bit too,
-#    and the safety cases (first-tick stop, encoder glitch, four faulty load cells, 1000 hostile
-#    sequences) checked on the board for every strategy, their commands bit for bit the host's;
+#    unit tests of the portable library and of the host reference, then scripts/firmware.sh
+#    --check under QEMU with a timeout (firmware and host f32 presses bit for bit, timer
+#    calibration, worst step <= 1500 instructions, flash < 32 KiB, stack < 2 KiB), the adaptive
+#    strategy's press bit for bit too, and the safety cases (first-tick stop, encoder glitch,
+#    four faulty load cells, 1000 hostile sequences) checked on the board for every strategy,
+#    their commands bit for bit the host's;
 # 2. the C ABI (bindings/c): the staticlib built with `no-panic` (the link of the C example
 #    fails if any entry point can unwind), the C example compiled with the system cc and
 #    compared byte for byte with the Rust run of the same press, and the C safety cases
@@ -30,13 +31,13 @@ qemu-system-arm --version | head -n 1
 command -v rustup >/dev/null && { rustup target list --installed | grep -q '^thumbv7em-none-eabihf$' || rustup target add thumbv7em-none-eabihf; }
 HOST="$(rustc -vV | sed -n 's/^host: //p')"
 
-step "firmware: fmt, clippy (thumbv7em and host), library tests"
+step "firmware: fmt, clippy (thumbv7em and host), library and host reference tests"
 (cd embedded && cargo fmt -- --check)
 (cd embedded && cargo clippy --release --locked --target thumbv7em-none-eabihf -- -D warnings)
-(cd embedded && cargo clippy --release --locked --target "$HOST" --lib --examples -- -D warnings)
+(cd embedded && cargo clippy --release --locked --target "$HOST" --lib --examples --tests -- -D warnings)
 # The image of the paper's three strategies alone (no adaptive) must still build and lint.
 (cd embedded && cargo clippy --release --locked --no-default-features --target thumbv7em-none-eabihf -- -D warnings)
-(cd embedded && cargo test --release --locked --target "$HOST" --lib)
+(cd embedded && cargo test --release --locked --target "$HOST" --lib --example host)
 
 step "firmware: run under QEMU (netduinoplus2, -icount) and check against the host f32 run"
 mkdir -p target

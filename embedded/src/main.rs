@@ -5,7 +5,7 @@
 //! it presses Fig. 9 (F_d = 8 N, 2.5 mm) in f32 in a 1 kHz loop, counts the instructions of
 //! every `step` with SysTick under QEMU's `-icount` (virtual time = executed instructions, so
 //! the counts are deterministic), paints the stack to find the loop's high-water mark, and
-//! prints a report that `examples/host.rs` compares with the same code run on the host.
+//! prints a report that `examples/host/` compares with the same code run on the host.
 //!
 //! It also keeps the guarantee the old link-only check gave, now for a running image:
 //! * no allocation: the target has no global allocator, so any use of `alloc` fails to link;

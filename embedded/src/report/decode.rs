@@ -4,7 +4,8 @@
 //! firmware measured rather than as text; a reader beside the writer keeps the two one format.
 //! Everything the report writes comes back exactly (floats as their bits). What it does not
 //! write does not: a safety case's fault comes back as the variant its number names, with its
-//! values 0. Strategies are known by [`NAMES`] and fill the slots in that order.
+//! values 0. Strategies are known by [`NAMES`] and fill the slots in that order. Only the host
+//! calls it, so it may use `core::fmt` for its messages: no firmware image links it.
 
 use super::{Calibration, Kernels, Report, StackUse, StrategyReport, FOOTER, HEADER};
 use crate::classes::Class;
