@@ -1,4 +1,5 @@
-//! The committed header `include/trowel.h` is what cbindgen makes of `src/lib.rs` today.
+//! The committed header `include/trowel.h` is what cbindgen makes of `src/lib.rs` (and the
+//! modules it declares, which cbindgen follows) today.
 //!
 //! The header is committed so that C and C++ users get it without running Cargo and review its
 //! changes in diffs; this test is what keeps it from drifting: it regenerates the header and
