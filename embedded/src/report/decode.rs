@@ -296,9 +296,7 @@ fn fault(code: u32) -> Option<Option<Fault>> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::measure::{kernels, Measure};
     use crate::report::Sink;
-    use crate::{fig9_strategies, NoCounter};
 
     /// A report's bytes, in a buffer large enough for every strategy.
     struct Text {
@@ -414,15 +412,23 @@ mod tests {
     }
 
     #[test]
-    fn the_host_runs_report_reads_back_to_the_same_text() {
-        // The real measurement programme (counts are 0 on the host), NaN inputs and all: the
-        // text of what decode gives back is the text it read.
-        let mut m = Measure::new(&NoCounter, 200);
-        fig9_strategies(&mut m).expect("the press parameters are valid");
-        crate::safety::run(&mut m.report.safety).expect("the safety parameters are valid");
-        m.report.kernels = kernels(&NoCounter);
-        let text = Text::of(&m.report);
+    fn a_nan_reads_back_bit_for_bit() {
+        // A hostile worst input is often NaN, which no `==` compares: the bits and the text of
+        // what decode gives back are those it read.
+        let mut report = sample();
+        let nan = f32::from_bits(0x7fc0_0001);
+        let w = report.strategies[1]
+            .as_mut()
+            .and_then(|s| s.hostile.as_mut());
+        w.expect("the sample's feedforward has a hostile search")
+            .input
+            .x = nan;
+        let text = Text::of(&report);
         let decoded = Report::decode(text.as_str()).expect("the report decodes");
+        let x = decoded.strategies[1]
+            .and_then(|s| s.hostile)
+            .map(|w| w.input.x);
+        assert_eq!(x.map(f32::to_bits), Some(nan.to_bits()));
         assert_eq!(Text::of(&decoded).as_str(), text.as_str());
     }
 
