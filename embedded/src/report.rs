@@ -3,7 +3,7 @@
 //! Floats go out as their IEEE-754 bit patterns (`0x41000000`), so the host compares the
 //! firmware's numbers with its own bit for bit and no float formatting (whose panic paths would
 //! break the firmware's no-panic link) is needed on the target. Integers are decimal. The host
-//! reference (`examples/host.rs`) reads the lines back and renders the JSON.
+//! reference (`examples/host/`) reads the lines back with [`Report::decode`] and renders the JSON.
 
 use crate::classes::Class;
 use crate::hostile::Worst;
@@ -40,6 +40,19 @@ pub struct StackUse {
     pub hostile: u32,
     /// Size of the painted region, bytes (a mark equal to it would mean the paint ran out).
     pub painted: u32,
+}
+
+/// Instructions of the float kernels the control step calls out of line on a Cortex-M4F.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Kernels {
+    /// `tanh` (libm's `tanhf`, through `expm1f`) at 0.3: the tanh law of Table 1.
+    pub tanh: u32,
+    /// `sqrt` (libm's `sqrtf`; the FPU's VSQRT is not used): v_fit and the trapezoid peak.
+    pub sqrt: u32,
+    /// `f32::max` (`fmaxf`; FPv4 has no VMAXNM): the guard's clamps.
+    pub max: u32,
+    /// One f32 division (VDIV, inline), for comparison.
+    pub div: u32,
 }
 
 /// Everything measured for one strategy.
@@ -79,7 +92,7 @@ pub struct Report {
     /// Timer calibration.
     pub calibration: Calibration,
     /// The float kernels the step calls.
-    pub kernels: crate::measure::Kernels,
+    pub kernels: Kernels,
     /// The safety cases, per strategy in the order of `strategies`.
     pub safety: [crate::safety::SafetyRecord; MAX_STRATEGIES],
 }
@@ -212,6 +225,9 @@ pub fn error<W: Sink>(sink: &mut W, what: &str) {
     sink.write(what.as_bytes());
     sink.write(b"\n");
 }
+
+mod decode;
+pub use decode::DecodeError;
 
 #[cfg(test)]
 mod tests {
