@@ -5,14 +5,14 @@
 //! limits); presses run the full arm dynamics.
 
 use super::cell::WorkCell;
-use super::layout::{BrickPlacement, Layout};
+use super::layout::Layout;
 use super::metrics::{summarize, WallSummary};
+use super::result::BrickResult;
 use crate::config::{BrickStream, SimConfig};
-use crate::press::{run_press_at, PressSummary, TraceRow};
+use crate::press::{run_press_at, TraceRow};
 use crate::strategy::Method;
 use crate::SimError;
 use nalgebra::{Rotation3, Vector3};
-use serde::Serialize;
 use trowel_rng::Draw;
 use trowel_robot::ik::{inverse_kinematics, IkSettings};
 use trowel_robot::planning::{
@@ -66,21 +66,6 @@ impl WallSettings {
             basket_std: 0.6e-3,
         }
     }
-}
-
-/// What one brick gave.
-#[derive(Debug, Clone, Serialize)]
-pub struct BrickResult {
-    /// Index in build order.
-    pub index: usize,
-    /// Design placement.
-    pub design: BrickPlacement,
-    /// Where it ended up, m.
-    pub actual: [f64; 3],
-    /// The press.
-    pub press: PressSummary,
-    /// Travel time of the planned moves before the press, s.
-    pub travel_s: f64,
 }
 
 /// The three planned travel moves that bring a brick to its press.

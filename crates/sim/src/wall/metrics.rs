@@ -1,8 +1,8 @@
 //! How well a wall was built (Tables 5-6): deviation of every brick corner from the design, and
 //! the spread of the peak press force.
 
-use super::job::BrickResult;
 use super::layout::Layout;
+use super::result::BrickResult;
 use crate::strategy::Method;
 use nalgebra::Vector3;
 use serde::Serialize;
