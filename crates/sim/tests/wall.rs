@@ -134,8 +134,8 @@ fn binomial_quantile(n: usize, p_success: f64, p: f64) -> usize {
 #[test]
 fn the_corner_layout_is_four_courses_of_two_legs_of_three_in_running_bond() {
     // The paper's 0.5 mm joint (Sec. 3.5) as the bed joint; layouts/corner.toml: origin
-    // (330, −50, 100) mm and 1 mm head joints; the brick is the standard 240 x 115 x 53 mm
-    // brick of GB/T 5101-2017 at 1:6 (Sec. 3.2).
+    // (330, −50, 100) mm and 1 mm head joints; the brick is the standard brick of GB/T
+    // 5101-2017 (240 x 115 x 53 mm) at the paper's 1:6 (Sec. 3.3).
     let gap = 0.5e-3;
     let layout = Layout::load("corner", gap).unwrap();
     assert_eq!(layout.bricks.len(), BRICKS);
@@ -382,6 +382,26 @@ fn the_peak_forces_compare_with_table_6() {
                 open.method
             );
         }
+    }
+}
+
+#[test]
+fn the_bricks_out_of_reach_dominate_the_force_controlled_spread() {
+    // The README's reading of the 0.55-0.57 N: most of the squared deviation from the wall's
+    // mean comes from the bricks the strategy reported out of reach, pressed at their limit.
+    for m in [Method::Feedback, Method::Adaptive] {
+        let w = &walls().iter().find(|(x, _)| *x == m).unwrap().1;
+        let mean = w.summary.f_max_mean_n;
+        let (mut out, mut within) = (0.0, 0.0);
+        for b in &w.bricks {
+            let d2 = (b.result.press.f_max_n - mean).powi(2);
+            if b.result.press.unreachable.is_some() {
+                out += d2;
+            } else {
+                within += d2;
+            }
+        }
+        assert!(out > within, "{m:?}: {out} vs {within}");
     }
 }
 
