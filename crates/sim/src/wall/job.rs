@@ -43,15 +43,25 @@ pub struct WallSettings {
     pub joint_acceleration: f64,
     /// Clearance kept from every obstacle, m (0.005), and the tool capsule's radius, m (0.035).
     pub clearance: f64,
-    /// Standard deviation of the gripping error per horizontal axis, m (0.4 mm).
+    /// Injected gripping error: standard deviation per horizontal axis, m (0.4 mm, sized to
+    /// Table 5, see [`WallSettings::paper`]).
     pub grip_std: f64,
-    /// Standard deviation of the brick's position in the basket per horizontal axis, m (0.6 mm).
+    /// Injected error of the brick's position in the basket: standard deviation per horizontal
+    /// axis, m (0.6 mm, sized to Table 5, see [`WallSettings::paper`]).
     pub basket_std: f64,
 }
 
 impl WallSettings {
-    /// The corner-wall job: gripping and basket errors of the size that reproduces Table 5.
+    /// The corner-wall job. Its gripping and basket errors are injected noise sized to reproduce
+    /// Table 5 (the paper gives no sizes): σ = √(0.4² + 0.6²) = 0.72 mm per horizontal axis.
     pub fn paper() -> Self {
+        // The paper names the sources of its shape error (basket misalignment, brick shape,
+        // gripping; Sec. 3.6) but sizes none of them; its robot's 0.02 mm repeatability (Sec.
+        // 3.1) is far too small to explain ~1 mm. So only their combined size is fixed, by
+        // Table 5: a wall's expected corner RMSE is √2 σ = 1.02 mm against Table 5's 0.95-0.96
+        // mm, within the 10 % a 24-brick wall's RMSE scatters by. Only σ reaches the metrics;
+        // the 0.4 / 0.6 split is not from the paper, and brick shape is not modelled apart.
+        // The errors are drawn per brick, not accumulated: the robot places absolutely (Sec. 3.6).
         Self {
             approach_height: 0.06,
             ik_iterations: 200,
@@ -227,7 +237,7 @@ pub fn build_wall(
             to_wall: travel(q_above, &mut q)?,
         };
         let travel_s = moves.in_order().iter().map(|m| m.duration()).sum();
-        // Gripping and basket errors move the brick sideways.
+        // The injected gripping and basket errors move the brick sideways, without turning it.
         let mut rng = spec.stream(BrickStream::Placement);
         let lateral = Vector3::new(
             settings.grip_std * rng.gauss() + settings.basket_std * rng.gauss(),
