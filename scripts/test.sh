@@ -34,6 +34,10 @@ step "cargo fmt --check"
 cargo fmt --all -- --check
 (cd embedded && cargo fmt -- --check)
 
+step "no module circles (each crate's modules depend one way)"
+python3 scripts/module-cycles.py crates/mortar/src crates/profile/src crates/fpc/src crates/robot/src \
+  crates/sim/src crates/cli/src bindings/c/src bindings/python/src embedded/src
+
 step "cargo clippy (all targets and feature combinations, warnings are errors)"
 cargo clippy --workspace --all-targets --all-features --locked -- -D warnings
 # The code compiled only without the sdp feature (robot and the Python bindings), and the

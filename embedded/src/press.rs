@@ -11,8 +11,8 @@ use trowel_fpc::axis::{run_axis_press, AxisScenario, PressSummary};
 #[cfg(feature = "adaptive")]
 use trowel_fpc::Adaptive;
 use trowel_fpc::{
-    AdaptiveConfig, ConstantVelocity, Feedback, FeedforwardPlayback, ParamError, PressConfig,
-    PressParams, PressStrategy, Real, Stage,
+    AdaptiveConfig, ConstantVelocity, Feedback, FeedforwardPlayback, Method, ParamError,
+    PressConfig, PressParams, PressStrategy, Real, Stage,
 };
 use trowel_mortar::plant::Rate;
 use trowel_mortar::Identified;
@@ -23,9 +23,17 @@ pub const F_D_N: f64 = 8.0;
 pub const THICKNESS_MM: f64 = 2.5;
 /// Room in a report for this many strategies: constant, feedforward, feedback, adaptive.
 pub const MAX_STRATEGIES: usize = 4;
-/// The strategies' names in visit order, as the report writes them; the report's reader knows
-/// a strategy by them (an image without the adaptive strategy just never writes the last).
-pub const NAMES: [&str; MAX_STRATEGIES] = ["constant", "feedforward", "feedback", "adaptive"];
+/// The strategies' names in visit order, as the report writes them ([`Method::name`]); the
+/// report's reader knows a strategy by them (an image without the adaptive strategy just never
+/// writes the last). The firmware visits each strategy as its own type rather than through
+/// `trowel_fpc::AnyStrategy`, so each one's instructions per tick are counted without the
+/// dispatch.
+pub const NAMES: [&str; MAX_STRATEGIES] = [
+    Method::Constant.name(),
+    Method::Feedforward.name(),
+    Method::Feedback.name(),
+    Method::Adaptive.name(),
+];
 
 /// The axis scenario: [`THICKNESS_MM`] of mortar, the paper's 0.5 mm gap and 0.2 mm approach.
 pub fn scenario() -> AxisScenario<f32> {
@@ -145,18 +153,5 @@ impl PressRecord {
             tick_max: 0,
             tick_total: 0,
         }
-    }
-}
-
-/// The short name of a stage, as the report writes it.
-pub fn stage_name(stage: Stage) -> &'static str {
-    use trowel_fpc::Case;
-    match stage {
-        Stage::Approach => "approach",
-        Stage::Playback => "playback",
-        Stage::Regulating(Case::Case1) => "case1",
-        Stage::Regulating(Case::Case2) => "case2",
-        Stage::Done => "done",
-        Stage::SafeStop => "safe_stop",
     }
 }

@@ -7,7 +7,7 @@
 
 use crate::classes::Class;
 use crate::hostile::Worst;
-use crate::press::{stage_name, PressRecord, MAX_STRATEGIES};
+use crate::press::{PressRecord, MAX_STRATEGIES};
 
 /// First line of a report: its format and version.
 pub const HEADER: &str = "trowel-firmware 1";
@@ -164,7 +164,7 @@ impl Report {
             l.float(&[n, "press", "f_max"], p.f_max);
             l.float(&[n, "press", "position_error"], p.position_error);
             l.uint(&[n, "press", "ticks"], p.ticks.into());
-            l.text(&[n, "press", "stage"], stage_name(p.stage));
+            l.text(&[n, "press", "stage"], p.stage.name());
             l.uint(&[n, "press", "faulted"], p.faulted.into());
             l.uint(&[n, "press", "unreachable"], p.unreachable.into());
             l.uint(&[n, "press", "tick_max"], p.tick_max.into());
@@ -179,8 +179,8 @@ impl Report {
                 l.uint(&[n, "hostile", "inputs"], w.inputs.into());
                 l.uint(&[n, "hostile", "seed"], w.seed);
                 l.uint(&[n, "hostile", "worst"], w.instructions.into());
-                l.text(&[n, "hostile", "worst_before"], stage_name(w.before));
-                l.text(&[n, "hostile", "worst_after"], stage_name(w.after));
+                l.text(&[n, "hostile", "worst_before"], w.before.name());
+                l.text(&[n, "hostile", "worst_after"], w.after.name());
                 l.float(&[n, "hostile", "worst_x"], w.input.x);
                 l.float(&[n, "hostile", "worst_f_c"], w.input.f_c);
                 l.float(&[n, "hostile", "worst_dt"], w.input.dt);

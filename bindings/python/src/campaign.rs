@@ -9,7 +9,7 @@ use pyo3::types::PyDict;
 use std::ops::ControlFlow;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::time::Duration;
-use trowel_sim::{CampaignPress, CampaignSpec, Method};
+use trowel_sim::{CampaignPress, CampaignSpec};
 
 /// How often the waiting thread wakes to report progress and check signals.
 const POLL: Duration = Duration::from_millis(20);
@@ -83,7 +83,7 @@ fn spec_of(methods: &[String], forces: Vec<f64>, runs: usize) -> PyResult<Campai
     let spec = CampaignSpec {
         methods: methods
             .iter()
-            .map(|m| m.parse::<Method>())
+            .map(|m| trowel_sim::strategy::method_named(m))
             .collect::<Result<_, _>>()
             .map_err(sim)?,
         forces_n: forces,
@@ -95,7 +95,7 @@ fn spec_of(methods: &[String], forces: Vec<f64>, runs: usize) -> PyResult<Campai
 
 /// One chunk of a campaign: bricks `first` to `first + count − 1`, every method and force, run
 /// with the GIL released; returns its presses in (brick, method, force) order, the order
-/// `campaign_cells` folds. `count = 0` only validates the request. For trowel.distributed.
+/// `campaign_result` folds. `count = 0` only validates the request. For trowel.distributed.
 #[pyfunction]
 #[pyo3(signature = (methods, forces, first, count, config=None, **scenario))]
 pub fn campaign_chunk<'py>(
@@ -117,8 +117,7 @@ pub fn campaign_chunk<'py>(
                 &cfg,
                 &spec,
                 bricks,
-                false,
-                &Default::default(),
+                &trowel_sim::RunOptions::default(),
                 &|_, _| ControlFlow::Continue(()),
                 &mut |p| {
                     presses.push(p);
@@ -131,10 +130,11 @@ pub fn campaign_chunk<'py>(
     to_py(py, &presses)
 }
 
-/// The cells of a campaign folded from its presses in the order given (chunks concatenated in
-/// brick order reproduce a local campaign's cells bit for bit). For trowel.distributed.
+/// A campaign's result from its presses in the order a campaign streams them (chunks
+/// concatenated in brick order): the cells folded bit for bit as a local campaign folds them,
+/// and the presses in (method, force, brick) order. For trowel.distributed.
 #[pyfunction]
-pub fn campaign_cells<'py>(
+pub fn campaign_result<'py>(
     py: Python<'py>,
     methods: Vec<String>,
     forces: Vec<f64>,
@@ -143,8 +143,8 @@ pub fn campaign_cells<'py>(
     let spec = spec_of(&methods, forces, 1)?;
     let presses: Vec<CampaignPress> =
         pythonize::depythonize(presses).map_err(|e| crate::errors::bad(format!("presses: {e}")))?;
-    let cells = trowel_sim::fold_cells(&spec, &presses).map_err(sim)?;
-    to_py(py, &cells)
+    let result = trowel_sim::CampaignResult::from_streamed(&spec, presses).map_err(sim)?;
+    to_py(py, &result)
 }
 
 /// The rows of the per-press table of `presses` (one dict per press, the columns of

@@ -33,7 +33,7 @@ fn _trowel(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(press::calibrate_cell, m)?)?;
     m.add_function(wrap_pyfunction!(campaign::campaign, m)?)?;
     m.add_function(wrap_pyfunction!(campaign::campaign_chunk, m)?)?;
-    m.add_function(wrap_pyfunction!(campaign::campaign_cells, m)?)?;
+    m.add_function(wrap_pyfunction!(campaign::campaign_result, m)?)?;
     m.add_function(wrap_pyfunction!(campaign::press_rows, m)?)?;
     let schemas = pyo3::types::PyDict::new(py);
     for (name, schema) in trowel_sim::schema::json_schemas() {

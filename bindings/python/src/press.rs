@@ -10,7 +10,6 @@ use pyo3::types::PyDict;
 use trowel_fpc::{Measurement, PressStrategy};
 use trowel_mortar::Identified;
 use trowel_profile::{PressLimits, TrapezoidProfile, Travel};
-use trowel_sim::press::StageName;
 use trowel_sim::strategy::StrategyState;
 use trowel_sim::{Calibration, Method, Scenario, Strategy};
 
@@ -175,7 +174,7 @@ impl PressController {
         scenario: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<Self> {
         let s = convert::scenario(config, scenario)?;
-        let method: Method = method.parse().map_err(sim)?;
+        let method = trowel_sim::strategy::method_named(method).map_err(sim)?;
         let cfg = s.to_si().map_err(sim)?;
         let calibration = calibration_for(calibration, &cfg, method)?;
         Self::build(method, force, s, calibration)
@@ -195,7 +194,7 @@ impl PressController {
         d.set_item("x_ref", out.command.x_ref)?;
         d.set_item("v_ref", out.command.v_ref)?;
         d.set_item("a_ref", out.command.a_ref)?;
-        d.set_item("stage", StageName::from(out.stage).as_str())?;
+        d.set_item("stage", out.stage.name())?;
         d.set_item("f_hat", out.f_hat)?;
         d.set_item("x_b", out.x_b)?;
         d.set_item("delta_x", out.delta_x)?;
@@ -214,7 +213,7 @@ impl PressController {
     }
     #[getter]
     fn stage(&self) -> &'static str {
-        StageName::from(self.state.as_ref().stage).as_str()
+        self.state.as_ref().stage.name()
     }
     /// Rebuilds a controller, and the state of its running press, from a pickle.
     #[staticmethod]
@@ -227,7 +226,12 @@ impl PressController {
     ) -> PyResult<Self> {
         let s: Scenario = pythonize::depythonize(scenario).map_err(input)?;
         let calibration: Calibration = pythonize::depythonize(calibration).map_err(input)?;
-        let mut c = Self::build(method.parse().map_err(sim)?, force, s, calibration)?;
+        let mut c = Self::build(
+            trowel_sim::strategy::method_named(method).map_err(sim)?,
+            force,
+            s,
+            calibration,
+        )?;
         c.state = pythonize::depythonize(state).map_err(input)?;
         Ok(c)
     }
@@ -264,7 +268,8 @@ impl PressController {
         calibration: Calibration,
     ) -> PyResult<Self> {
         let cfg = scenario.to_si().map_err(sim)?;
-        let strategy = Strategy::build(&cfg, &calibration, method, force).map_err(sim)?;
+        let strategy =
+            trowel_sim::strategy::build_strategy(&cfg, &calibration, method, force).map_err(sim)?;
         Ok(Self {
             state: strategy.initial_state(),
             strategy,
@@ -291,7 +296,7 @@ pub fn simulate_press<'py>(
     scenario: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let cfg = convert::config(config, scenario)?;
-    let method: Method = method.parse().map_err(sim)?;
+    let method = trowel_sim::strategy::method_named(method).map_err(sim)?;
     let calibration = calibration_for(calibration, &cfg, method)?;
     let spec = match thickness {
         Some(t) => cfg.brick_with_thickness(brick, t),

@@ -91,6 +91,10 @@ pub struct Common {
     /// Seed of every draw (default: the scenario's, 1).
     #[arg(long)]
     pub seed: Option<u64>,
+    /// Any scenario key, its value as a scenario file writes it (TOML; a bare word is a string):
+    /// `--set sensor_rate_hz=100 --set plant_mortar=relaxing`. Repeatable; the flags above win.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
     /// Print one JSON object.
     #[arg(long)]
     pub json: bool,
@@ -205,22 +209,69 @@ pub fn scenario_or(c: &Common, default_name: Option<&str>) -> Result<Scenario, S
         (None, Some(name)) => Scenario::named(name)?,
         (None, None) => Scenario::default(),
     };
-    let set = |slot: &mut f64, v: Option<f64>| {
-        if let Some(x) = v {
-            *slot = x;
+    // Every override, `--set` and the named flags alike, goes through the one path Python's
+    // keywords take, so each is checked as a scenario file's key is.
+    let mut overrides = serde_json::Map::new();
+    for kv in &c.set {
+        let (key, value) = set_pair(kv)?;
+        overrides.insert(key, value);
+    }
+    let named: [(&str, Option<serde_json::Value>); 10] = [
+        ("thickness_mm", c.thickness_mm.map(Into::into)),
+        ("gap_mm", c.gap_mm.map(Into::into)),
+        ("v0_mm_s", c.v0_mm_s.map(Into::into)),
+        ("vmin_mm_s", c.vmin_mm_s.map(Into::into)),
+        ("vmax_mm_s", c.vmax_mm_s.map(Into::into)),
+        ("accel_mm_s2", c.accel_mm_s2.map(Into::into)),
+        (
+            "mortar_a_n_s_per_mm2",
+            c.mortar_a_n_s_per_mm2.map(Into::into),
+        ),
+        ("mortar_b_n_per_mm", c.mortar_b_n_per_mm.map(Into::into)),
+        ("plant", c.plant.map(|p| p.name().into())),
+        ("seed", c.seed.map(Into::into)),
+    ];
+    for (key, value) in named {
+        if let Some(v) = value {
+            overrides.insert(key.to_string(), v);
         }
-    };
-    set(&mut s.thickness_mm, c.thickness_mm);
-    set(&mut s.gap_mm, c.gap_mm);
-    set(&mut s.v0_mm_s, c.v0_mm_s);
-    set(&mut s.vmin_mm_s, c.vmin_mm_s);
-    set(&mut s.vmax_mm_s, c.vmax_mm_s);
-    set(&mut s.accel_mm_s2, c.accel_mm_s2);
-    set(&mut s.mortar_a_n_s_per_mm2, c.mortar_a_n_s_per_mm2);
-    set(&mut s.mortar_b_n_per_mm, c.mortar_b_n_per_mm);
-    s.plant = c.plant.unwrap_or(s.plant);
-    s.seed = c.seed.unwrap_or(s.seed);
+    }
+    if overrides.is_empty() {
+        return Ok(s);
+    }
+    s = s.with_overrides(&overrides)?;
     Ok(s)
+}
+
+/// `KEY=VALUE` of `--set` as a scenario key and its value: TOML (`100`, `true`, `"arm"`,
+/// `[{ kind = "spike", at_s = 0.5, magnitude_n = 5.0 }]`), or else the text as a string.
+fn set_pair(kv: &str) -> Result<(String, serde_json::Value), SimError> {
+    let bad = |why: &str| SimError::Parse {
+        path: format!("--set {kv}"),
+        reason: why.to_string(),
+    };
+    let (key, value) = kv
+        .split_once('=')
+        .ok_or_else(|| bad("write it as KEY=VALUE, e.g. --set sensor_rate_hz=100"))?;
+    let key = key.trim();
+    if key.is_empty()
+        || !key
+            .chars()
+            .all(|ch| ch.is_ascii_alphanumeric() || ch == '_')
+    {
+        return Err(bad(
+            "KEY is a scenario key such as sensor_rate_hz (scenarios/README.md)",
+        ));
+    }
+    let value = value.trim();
+    let parsed = toml::from_str::<toml::Table>(&format!("v = {value}"))
+        .ok()
+        .and_then(|mut t| t.remove("v"));
+    let json = match parsed {
+        Some(v) => serde_json::to_value(v).map_err(|e| bad(&e.to_string()))?,
+        None => serde_json::Value::String(value.to_string()),
+    };
+    Ok((key.to_string(), json))
 }
 
 /// The name a report gives the scenario it ran on.

@@ -53,7 +53,8 @@ fn campaign(a: &CampaignArgs) -> Result<(), SimError> {
     spec.validate()?;
     let mut outputs =
         render::Outputs::open(&a.out.mcap, &a.out.plot)?.into_campaign(&cfg, &a.out_table)?;
-    let limits = trowel_sim::CampaignLimits {
+    let options = trowel_sim::RunOptions {
+        keep_traces: outputs.traces_wanted(),
         max_seconds: a.max_seconds,
     };
     // Ctrl-C ends the campaign cleanly with the statistics so far; a second one is the
@@ -74,12 +75,8 @@ fn campaign(a: &CampaignArgs) -> Result<(), SimError> {
             std::ops::ControlFlow::Continue(())
         }
     };
-    let traces = outputs.traces_wanted();
-    let mut run = || {
-        trowel_sim::stream_campaign(&cfg, &spec, traces, &limits, &progress, &mut |p| {
-            outputs.press(p)
-        })
-    };
+    let mut run =
+        || trowel_sim::stream_campaign(&cfg, &spec, &options, &progress, &mut |p| outputs.press(p));
     let outcome = match a.threads {
         Some(n) => rayon::ThreadPoolBuilder::new()
             .num_threads(n.max(1))

@@ -231,3 +231,63 @@ fn the_experiments_acceleration_alone_is_accepted_and_a_conflict_names_the_key()
     fails_with(&["reach", "--config", file.to_str().unwrap()], "creep_mm_s");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// `--set KEY=VALUE` for every key of a scenario file, its value written back as TOML.
+fn as_flags(toml_text: &str) -> Vec<String> {
+    let table: toml::Table = toml::from_str(toml_text).expect("a shipped scenario parses");
+    table
+        .iter()
+        .flat_map(|(k, v)| {
+            // An array of tables (faults) as one inline TOML array.
+            let value = match v {
+                toml::Value::Array(items) => format!(
+                    "[{}]",
+                    items
+                        .iter()
+                        .map(|i| i.to_string())
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+                other => other.to_string(),
+            };
+            ["--set".to_string(), format!("{k}={value}")]
+        })
+        .collect()
+}
+
+#[test]
+fn every_shipped_scenario_given_as_flags_alone_presses_as_its_file() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios");
+    for name in [
+        "paper",
+        "paper_experiment",
+        "realistic",
+        "faults",
+        "dead_cell",
+    ] {
+        let text = std::fs::read_to_string(dir.join(format!("{name}.toml"))).unwrap();
+        let flags = as_flags(&text);
+        assert!(flags.len() >= 2, "{name}: no keys");
+        let mut by_flags: Vec<&str> = vec!["press", "--json", "--plant", "axis"];
+        by_flags.extend(flags.iter().map(String::as_str));
+        let from_file = json(&trowel(&[
+            "press", "--json", "--plant", "axis", "--config", name,
+        ]));
+        assert_eq!(json(&trowel(&by_flags)), from_file, "{name}: {flags:?}");
+    }
+    // A bare word is a string; a key that is not a scenario's is named.
+    let relaxing = json(&trowel(&[
+        "press",
+        "--json",
+        "--plant",
+        "axis",
+        "--set",
+        "plant_mortar=relaxing",
+    ]));
+    assert_eq!(relaxing["mortar"]["law"], "relaxing");
+    fails_with(
+        &["press", "--set", "sensor_rate=100"],
+        "unknown scenario key `sensor_rate`",
+    );
+    fails_with(&["press", "--set", "sensor_rate_hz"], "KEY=VALUE");
+}

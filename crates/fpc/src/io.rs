@@ -37,8 +37,8 @@ pub enum Case {
 }
 
 /// Where a press is.
+/// Serialised as its [`Stage::name`] (`"case1"`), see `record.rs`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Stage {
     /// Moving toward the mortar at v0; force-position control not yet active.
     Approach,
@@ -53,6 +53,33 @@ pub enum Stage {
 }
 
 impl Stage {
+    /// Every stage, in the order of [`Stage::code`].
+    pub const ALL: [Stage; 6] = [
+        Stage::Approach,
+        Stage::Playback,
+        Stage::Regulating(Case::Case1),
+        Stage::Regulating(Case::Case2),
+        Stage::Done,
+        Stage::SafeStop,
+    ];
+
+    /// The stage's name as logs, Python, the C example and the firmware's report write it.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::Approach => "approach",
+            Self::Playback => "playback",
+            Self::Regulating(Case::Case1) => "case1",
+            Self::Regulating(Case::Case2) => "case2",
+            Self::Done => "done",
+            Self::SafeStop => "safe_stop",
+        }
+    }
+
+    /// The stage called `name`, if there is one.
+    pub fn from_name(name: &str) -> Option<Stage> {
+        Stage::ALL.into_iter().find(|s| s.name() == name)
+    }
+
     /// The stage's number, as the C ABI's `TrowelStage` and the firmware's report give it.
     pub fn code(self) -> u8 {
         match self {
@@ -89,14 +116,6 @@ impl Signal {
 /// A fault that stops the press. Serialised tagged by its [`Fault::name`]
 /// (`{"kind": "over_force", "force": 9.2, "limit": 9.0}`), see `record.rs`.
 #[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(
-    feature = "serde",
-    derive(serde::Serialize, serde::Deserialize),
-    serde(
-        into = "crate::record::FaultRecord",
-        from = "crate::record::FaultRecord"
-    )
-)]
 pub enum Fault {
     /// A measurement was NaN or infinite.
     NonFinite(Signal),

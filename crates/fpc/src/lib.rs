@@ -35,6 +35,7 @@ extern crate alloc;
 extern crate std;
 
 mod adaptive;
+mod any;
 pub mod axis;
 mod constant;
 pub mod estimator;
@@ -49,6 +50,7 @@ mod predict;
 mod record;
 
 pub use adaptive::{Adaptive, AdaptiveConfig, AdaptiveState};
+pub use any::{AnyState, AnyStrategy, Method, UnknownMethod};
 pub use constant::ConstantVelocity;
 pub use feedback::Feedback;
 pub use feedforward::FeedforwardPlayback;

@@ -1,7 +1,62 @@
-//! The serialised form of a [`Fault`]: one flat record tagged by the fault's name, so a log, a
-//! table or Python reads `kind` and the numbers without knowing Rust's enum layout.
+//! The serialised forms of a [`Fault`] (one flat record tagged by the fault's name) and of a
+//! [`Stage`] (its name), so a log, a table or Python reads names and numbers without knowing
+//! Rust's enum layout.
 
-use crate::io::{Fault, Signal};
+use crate::io::{Fault, Signal, Stage};
+
+impl serde::Serialize for Stage {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(self.name())
+    }
+}
+
+impl<'de> serde::Deserialize<'de> for Stage {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Name;
+        impl serde::de::Visitor<'_> for Name {
+            type Value = Stage;
+            fn expecting(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+                f.write_str("a stage name")
+            }
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<Stage, E> {
+                Stage::from_name(v).ok_or_else(|| E::unknown_variant(v, &STAGE_NAMES))
+            }
+        }
+        d.deserialize_str(Name)
+    }
+}
+
+/// The names of [`Stage::ALL`], for errors.
+const STAGE_NAMES: [&str; 6] = [
+    "approach",
+    "playback",
+    "case1",
+    "case2",
+    "done",
+    "safe_stop",
+];
+
+#[cfg(feature = "schemars")]
+impl schemars::JsonSchema for Stage {
+    fn schema_name() -> alloc::borrow::Cow<'static, str> {
+        "Stage".into()
+    }
+    fn json_schema(_: &mut schemars::SchemaGenerator) -> schemars::Schema {
+        schemars::json_schema!({ "type": "string", "enum": STAGE_NAMES })
+    }
+}
+
+impl serde::Serialize for Fault {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        FaultRecord::from(*self).serialize(s)
+    }
+}
+
+impl<'de> serde::Deserialize<'de> for Fault {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        FaultRecord::deserialize(d).map(Fault::from)
+    }
+}
 
 /// [`Fault`] as serde writes it: `kind` is [`Fault::name`], the fields its numbers (SI units).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -153,6 +208,17 @@ mod tests {
         kinds.sort_unstable();
         kinds.dedup();
         assert_eq!(kinds.len(), 9, "every variant has its own kind");
+    }
+
+    #[test]
+    fn stages_are_written_by_name_and_read_back() {
+        for (stage, name) in Stage::ALL.into_iter().zip(STAGE_NAMES) {
+            assert_eq!(stage.name(), name);
+            let v = serde_json::to_value(stage).unwrap();
+            assert_eq!(v, name);
+            assert_eq!(serde_json::from_value::<Stage>(v).unwrap(), stage);
+        }
+        assert!(serde_json::from_str::<Stage>("\"case3\"").is_err());
     }
 
     #[test]

@@ -4,7 +4,8 @@
 use trowel_alloc_counter::count;
 use trowel_fpc::axis::{run_axis_press, AxisScenario};
 use trowel_fpc::{
-    ConstantVelocity, Feedback, FeedforwardPlayback, PressConfig, PressParams, PressStrategy,
+    Adaptive, AdaptiveConfig, AnyStrategy, ConstantVelocity, Feedback, FeedforwardPlayback,
+    PressConfig, PressParams, PressStrategy, Stage,
 };
 use trowel_mortar::plant::Rate;
 use trowel_mortar::{HuntCrossley, Identified};
@@ -15,6 +16,8 @@ fn press_allocations<S: PressStrategy<f64>>(s: &S) -> (u32, usize) {
         let mut plant = Rate::new(Identified::paper());
         run_axis_press(s, &mut plant, &scenario, |_| {})
     });
+    // A press that ended early (a fault, a timeout) would prove little about the regulator.
+    assert_eq!(summary.stage, Stage::Done, "the press did not finish");
     (summary.ticks, n)
 }
 
@@ -27,6 +30,12 @@ fn whole_presses_allocate_nothing() {
     let params = PressParams::new(PressConfig::<f64>::paper()).unwrap();
     let hc = HuntCrossley::matched(&Identified::paper(), 1.5, 1.8e-3).unwrap();
     let ff = FeedforwardPlayback::new(params, &Identified::paper(), 2.3e-3, 0.5e-3).unwrap();
+    let adaptive = Adaptive::new(
+        params,
+        Identified::paper(),
+        AdaptiveConfig::for_period(params.config().dt),
+    )
+    .unwrap();
     for (name, (ticks, n)) in [
         (
             "feedback",
@@ -40,6 +49,18 @@ fn whole_presses_allocate_nothing() {
         (
             "constant",
             press_allocations(&ConstantVelocity::at_v0(params)),
+        ),
+        ("adaptive", press_allocations(&adaptive)),
+        (
+            "adaptive through AnyStrategy",
+            press_allocations(&AnyStrategy::Adaptive(adaptive)),
+        ),
+        (
+            "feedback through AnyStrategy",
+            press_allocations(&AnyStrategy::Feedback(Feedback::new(
+                params,
+                Identified::paper(),
+            ))),
         ),
     ] {
         assert!(ticks > 300, "{name}: only {ticks} ticks");

@@ -4,9 +4,9 @@
 
 use crate::config::SimConfig;
 use crate::hold_test::{hold_test, Relaxation};
-use crate::strategy::Method;
 use crate::SimError;
 use serde::{Deserialize, Serialize};
+use trowel_fpc::Method;
 
 /// The results of the cell's calibration experiments that a controller may be given.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]

@@ -1,14 +1,12 @@
 //! Campaigns: many bricks, several methods and forces, in parallel with rayon, reduced in a fixed
 //! order so a given seed gives bit-identical results whatever the thread count (Table 3, Fig. 13).
 
-use crate::config::SimConfig;
 use crate::press::{PressSummary, TraceRow};
 use crate::reach::BrickReach;
 use crate::scenario::Scenario;
 use crate::strategy::Method;
 use crate::SimError;
 use serde::{Deserialize, Serialize};
-use std::ops::ControlFlow;
 
 /// What a campaign runs: every method at every desired force on the same `runs` bricks.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -130,75 +128,93 @@ pub struct CampaignResult {
     pub presses: Vec<CampaignPress>,
 }
 
-/// Runs every (brick, method, force) press in parallel and keeps every press.
-/// `progress(done, total)` is called as presses finish (from worker threads) and may stop the
-/// campaign with `ControlFlow::Break`, which returns [`SimError::Cancelled`]; `keep_traces`
-/// keeps the time series for logging. Memory grows with the runs: for large campaigns use
-/// [`crate::stream_campaign`], which this wraps.
-pub fn run_campaign(
-    cfg: &SimConfig,
-    spec: &CampaignSpec,
-    keep_traces: bool,
-    progress: &(dyn Fn(usize, usize) -> ControlFlow<()> + Sync),
-) -> Result<CampaignResult, SimError> {
-    let mut presses = Vec::new();
-    let outcome = crate::stream::stream_campaign(
-        cfg,
-        spec,
-        keep_traces,
-        &crate::stream::CampaignLimits::default(),
-        progress,
-        &mut |p| {
-            presses.push(p);
-            Ok(())
-        },
-    )?;
-    if outcome.partial {
-        return Err(SimError::Cancelled);
+impl CampaignResult {
+    /// The result of `presses` given in the order a campaign streams them, (brick, method,
+    /// force), as from one run or from chunks concatenated in brick order: the cells folded in
+    /// that order ([`fold_cells`]), the presses reported in (method, force, brick) order, as
+    /// the table reads. Press k of the stream belongs to cell k mod (methods × forces).
+    pub fn from_streamed(
+        spec: &CampaignSpec,
+        presses: Vec<CampaignPress>,
+    ) -> Result<CampaignResult, SimError> {
+        let cells = fold_cells(spec, &presses)?;
+        let per_brick = spec.methods.len() * spec.forces_n.len();
+        let mut order: Vec<(usize, CampaignPress)> = presses
+            .into_iter()
+            .enumerate()
+            .map(|(k, p)| (k % per_brick, p))
+            .collect();
+        // Stable: within a cell, the stream's brick order.
+        order.sort_by_key(|(cell, _)| *cell);
+        Ok(CampaignResult {
+            cells,
+            presses: order.into_iter().map(|(_, p)| p).collect(),
+        })
     }
-    // Streamed in brick order; reported in (method, force, brick) order, as the table reads.
-    let index = |m: Method, f: f64| {
-        let mi = spec.methods.iter().position(|&x| x == m).unwrap_or(0);
-        let fi = spec.forces_n.iter().position(|&x| x == f).unwrap_or(0);
-        (mi, fi)
-    };
-    presses.sort_by_key(|p| (index(p.summary.method, p.summary.f_d_n), p.brick));
-    Ok(CampaignResult {
-        cells: outcome.cells,
-        presses,
-    })
 }
 
-/// The cells of `spec` folded from `presses` in the order given: the order a campaign streams
-/// them in, (brick, method, force), gives its statistics bit for bit, however the bricks were
-/// split into chunks to run them (Python's `trowel.distributed` merges that way). Presses of
-/// another method or force are an error naming them.
+/// The (method, force) cells of a campaign, in (method, force) order and indexed by position,
+/// never by comparing forces.
+#[derive(Debug, Clone)]
+pub struct Cells {
+    cells: Vec<CellAccumulator>,
+    forces: usize,
+}
+
+impl Cells {
+    /// Empty cells for every (method, force) of `spec`.
+    pub fn for_spec(spec: &CampaignSpec) -> Cells {
+        let cells = spec
+            .methods
+            .iter()
+            .flat_map(|&m| {
+                spec.forces_n
+                    .iter()
+                    .map(move |&f| CellAccumulator::new(m, f))
+            })
+            .collect();
+        Cells {
+            cells,
+            forces: spec.forces_n.len(),
+        }
+    }
+
+    /// The cell of method `mi` and force `fi` (positions in the spec's lists).
+    pub fn at(&mut self, mi: usize, fi: usize) -> &mut CellAccumulator {
+        &mut self.cells[mi * self.forces + fi]
+    }
+
+    /// Every cell's row, in (method, force) order.
+    pub fn stats(&self) -> Vec<CellStats> {
+        self.cells.iter().map(CellAccumulator::stats).collect()
+    }
+}
+
+/// The cells of `spec` folded from `presses` in the order a campaign streams them, (brick,
+/// method, force): press k belongs to cell k mod (methods × forces), so the statistics come out
+/// bit for bit however the bricks were split into chunks to run them (Python's
+/// `trowel.distributed` merges that way). A press out of that order is an error naming it.
 pub fn fold_cells<'a>(
     spec: &CampaignSpec,
     presses: impl IntoIterator<Item = &'a CampaignPress>,
 ) -> Result<Vec<CellStats>, SimError> {
-    let mut cells: Vec<CellAccumulator> = spec
-        .methods
-        .iter()
-        .flat_map(|&m| {
-            spec.forces_n
-                .iter()
-                .map(move |&f| CellAccumulator::new(m, f))
-        })
-        .collect();
-    for p in presses {
+    let mut cells = Cells::for_spec(spec);
+    let (nm, nf) = (spec.methods.len(), spec.forces_n.len());
+    for (k, p) in presses.into_iter().enumerate() {
+        let (mi, fi) = ((k / nf) % nm, k % nf);
         let s = &p.summary;
-        let cell = cells
-            .iter_mut()
-            .find(|c| c.method == s.method && c.f_d == s.f_d_n)
-            .ok_or(SimError::Scenario {
+        // The same f64 the spec handed the press: compared by its bits, not as a number.
+        if s.method != spec.methods[mi] || s.f_d_n.to_bits() != spec.forces_n[fi].to_bits() {
+            return Err(SimError::Scenario {
                 field: "presses",
-                value: s.f_d_n,
-                why: "a press of a method or force the campaign does not have",
-            })?;
-        cell.push(p);
+                value: k as f64,
+                why: "press k is not of the method and force a campaign streams at position k \
+                      (concatenate chunks in brick order)",
+            });
+        }
+        cells.at(mi, fi).push(p);
     }
-    Ok(cells.iter().map(CellAccumulator::stats).collect())
+    Ok(cells.stats())
 }
 
 /// The running statistics of one (method, force) cell, folded press by press in brick order.

@@ -356,12 +356,13 @@ impl SimConfig {
 
     /// The same configuration with another mortar mismatch (a fraction in [0, 0.9)).
     pub fn with_mismatch(&self, mismatch: f64) -> Result<SimConfig, SimError> {
-        if !(0.0..0.9).contains(&mismatch) {
+        let (low, high) = crate::plausible::MISMATCH;
+        if !(low..high).contains(&mismatch) {
             return Err(SimError::Implausible {
                 field: "mortar_mismatch",
                 value: mismatch,
-                low: 0.0,
-                high: 0.9,
+                low,
+                high,
                 unit: "",
             });
         }
@@ -396,7 +397,7 @@ impl SimConfig {
     /// Brick `index` with `thickness` (m) instead of its drawn one, checked like a scenario's
     /// thickness (plausible, and above the gap).
     pub fn brick_with_thickness(&self, index: u64, thickness: f64) -> Result<BrickSpec, SimError> {
-        let (low_mm, high_mm) = crate::scenario::plausible::THICKNESS_MM;
+        let (low_mm, high_mm) = crate::plausible::THICKNESS_MM;
         let low = (low_mm * 1e-3).max(self.mortar.gap);
         let high = high_mm * 1e-3;
         if !(thickness.is_finite() && thickness > low && thickness <= high) {

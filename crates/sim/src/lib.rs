@@ -18,33 +18,34 @@ pub mod hold_test;
 #[cfg(feature = "mcap")]
 pub mod log;
 pub mod plant;
+pub mod plausible;
 #[cfg(feature = "plot")]
 pub mod plot;
 pub mod press;
 pub mod reach;
 pub mod report;
 pub mod row;
+pub mod runner;
 pub mod scenario;
 #[cfg(feature = "schema")]
 pub mod schema;
 pub mod sensor;
 pub mod stats;
 pub mod strategy;
-pub mod stream;
 pub mod sweep;
 #[cfg(feature = "parquet")]
 pub mod table;
 pub mod wall;
 
 pub use calibration::Calibration;
-pub use campaign::{
-    fold_cells, run_campaign, CampaignPress, CampaignResult, CampaignSpec, CellStats,
-};
+pub use campaign::{fold_cells, CampaignPress, CampaignResult, CampaignSpec, CellStats, Cells};
 pub use config::{BrickSpec, PlantKind, SimConfig};
 pub use error::SimError;
 pub use fault::PressFault;
 pub use press::{run_press, run_press_at, PressRun, PressSummary, TraceRow};
+pub use runner::{
+    run_campaign, stream_campaign, stream_campaign_bricks, CampaignOutcome, RunOptions,
+};
 pub use scenario::Scenario;
 pub use strategy::{Method, Strategy};
-pub use stream::{stream_campaign, stream_campaign_bricks, CampaignLimits, CampaignOutcome};
 pub use sweep::{run_mismatch_sweep, run_sweep, MismatchRow, MismatchSweep, Sweep, SweepKind};

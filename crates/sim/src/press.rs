@@ -4,10 +4,10 @@ use crate::calibration::Calibration;
 use crate::config::{BrickSpec, BrickStream, PlantKind, SimConfig};
 use crate::plant::{target_pose, ArmPlant, AxisPlant, Contact, PlantState, G_ALONG_AXIS};
 use crate::sensor::LoadCell;
-use crate::strategy::{Method, Strategy};
+use crate::strategy::Method;
 use crate::SimError;
 use serde::{Deserialize, Serialize};
-use trowel_fpc::{Case, Measurement, PressStrategy, Stage};
+use trowel_fpc::{Measurement, PressStrategy, Stage};
 use trowel_robot::arm;
 use trowel_robot::spatial::Se3;
 
@@ -37,52 +37,6 @@ impl Plant {
     }
 }
 
-/// Where a press is, by the names logs use.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
-#[serde(rename_all = "snake_case")]
-pub enum StageName {
-    /// Approaching the mortar.
-    Approach,
-    /// Following a planned profile.
-    Playback,
-    /// Regulating in Case 1.
-    Case1,
-    /// Regulating in Case 2.
-    Case2,
-    /// At the target.
-    Done,
-    /// Stopped on a fault.
-    SafeStop,
-}
-
-impl From<Stage> for StageName {
-    fn from(stage: Stage) -> Self {
-        match stage {
-            Stage::Approach => StageName::Approach,
-            Stage::Playback => StageName::Playback,
-            Stage::Regulating(Case::Case1) => StageName::Case1,
-            Stage::Regulating(Case::Case2) => StageName::Case2,
-            Stage::Done => StageName::Done,
-            Stage::SafeStop => StageName::SafeStop,
-        }
-    }
-}
-
-impl StageName {
-    /// The name as logs and Python write it.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            StageName::Approach => "approach",
-            StageName::Playback => "playback",
-            StageName::Case1 => "case1",
-            StageName::Case2 => "case2",
-            StageName::Done => "done",
-            StageName::SafeStop => "safe_stop",
-        }
-    }
-}
-
 /// One control tick of a press, for logs and plots.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct TraceRow {
@@ -107,7 +61,7 @@ pub struct TraceRow {
     /// Estimated peak force F_hat, N (when regulating).
     pub f_hat: Option<f64>,
     /// Stage.
-    pub stage: StageName,
+    pub stage: Stage,
     /// Joint positions, rad (arm plant).
     pub q: Option<Vec<f64>>,
     /// Joint velocities, rad/s (arm plant).
@@ -175,7 +129,7 @@ pub fn run_press_at(
     record: bool,
     target: Se3,
 ) -> Result<PressRun, SimError> {
-    let strategy = Strategy::build(cfg, calibration, method, f_d)?;
+    let strategy = crate::strategy::build_strategy(cfg, calibration, method, f_d)?;
     let dt = cfg.dt();
     let mortar = &cfg.mortar;
     let mut plant = match cfg.plant {
@@ -254,7 +208,7 @@ pub fn run_press_at(
                 f_true: ns.f_contact,
                 f_measured: f_c,
                 f_hat: out.f_hat,
-                stage: out.stage.into(),
+                stage: out.stage,
                 q,
                 qd,
             });

@@ -242,27 +242,7 @@ impl Default for Scenario {
     }
 }
 
-/// What a real press can have: values outside these are typing errors, not experiments.
-pub mod plausible {
-    /// Mortar thickness, mm.
-    pub const THICKNESS_MM: (f64, f64) = (0.05, 20.0);
-    /// Final joint gap, mm.
-    pub const GAP_MM: (f64, f64) = (0.0, 10.0);
-    /// Speeds, mm/s.
-    pub const SPEED_MM_S: (f64, f64) = (1e-4, 500.0);
-    /// Accelerations, mm/s².
-    pub const ACCEL_MM_S2: (f64, f64) = (1e-3, 1e5);
-    /// Forces (activation, abort, k_f, a desired peak force), N.
-    pub const FORCE_N: (f64, f64) = (1e-3, 1e4);
-    /// Control and sensor rates, Hz.
-    pub const RATE_HZ: (f64, f64) = (1.0, 1e5);
-    /// Mortar a, N·s/mm².
-    pub const MORTAR_A: (f64, f64) = (0.0, 1e3);
-    /// Mortar b, N/mm.
-    pub const MORTAR_B: (f64, f64) = (1e-4, 1e4);
-    /// Durations (press, settle, fault times), s.
-    pub const TIME_S: (f64, f64) = (0.0, 3600.0);
-}
+pub use crate::plausible;
 
 fn range(
     field: &'static str,
@@ -430,11 +410,11 @@ impl Scenario {
             "the gap must be smaller than the nominal and the thinnest drawn mortar",
         )?;
         let clearance = range("clearance_mm", self.clearance_mm, (0.0, 50.0), mm)? * MM;
-        let mismatch = range("mortar_mismatch", self.mortar_mismatch, (0.0, 0.9), "")?;
+        let mismatch = range("mortar_mismatch", self.mortar_mismatch, MISMATCH, "")?;
         rule(
             "mortar_mismatch",
             mismatch,
-            mismatch < 0.9,
+            mismatch < MISMATCH.1,
             "must be below 0.9 (a and b stay positive)",
         )?;
         let law = match self.plant_mortar {

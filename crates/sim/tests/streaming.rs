@@ -4,7 +4,7 @@
 
 use std::ops::ControlFlow;
 use trowel_sim::{
-    run_campaign, stream_campaign, CampaignLimits, CampaignSpec, Method, PlantKind, Scenario,
+    run_campaign, stream_campaign, CampaignSpec, Method, PlantKind, RunOptions, Scenario,
 };
 
 fn quiet(_: usize, _: usize) -> ControlFlow<()> {
@@ -30,10 +30,11 @@ fn a_time_limited_campaign_is_the_campaign_of_the_bricks_it_finished() {
         runs: usize::MAX / 4,
     };
     let mut seen = Vec::new();
-    let limits = CampaignLimits {
+    let limits = RunOptions {
         max_seconds: Some(0.5),
+        ..RunOptions::default()
     };
-    let outcome = stream_campaign(&cfg, &spec, false, &limits, &quiet, &mut |p| {
+    let outcome = stream_campaign(&cfg, &spec, &limits, &quiet, &mut |p| {
         seen.push((p.brick, p.summary.method, p.summary.f_d_n));
         Ok(())
     })
@@ -79,17 +80,17 @@ fn a_stop_from_progress_ends_partial_and_a_bad_limit_is_refused() {
     let outcome = stream_campaign(
         &cfg,
         &spec,
-        false,
-        &CampaignLimits::default(),
+        &RunOptions::default(),
         &stop_at_50,
         &mut |_| Ok(()),
     )
     .unwrap();
     assert!(outcome.partial && outcome.bricks >= 48 && outcome.bricks < 10_000);
-    let bad = CampaignLimits {
+    let bad = RunOptions {
         max_seconds: Some(-1.0),
+        ..RunOptions::default()
     };
-    assert!(stream_campaign(&cfg, &spec, false, &bad, &quiet, &mut |_| Ok(())).is_err());
+    assert!(stream_campaign(&cfg, &spec, &bad, &quiet, &mut |_| Ok(())).is_err());
 }
 
 #[test]

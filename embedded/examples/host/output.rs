@@ -7,7 +7,7 @@ use crate::figures::{Controller, Pair};
 use crate::json::{Fixed, Map};
 use serde::Serialize;
 use trowel_firmware::hostile::Worst;
-use trowel_firmware::press::{stage_name, PressRecord, F_D_N, THICKNESS_MM};
+use trowel_firmware::press::{PressRecord, F_D_N, THICKNESS_MM};
 use trowel_firmware::report::{Kernels, StackUse};
 use trowel_firmware::safety::{fault_code, CASES};
 use trowel_firmware::Class;
@@ -140,8 +140,8 @@ impl From<&Worst> for Hostile {
         Self {
             inputs: w.inputs,
             seed: w.seed,
-            worst_from: stage_name(w.before),
-            worst_to: stage_name(w.after),
+            worst_from: w.before.name(),
+            worst_to: w.after.name(),
             draws_and_max_per_class: Class::ALL
                 .iter()
                 .zip(per_class)

@@ -10,11 +10,11 @@
 use super::{Calibration, Kernels, Report, StackUse, StrategyReport, FOOTER, HEADER};
 use crate::classes::Class;
 use crate::hostile::Worst;
-use crate::press::{stage_name, PressRecord, NAMES};
+use crate::press::{PressRecord, NAMES};
 use crate::safety::{SafetyRecord, CASES};
 use core::fmt;
 use core::str::FromStr;
-use trowel_fpc::{Case, Fault, Measurement, Signal, Stage};
+use trowel_fpc::{Fault, Measurement, Signal, Stage};
 
 /// Why a text is not a complete report.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -245,18 +245,8 @@ fn flag(v: &str) -> Option<bool> {
     }
 }
 
-/// Every stage, for reading [`stage_name`] back.
-const STAGES: [Stage; 6] = [
-    Stage::Approach,
-    Stage::Playback,
-    Stage::Regulating(Case::Case1),
-    Stage::Regulating(Case::Case2),
-    Stage::Done,
-    Stage::SafeStop,
-];
-
 fn stage(v: &str) -> Option<Stage> {
-    STAGES.iter().copied().find(|s| stage_name(*s) == v)
+    Stage::from_name(v)
 }
 
 /// The fault a safety case's number names (`Fault::code`), its values 0: the report keeps only
@@ -344,7 +334,7 @@ mod tests {
                 f_max: 7.999 + k as f32,
                 position_error: -1.5e-6 * k as f32,
                 ticks: 1090 + k,
-                stage: STAGES[i + 3],
+                stage: Stage::ALL[i + 3],
                 faulted: i == 2,
                 unreachable: i == 1,
                 tick_max: 800 + k,
@@ -372,8 +362,8 @@ mod tests {
                     inputs: 10_000,
                     seed: u64::MAX - u64::from(k),
                     instructions: 835 + k,
-                    before: STAGES[i],
-                    after: STAGES[5 - i],
+                    before: Stage::ALL[i],
+                    after: Stage::ALL[5 - i],
                     input: Measurement {
                         x: -2e-3,
                         f_c: 1e30,
@@ -434,8 +424,8 @@ mod tests {
 
     #[test]
     fn every_stage_and_fault_number_reads_back() {
-        for s in STAGES {
-            assert_eq!(stage(stage_name(s)), Some(s));
+        for s in Stage::ALL {
+            assert_eq!(stage(s.name()), Some(s));
         }
         for code in 0..10 {
             let f = fault(code).expect("a fault number");

@@ -6,7 +6,9 @@ use crate::pointers::{finish, read, write};
 use crate::storage::{load, load_mut, store, TrowelController, TrowelParams, TrowelState};
 use crate::strategy::Controller;
 use crate::types::{TrowelAdaptiveConfig, TrowelMeasurement, TrowelMortar, TrowelOutput};
-use trowel_fpc::{Adaptive, ConstantVelocity, Feedback, FeedforwardPlayback, Measurement};
+use trowel_fpc::{
+    Adaptive, ConstantVelocity, Feedback, FeedforwardPlayback, Measurement, PressStrategy,
+};
 
 #[cfg(feature = "no-panic")]
 use no_panic::no_panic;
@@ -173,7 +175,7 @@ pub unsafe extern "C" fn trowel_controller_step(
         (Ok(c), Ok(s), Ok(m)) => (c, s, m),
         (Err(e), _, _) | (_, Err(e), _) | (_, _, Err(e)) => return e,
     };
-    let o = c.step(
+    let o = c.try_step(
         s,
         &Measurement {
             x: m.x,

@@ -24,7 +24,7 @@ from trowel.types import (
 __all__ = [
     "ConvergenceError", "HAS_SDP", "HuntCrossleyMortar", "IdentifiedMortar", "MAIN_JOB", "MortarRls",
     "PAPER", "PressController", "Profile", "Robot", "TrowelError", "__version__", "calibrate_cell", "campaign",
-    "JSON_SCHEMAS", "PRESS_COLUMNS", "campaign_cells", "campaign_chunk", "press_rows",
+    "JSON_SCHEMAS", "PRESS_COLUMNS", "campaign_result", "campaign_chunk", "press_rows",
     "feedforward", "fit_mortar_arrays", "reachability", "simulate_press",
 ]
 __version__: str
@@ -111,7 +111,7 @@ def campaign_chunk(methods: Sequence[Method], forces: Sequence[float], first: in
 def press_rows(presses: Sequence[CampaignPress]) -> List[Dict[str, object]]: ...
 PRESS_COLUMNS: List[Dict[str, str]]
 JSON_SCHEMAS: Dict[str, Dict[str, object]]
-def campaign_cells(methods: Sequence[Method], forces: Sequence[float], presses: Sequence[CampaignPress]) -> List[CellStats]: ...
+def campaign_result(methods: Sequence[Method], forces: Sequence[float], presses: Sequence[CampaignPress]) -> CampaignResult: ...
 
 @final
 class Robot:

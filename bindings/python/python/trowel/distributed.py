@@ -3,7 +3,7 @@
 
 The brick range is split into chunks; each chunk is one GIL-released Rust call on a worker
 (:func:`trowel._trowel.campaign_chunk`), which returns its presses. The driver folds every press
-into the cells' online statistics in brick order (:func:`trowel._trowel.campaign_cells`), the
+into the cells' online statistics in brick order (:func:`trowel._trowel.campaign_result`), the
 same fold a local campaign runs, so the reduction order is fixed and independent of how the
 bricks were chunked or scheduled.
 
@@ -69,12 +69,10 @@ def _submit(client, methods: List[str], forces: List[float], runs: int, chunk_br
 
 def _assemble(methods: List[str], forces: List[float], chunks: List[List[dict]],
               config: Optional[str]) -> CampaignResult:
-    # Chunks arrive in brick order, each in (brick, method, force) order: the local fold's order.
-    presses = [p for chunk in chunks for p in chunk]
-    cells = _trowel.campaign_cells(methods, forces, presses)
-    order = {(m, f): (i, j) for i, m in enumerate(methods) for j, f in enumerate(forces)}
-    presses.sort(key=lambda p: (order[(p["summary"]["method"], p["summary"]["f_d_n"])], p["brick"]))
-    return {"scenario": config or "default", "cells": cells, "presses": presses}
+    # Chunks arrive in brick order, each in (brick, method, force) order: the local fold's order,
+    # which Rust folds and reorders exactly as a local campaign does.
+    result = _trowel.campaign_result(methods, forces, [p for chunk in chunks for p in chunk])
+    return {"scenario": config or "default", **result}
 
 
 def campaign(methods: Sequence[Method] = tuple(MAIN_JOB["methods"]),

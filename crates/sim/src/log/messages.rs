@@ -1,9 +1,10 @@
 //! The messages of every MCAP channel as types. Each channel's JSON Schema is generated from its
 //! type (`schemars`), so a schema cannot drift from the messages written under it.
 
-use crate::press::{PressSummary, StageName};
+use crate::press::PressSummary;
 use schemars::JsonSchema;
 use serde::Serialize;
+use trowel_fpc::Stage;
 
 /// A message type and the channel it is written on.
 pub trait Channel: Serialize + JsonSchema {
@@ -69,7 +70,7 @@ pub struct PressState {
     /// Commanded acceleration, mm/s².
     pub a_ref_mm_s2: f64,
     /// Stage after the tick.
-    pub stage: StageName,
+    pub stage: Stage,
 }
 
 impl Channel for PressState {

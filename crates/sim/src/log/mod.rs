@@ -7,7 +7,7 @@
 
 pub mod messages;
 
-use crate::press::{PressSummary, StageName, TraceRow};
+use crate::press::{PressSummary, TraceRow};
 use crate::wall::BrickBuild;
 use crate::SimError;
 use mcap::records::MessageHeader;
@@ -18,6 +18,7 @@ use std::collections::BTreeMap;
 use std::fs::File;
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
+use trowel_fpc::Stage;
 use trowel_robot::{forward_kinematics, Data, Model};
 
 /// The library string written into every file: crate version and the commit it was built from.
@@ -172,7 +173,7 @@ impl McapLog {
         let names: Vec<String> = model.map_or(Vec::new(), |m| {
             m.joints.iter().map(|j| j.name.clone()).collect()
         });
-        let mut last_stage: Option<StageName> = None;
+        let mut last_stage: Option<Stage> = None;
         for (k, row) in trace.iter().enumerate() {
             let t = t0 + row.t;
             if last_stage != Some(row.stage) {
@@ -181,7 +182,7 @@ impl McapLog {
                     &Event {
                         brick,
                         kind: EventKind::Stage,
-                        detail: row.stage.as_str().into(),
+                        detail: row.stage.name().into(),
                     },
                 )?;
                 last_stage = Some(row.stage);

@@ -1,4 +1,4 @@
-//! Campaigns in constant memory: bricks are drawn from their index and the seed a wave at a
+//! Running campaigns: [`run_campaign`] in memory, and [`stream_campaign`] in constant memory: bricks are drawn from their index and the seed a wave at a
 //! time, pressed in parallel, and folded into the cells' online statistics in brick order, so
 //! memory is O(cells + wave) whatever `runs` is, and a seed's result does not depend on the
 //! thread count. Every press is handed to a sink in brick order as its wave completes (an MCAP
@@ -6,7 +6,7 @@
 //! last brick whose presses are all done, with the statistics so far marked partial.
 
 use crate::calibration::Calibration;
-use crate::campaign::{CampaignPress, CampaignSpec, CellAccumulator, CellStats};
+use crate::campaign::{CampaignPress, CampaignResult, CampaignSpec, CellStats, Cells};
 use crate::config::SimConfig;
 use crate::press::run_press;
 use crate::reach::ReachProbe;
@@ -25,9 +25,11 @@ const WAVE_BRICKS_TRACED: u64 = 4;
 /// What one (brick, method) job gives: its presses, an error, or None when a stop cut it short.
 type JobResult = Option<Result<Vec<CampaignPress>, SimError>>;
 
-/// When a campaign stops before its last brick.
+/// How a streamed campaign runs.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct CampaignLimits {
+pub struct RunOptions {
+    /// Keep every press's time series (for a log); memory then grows per press of a wave.
+    pub keep_traces: bool,
     /// Wall-clock budget; the campaign ends cleanly after it with the bricks done so far.
     pub max_seconds: Option<f64>,
 }
@@ -43,6 +45,33 @@ pub struct CampaignOutcome {
     pub partial: bool,
 }
 
+/// Runs every (brick, method, force) press in parallel and keeps every press.
+/// `progress(done, total)` is called as presses finish (from worker threads) and may stop the
+/// campaign with `ControlFlow::Break`, which returns [`SimError::Cancelled`]; `keep_traces`
+/// keeps the time series for logging. Memory grows with the runs: for large campaigns use
+/// [`crate::stream_campaign`], which this wraps.
+pub fn run_campaign(
+    cfg: &SimConfig,
+    spec: &CampaignSpec,
+    keep_traces: bool,
+    progress: &(dyn Fn(usize, usize) -> ControlFlow<()> + Sync),
+) -> Result<CampaignResult, SimError> {
+    let mut presses = Vec::new();
+    let options = RunOptions {
+        keep_traces,
+        max_seconds: None,
+    };
+    let outcome = stream_campaign(cfg, spec, &options, progress, &mut |p| {
+        presses.push(p);
+        Ok(())
+    })?;
+    if outcome.partial {
+        return Err(SimError::Cancelled);
+    }
+    // The refold of the streamed presses is the streamed fold, bit for bit (tests/streaming.rs).
+    CampaignResult::from_streamed(spec, presses)
+}
+
 /// Runs `spec` on `cfg` in waves of bricks and hands every press to `sink` in (brick, method,
 /// force) order. `progress(done, total)` is called as presses finish, from worker threads; a
 /// `Break` ends the campaign as partial, as the time limit of `limits` does. An error from a
@@ -50,13 +79,12 @@ pub struct CampaignOutcome {
 pub fn stream_campaign(
     cfg: &SimConfig,
     spec: &CampaignSpec,
-    keep_traces: bool,
-    limits: &CampaignLimits,
+    options: &RunOptions,
     progress: &(dyn Fn(usize, usize) -> ControlFlow<()> + Sync),
     sink: &mut (dyn FnMut(CampaignPress) -> Result<(), SimError> + Send),
 ) -> Result<CampaignOutcome, SimError> {
     let bricks = 0..spec.runs as u64;
-    stream_campaign_bricks(cfg, spec, bricks, keep_traces, limits, progress, sink)
+    stream_campaign_bricks(cfg, spec, bricks, options, progress, sink)
 }
 
 /// [`stream_campaign`] over the bricks `bricks` only (one chunk of a campaign split across
@@ -66,13 +94,13 @@ pub fn stream_campaign_bricks(
     cfg: &SimConfig,
     spec: &CampaignSpec,
     bricks: std::ops::Range<u64>,
-    keep_traces: bool,
-    limits: &CampaignLimits,
+    options: &RunOptions,
     progress: &(dyn Fn(usize, usize) -> ControlFlow<()> + Sync),
     sink: &mut (dyn FnMut(CampaignPress) -> Result<(), SimError> + Send),
 ) -> Result<CampaignOutcome, SimError> {
     spec.validate()?;
-    let deadline = match limits.max_seconds {
+    let keep_traces = options.keep_traces;
+    let deadline = match options.max_seconds {
         Some(s) if !(s > 0.0 && s.is_finite()) => {
             return Err(SimError::Scenario {
                 field: "max_seconds",
@@ -84,10 +112,7 @@ pub fn stream_campaign_bricks(
         None => None,
     };
     let (methods, forces) = (&spec.methods, &spec.forces_n);
-    let mut cells: Vec<CellAccumulator> = methods
-        .iter()
-        .flat_map(|&m| forces.iter().map(move |&f| CellAccumulator::new(m, f)))
-        .collect();
+    let mut cells = Cells::for_spec(spec);
     let in_range = bricks.end.saturating_sub(bricks.start);
     let total = (in_range as usize)
         .saturating_mul(methods.len())
@@ -186,7 +211,7 @@ pub fn stream_campaign_bricks(
         for b in 0..complete {
             for mi in 0..methods.len() {
                 for (fi, press) in by_job[b * methods.len() + mi].by_ref().enumerate() {
-                    cells[mi * forces.len() + fi].push(&press);
+                    cells.at(mi, fi).push(&press);
                     sink(press)?;
                 }
             }
@@ -197,7 +222,7 @@ pub fn stream_campaign_bricks(
         }
     }
     Ok(CampaignOutcome {
-        cells: cells.iter().map(CellAccumulator::stats).collect(),
+        cells: cells.stats(),
         bricks: next - first,
         partial: next < runs,
     })
