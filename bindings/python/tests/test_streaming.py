@@ -16,7 +16,7 @@ HUGE_RUNS = str(10**14)
 RSS_LIMIT_MB = 200
 
 
-def test_a_huge_campaign_stays_in_constant_memory_and_ends_partial(trowel_cli):
+def test_a_huge_campaign_stays_in_constant_memory_and_ends_partial(trowel_cli, tmp_path):
     # A fresh interpreter whose only child is the CLI, so RUSAGE_CHILDREN is the CLI's peak
     # (ru_maxrss, KiB on Linux) and nothing else this test session ran.
     wrapper = (
@@ -36,11 +36,26 @@ def test_a_huge_campaign_stays_in_constant_memory_and_ends_partial(trowel_cli):
     assert 0 < report["bricks_done"] < 10**14
     for cell in report["cells"]:
         assert cell["runs"] == report["bricks_done"]
-        # For any distribution the median is within one standard deviation of the mean
-        # (|median − mean| <= σ); the sketch adds its 0.5 % and the n − 1 in σ a little slack.
-        if cell["runs"] - cell["unreachable"] - cell["faults"] > 1:
-            gap = abs(cell["f_max_p50_n"] - cell["f_max_mean_n"])
-            assert gap <= cell["f_max_std_n"] + 0.005 * cell["f_max_p50_n"], cell
+    # The constant-memory statistics against exact ones: the same bricks again, every press kept
+    # in a table, and numpy's mean, standard deviation and quantiles of the presses that count.
+    import numpy as np
+    import pyarrow.parquet as pq
+
+    n = min(report["bricks_done"], 2000)
+    table = tmp_path / "presses.parquet"
+    again = subprocess.run([trowel_cli, "campaign", "--plant", "axis", "--runs", str(n), "--out", str(table), "--json"],
+                           capture_output=True, text=True, check=True, timeout=300)
+    rows = pq.read_table(table).to_pandas()
+    for cell in json.loads(again.stdout)["cells"]:
+        mine = rows[(rows.method == cell["method"]) & (rows.f_d_n == cell["f_d_n"]) & rows.reachable & (rows.faults == "")]
+        f = mine.f_max_n.to_numpy()
+        assert len(f) == cell["runs"] - cell["unreachable"] - cell["faults"] and len(f) > 10, cell
+        assert np.isclose(cell["f_max_mean_n"], f.mean(), rtol=1e-12)
+        assert np.isclose(cell["f_max_std_n"], f.std(ddof=1), rtol=1e-9)
+        for q, key in ((0.5, "f_max_p50_n"), (0.95, "f_max_p95_n"), (0.99, "f_max_p99_n")):
+            # The sketch's stated accuracy: within 0.5 % of the value (between order statistics).
+            lo, hi = np.quantile(f, q, method="lower"), np.quantile(f, q, method="higher")
+            assert lo * (1 - 0.005) <= cell[key] <= hi * (1 + 0.005), (cell["method"], cell["f_d_n"], q, cell[key], lo, hi)
 
 
 def test_a_killed_campaign_leaves_every_finished_chunk_readable(trowel_cli, tmp_path):

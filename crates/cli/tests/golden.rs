@@ -1,6 +1,8 @@
 //! The README's main-job table is what the main job prints: `trowel campaign` on the built-in
 //! defaults, seed 1, at the process boundary. When a change moves a number, this fails with the
 //! new table; update the README block (between the `main-job` markers) and say why in the commit.
+//! A snapshot of trowel's own output: it keeps the README in step with the code and is not
+//! evidence that the numbers are right.
 
 use std::process::Command;
 

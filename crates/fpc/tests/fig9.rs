@@ -11,12 +11,37 @@ use trowel_mortar::Identified;
 
 fn press<T: Real, S: PressStrategy<T>>(strategy: &S, thickness_mm: f64) -> PressSummary<T> {
     let mut plant = Rate::new(Identified::<T>::paper());
-    run_axis_press(
+    let cfg = *strategy.params().config();
+    let (a_m, dt, x_d) = (
+        cfg.a_m.to_f64_lossless(),
+        cfg.dt.to_f64_lossless(),
+        cfg.x_d.to_f64_lossless(),
+    );
+    let (mut v_prev, mut worst_dv, mut furthest) = (0.0f64, 0.0f64, f64::NEG_INFINITY);
+    let s = run_axis_press(
         strategy,
         &mut plant,
         &AxisScenario::with_thickness(T::lit(thickness_mm * 1e-3)),
-        |_| {},
-    )
+        |t| {
+            let v = t.v.to_f64_lossless();
+            worst_dv = worst_dv.max((v - v_prev).abs());
+            furthest = furthest.max(t.x.to_f64_lossless());
+            v_prev = v;
+        },
+    );
+    // The plant tracks the reference exactly, so landing on x_d alone proves little: the brick
+    // must get there braking within A_m (no last-tick stop from speed) and never pass x_d.
+    assert!(
+        worst_dv <= a_m * dt * (1.0 + 1e-4),
+        "{thickness_mm} mm: a velocity step of {worst_dv:e} m/s in one tick exceeds A_m dt {:e}",
+        a_m * dt
+    );
+    assert!(
+        furthest <= x_d + 1e-9,
+        "{thickness_mm} mm: passed x_d by {:e} m",
+        furthest - x_d
+    );
+    s
 }
 
 fn feedback<T: Real>(f_d: f64) -> Feedback<T, Identified<T>> {
@@ -27,7 +52,8 @@ fn feedback<T: Real>(f_d: f64) -> Feedback<T, Identified<T>> {
     Feedback::new(PressParams::new(cfg).unwrap(), Identified::paper())
 }
 
-/// F_d within 1 %, x_d within 1 µm, at rest, done.
+/// F_d within 1 %, x_d within 1 µm, at rest, done (and, checked in `press`, landed within A_m
+/// without passing x_d).
 fn assert_fig9<T: Real>(s: &PressSummary<T>, f_d: f64, what: &str) {
     let f = s.f_max.to_f64_lossless();
     assert!(
