@@ -338,6 +338,7 @@ pub fn paper<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
     d.set_item("accel", p.a_m)?;
     d.set_item("rated_accel", p.a_r)?;
     d.set_item("k_f", p.k_f)?;
+    d.set_item("f_d", p.f_d)?;
     d.set_item("a", cfg.mortar().model.a())?;
     d.set_item("b", cfg.mortar().model.b())?;
     Ok(d)

@@ -120,7 +120,7 @@ pub struct PressArgs {
     #[arg(long, default_value = "feedback")]
     pub method: Method,
     /// Desired peak force, N.
-    #[arg(long, default_value_t = 8.0)]
+    #[arg(long, default_value_t = trowel_fpc::PressConfig::<f64>::paper().f_d)]
     pub force_n: f64,
     /// Which brick of the scenario (its drawn thickness and mortar).
     #[arg(long, default_value_t = 0)]

@@ -79,7 +79,7 @@ impl Sweep {
             points: [2.3e-3, 2.4e-3, 2.5e-3, 2.6e-3, 2.7e-3]
                 .iter()
                 .map(|&thickness| SweepPoint {
-                    f_d_n: 8.0,
+                    f_d_n: trowel_fpc::PressConfig::<f64>::paper().f_d,
                     thickness,
                 })
                 .collect(),
@@ -158,7 +158,7 @@ impl MismatchSweep {
             levels: (0..=6).map(|k| 0.05 * k as f64).collect(),
             campaign: crate::CampaignSpec {
                 methods: Method::ALL.to_vec(),
-                forces_n: vec![8.0],
+                forces_n: vec![trowel_fpc::PressConfig::<f64>::paper().f_d],
                 runs: 20,
             },
         }

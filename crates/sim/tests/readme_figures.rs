@@ -18,7 +18,10 @@ fn cell(s: Scenario, method: Method) -> CellStats {
         runs: 20,
     };
     let cfg = s.to_si().unwrap();
-    run_campaign(&cfg, &spec, false, &quiet).unwrap().cells.remove(0)
+    run_campaign(&cfg, &spec, false, &quiet)
+        .unwrap()
+        .cells
+        .remove(0)
 }
 
 /// realistic.toml without mismatch.
@@ -59,7 +62,10 @@ fn feedback_lands_low_because_of_the_relaxation_not_the_sensor_chain() {
     let (b, e, d) = (low(&base), low(&elastic), low(&direct));
     assert!((2.95..3.05).contains(&b), "realistic: {b:.3} % low");
     assert!((1.35..1.45).contains(&e), "no relaxation: {e:.3} % low");
-    assert!((3.15..3.25).contains(&d), "no delay or filter: {d:.3} % low");
+    assert!(
+        (3.15..3.25).contains(&d),
+        "no delay or filter: {d:.3} % low"
+    );
     // The claim: taking the relaxation out removes most of it, the sensor chain none of it.
     assert!(e < 0.5 * b && d >= b, "{b} {e} {d}");
 }

@@ -103,7 +103,7 @@ def sample_profile(profile: Profile, t: ArrayLike):
     return tuple(np.asarray(x).reshape(ta.shape) for x in (p, v, a))
 
 
-def simulate_press(method: Method = "feedback", force: float = 8.0, thickness: Optional[float] = None,
+def simulate_press(method: Method = "feedback", force: float = PAPER["f_d"], thickness: Optional[float] = None,
                    brick: int = 0, config: Optional[str] = None, calibration: Optional[Calibration] = None,
                    **scenario) -> PressRun:
     """One simulated press of brick `brick` of the scenario (its drawn mortar; `thickness` in m
@@ -121,7 +121,7 @@ def calibrate_cell(config: Optional[str] = None, **scenario) -> Calibration:
     return _trowel.calibrate_cell(config, **scenario)
 
 
-def run_press(method: Method = "feedback", force: float = 8.0, thickness: Optional[float] = 2.3e-3, **scenario) -> PressRun:
+def run_press(method: Method = "feedback", force: float = PAPER["f_d"], thickness: Optional[float] = 2.3e-3, **scenario) -> PressRun:
     """`simulate_press` on the axis plant (perfect velocity tracking), as in the paper's Fig. 9."""
     scenario.setdefault("plant", "axis")
     return simulate_press(method, force, thickness, **scenario)

@@ -18,7 +18,7 @@ from __future__ import annotations
 import contextlib
 from typing import Any, Dict, Iterator, List, Optional, Sequence
 
-from . import MAIN_JOB, _trowel
+from . import MAIN_JOB, PAPER, _trowel
 from .types import CampaignResult, Method
 
 #: Chunks per worker thread when ``chunk_bricks`` is not given: enough that uneven chunks (a
@@ -90,7 +90,7 @@ def campaign(methods: Sequence[Method] = tuple(MAIN_JOB["methods"]),
 
 
 def sweep(grid: Sequence[Dict[str, Any]], methods: Sequence[Method] = tuple(MAIN_JOB["methods"]),
-          forces: Sequence[float] = (8.0,), runs: int = MAIN_JOB["runs"], client=None,
+          forces: Sequence[float] = (PAPER["f_d"],), runs: int = MAIN_JOB["runs"], client=None,
           chunk_bricks: Optional[int] = None, config: Optional[str] = MAIN_JOB["scenario"],
           **scenario) -> List[CampaignResult]:
     """One campaign per point of ``grid`` (each a dict of scenario keys over ``scenario``, for
