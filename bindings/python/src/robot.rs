@@ -400,7 +400,7 @@ impl Robot {
                 d.set_item("rmse", fit.rmse)?;
             }
             "physically_consistent" => {
-                let p = self.model.nbodies() * trowel_robot::PARAMS_PER_BODY + 2 * self.model.nv();
+                let p = self.model.n_params();
                 let prior = match prior {
                     Some(x) => nalgebra::DVector::from_vec(vector(&x, p, "prior")?),
                     None => trowel_robot::model_parameters(&self.model),

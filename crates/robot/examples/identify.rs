@@ -11,7 +11,7 @@ fn main() -> Result<(), RobotError> {
     let base = base_parameters(&model, 60, 3)?;
     println!(
         "standard parameters: {}, base parameters: {} (condition {:.1} on random states)",
-        10 * model.nbodies() + 2 * model.nv(),
+        model.n_params(),
         base.rank,
         base.condition
     );

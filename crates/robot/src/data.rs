@@ -118,7 +118,7 @@ impl Data {
                 ddq: DVector::zeros(n),
             },
             regressor: RegressorData {
-                matrix: DMatrix::zeros(n, 10 * nb + 2 * n),
+                matrix: DMatrix::zeros(n, model.n_params()),
                 body: vec![nalgebra::SMatrix::<f64, 6, 10>::zeros(); nb],
                 axis_in_body: vec![Motion::zero(); n],
             },

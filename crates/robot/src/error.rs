@@ -146,6 +146,16 @@ pub enum RobotError {
         /// The length expected.
         expected: usize,
     },
+    /// An index is past the end of what it indexes.
+    #[error("`{what}` {index} is out of range: it must be below {len}")]
+    OutOfRange {
+        /// What the index is.
+        what: &'static str,
+        /// The index given.
+        index: usize,
+        /// How many there are.
+        len: usize,
+    },
     /// A setting or argument is outside what the routine accepts.
     #[error("invalid {what} = {value}: {why}")]
     BadArgument {

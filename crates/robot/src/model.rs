@@ -193,6 +193,14 @@ impl Model {
         self.inertias.len()
     }
 
+    /// Number of dynamic parameters: the width of [`crate::joint_torque_regressor`] and the
+    /// length of π, i.e. [`crate::PARAMS_PER_BODY`] inertial parameters per body, then Coulomb
+    /// and viscous friction (f_c, f_v) per joint.
+    #[inline]
+    pub fn n_params(&self) -> usize {
+        crate::PARAMS_PER_BODY * self.nbodies() + 2 * self.nv()
+    }
+
     /// Total mass of the moving bodies, kg.
     pub fn total_mass(&self) -> f64 {
         self.inertias.iter().map(|i| i.mass).sum()

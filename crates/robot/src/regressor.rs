@@ -37,7 +37,7 @@ fn torque_row(s: &Motion, a: &SMatrix<f64, 6, 10>) -> SMatrix<f64, 1, 10> {
     row
 }
 
-/// W(q, q̇, q̈) (nv × (10 nbodies + 2 nv)) into `data.regressor.matrix`: the body force of body i
+/// W(q, q̇, q̈) (nv × [`Model::n_params`]) into `data.regressor.matrix`: the body force of body i
 /// is A_i(v_i, a_i) π_i, and joint j sees Sⱼᵀ of every body force in its subtree.
 /// `data.regressor.body` holds the blocks A_i, each in its body's own frame.
 pub fn joint_torque_regressor<'a>(
@@ -106,7 +106,7 @@ pub fn joint_torque_regressor<'a>(
 /// The model's own parameter vector π in regressor order: 10 per body, then (f_c, f_v) per joint.
 pub fn model_parameters(model: &Model) -> DVector<f64> {
     let f0 = PARAMS_PER_BODY * model.nbodies();
-    let mut pi = DVector::zeros(f0 + 2 * model.nv());
+    let mut pi = DVector::zeros(model.n_params());
     for (i, inertia) in model.inertias.iter().enumerate() {
         for (k, x) in inertia.to_params().iter().enumerate() {
             pi[PARAMS_PER_BODY * i + k] = *x;
@@ -122,7 +122,7 @@ pub fn model_parameters(model: &Model) -> DVector<f64> {
 /// A copy of `model` carrying the parameters `pi` (regressor order): how an identified
 /// parameter set becomes a model the dynamics algorithms can use.
 pub fn with_parameters(model: &Model, pi: &[f64]) -> Result<Model, RobotError> {
-    let expected = PARAMS_PER_BODY * model.nbodies() + 2 * model.nv();
+    let expected = model.n_params();
     if pi.len() != expected {
         return Err(RobotError::Dimension {
             what: "parameters",

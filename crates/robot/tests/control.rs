@@ -157,11 +157,11 @@ fn feedforward_cuts_the_tracking_error_several_times() {
     let mut scaled = pi.clone();
     for b in 0..truth.nbodies() {
         let f = rng.range(0.9, 1.1);
-        for k in 0..10 {
-            scaled[10 * b + k] = pi[10 * b + k] * f;
+        for k in 0..PARAMS_PER_BODY {
+            scaled[PARAMS_PER_BODY * b + k] = pi[PARAMS_PER_BODY * b + k] * f;
         }
     }
-    for k in 10 * truth.nbodies()..pi.len() {
+    for k in PARAMS_PER_BODY * truth.nbodies()..pi.len() {
         scaled[k] = pi[k] * 0.9;
     }
     let identified = with_parameters(&truth, scaled.as_slice()).unwrap();

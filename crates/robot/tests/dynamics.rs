@@ -202,6 +202,28 @@ fn regressor_times_parameters_is_rnea_plus_friction() {
 }
 
 #[test]
+fn n_params_is_the_regressor_width_from_its_definition() {
+    // Written out once here, independently of the crate: Pinocchio's
+    // `computeJointTorqueRegressor` has 10 columns per body, [m, m c, I_xx, I_xy, I_yy, I_xz,
+    // I_yz, I_zz] (its `dynamicParameters` order), and trowel appends (f_c, f_v) per joint.
+    for (name, model) in models() {
+        let (nb, nv) = (model.nbodies(), model.nv());
+        assert_eq!(model.n_params(), 10 * nb + 2 * nv, "{name}");
+        let mut data = Data::new(&model);
+        let zero = vec![0.0; nv];
+        let w = joint_torque_regressor(&model, &mut data, &zero, &zero, &zero).unwrap();
+        assert_eq!(w.shape(), (nv, model.n_params()), "{name}: regressor");
+        assert_eq!(
+            model_parameters(&model).len(),
+            model.n_params(),
+            "{name}: π"
+        );
+    }
+    // The shipped arm: 6 bodies, 6 joints, as Python's `joint_torque_regressor` shape (6, 72).
+    assert_eq!(arm::model().unwrap().n_params(), 72);
+}
+
+#[test]
 fn merged_fixed_children_equal_a_hand_combined_body() {
     // The tree's torso carries its head on a fixed joint: the same robot with the head's mass
     // folded into the torso by hand (parallel axes) must have the same dynamics.

@@ -51,7 +51,7 @@ fn setup() -> Setup {
 fn base_parameters_reproduce_the_full_regressor() {
     let (model, _) = arm::model_with_brick().unwrap();
     let base = base_parameters(&model, 40, 3).unwrap();
-    let p = 10 * model.nbodies() + 2 * model.nv();
+    let p = model.n_params();
     assert_eq!(base.independent.len() + base.dependent.len(), p);
     assert!(
         base.rank < p && base.rank > 2 * model.nv(),
@@ -195,7 +195,9 @@ fn physically_consistent_fit_is_realisable_and_no_worse_held_out() {
     );
     let pc = physically_consistent(&s.model, &s.train, &prior, 1e-4).unwrap();
     for i in 0..s.model.nbodies() {
-        let body = spatial::Inertia::from_params(&pc.pi.as_slice()[10 * i..10 * i + 10]);
+        let body = spatial::Inertia::from_params(
+            &pc.pi.as_slice()[PARAMS_PER_BODY * i..PARAMS_PER_BODY * (i + 1)],
+        );
         assert!(body.mass > 0.0, "body {i} mass {}", body.mass);
         let eig = body.pseudo_inertia().symmetric_eigenvalues();
         assert!(

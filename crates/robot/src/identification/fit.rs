@@ -2,7 +2,6 @@
 
 use super::base::BaseParameters;
 use super::measure::Samples;
-use crate::PARAMS_PER_BODY;
 use crate::{joint_torque_regressor, Data, Model, RobotError};
 use nalgebra::{DMatrix, DVector};
 
@@ -111,12 +110,12 @@ pub fn predict(
             expected: independent.len(),
         });
     }
-    let columns = PARAMS_PER_BODY * model.nbodies() + 2 * model.nv();
+    let columns = model.n_params();
     if let Some(&j) = independent.iter().find(|&&j| j >= columns) {
-        return Err(RobotError::BadArgument {
-            what: "independent column",
-            value: j as f64,
-            why: "a regressor column index must be below 10 per body + 2 per joint",
+        return Err(RobotError::OutOfRange {
+            what: "independent (regressor column)",
+            index: j,
+            len: columns,
         });
     }
     let (w, _) = stack(model, independent, samples)?;

@@ -43,13 +43,17 @@ fn csc(m: &DMatrix<f64>, upper: bool) -> CscMatrix<f64> {
     CscMatrix::new(rows, cols, colptr, rowval, nzval)
 }
 
+/// Cone rows per body: the 4·5/2 entries of its pseudo-inertia's upper triangle. Also 10, like
+/// [`PARAMS_PER_BODY`], but counting constraint rows, not parameter columns.
+const PSD_ROWS: usize = 10;
+
 /// Rows mapping one body's 10 parameters to the scaled upper-triangle vectorisation of its
 /// pseudo-inertia J = [[½ tr(I) 1 − I, h], [hᵀ, m]] (clarabel's PSD triangle order: columns
 /// of the upper triangle, off-diagonals times √2).
-fn pseudo_inertia_rows() -> [[f64; 10]; 10] {
+fn pseudo_inertia_rows() -> [[f64; PARAMS_PER_BODY]; PSD_ROWS] {
     let r2 = std::f64::consts::SQRT_2;
     // params: m, hx, hy, hz, Ixx, Ixy, Iyy, Ixz, Iyz, Izz
-    let mut rows = [[0.0; 10]; 10];
+    let mut rows = [[0.0; PARAMS_PER_BODY]; PSD_ROWS];
     rows[0][4..10].copy_from_slice(&[-0.5, 0.0, 0.5, 0.0, 0.0, 0.5]); // J00 = ½(−Ixx + Iyy + Izz)
     rows[1][5] = -r2; // J01 = −Ixy
     rows[2][4..10].copy_from_slice(&[0.5, 0.0, -0.5, 0.0, 0.0, 0.5]); // J11
@@ -73,7 +77,7 @@ pub fn physically_consistent(
     weight: f64,
 ) -> Result<ConsistentFit, RobotError> {
     let nb = model.nbodies();
-    let p = PARAMS_PER_BODY * nb + 2 * model.nv();
+    let p = model.n_params();
     if prior.len() != p {
         return Err(RobotError::Dimension {
             what: "prior",
@@ -96,21 +100,21 @@ pub fn physically_consistent(
     let p_mat = (&wtw + DMatrix::identity(p, p) * lambda) * 2.0;
     let q_vec = -(w.transpose() * &tau / rows + prior * lambda) * 2.0;
 
-    // s = b − A x in the cones: 10 PSD-triangle rows per body, then 2 n non-negative frictions.
+    // s = b − A x in the cones: a PSD triangle per body, then 2 n non-negative frictions.
     let nf = 2 * model.nv();
-    let mut a = DMatrix::zeros(10 * nb + nf, p);
+    let mut a = DMatrix::zeros(PSD_ROWS * nb + nf, p);
     let block = pseudo_inertia_rows();
     for i in 0..nb {
         for (r, row) in block.iter().enumerate() {
             for (c, x) in row.iter().enumerate() {
-                a[(10 * i + r, PARAMS_PER_BODY * i + c)] = -x;
+                a[(PSD_ROWS * i + r, PARAMS_PER_BODY * i + c)] = -x;
             }
         }
     }
     for k in 0..nf {
-        a[(10 * nb + k, PARAMS_PER_BODY * nb + k)] = -1.0;
+        a[(PSD_ROWS * nb + k, PARAMS_PER_BODY * nb + k)] = -1.0;
     }
-    let b = vec![0.0; 10 * nb + nf];
+    let b = vec![0.0; PSD_ROWS * nb + nf];
     let mut cones: Vec<SupportedConeT<f64>> = (0..nb)
         .map(|_| SupportedConeT::PSDTriangleConeT(4))
         .collect();
