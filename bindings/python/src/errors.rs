@@ -49,6 +49,10 @@ fn os_error(path: &std::path::Path, source: &IoError, message: String) -> PyErr 
 pub fn robot(e: RobotError) -> PyErr {
     match &e {
         RobotError::Io { path, source } => os_error(path, source, e.to_string()),
+        // How to get the feature is a fact about the wheel, not the crate.
+        RobotError::MissingFeature { feature, .. } => TrowelError::new_err(format!(
+            "{e}: reinstall the wheel with MATURIN_PEP517_ARGS=\"--features {feature}\" pip install ./bindings/python (the sdp feature links the system OpenBLAS: libopenblas-dev)"
+        )),
         _ if e.is_convergence_failure() => ConvergenceError::new_err(e.to_string()),
         _ => TrowelError::new_err(e.to_string()),
     }

@@ -50,6 +50,9 @@ fn _trowel(m: &Bound<'_, PyModule>) -> PyResult<()> {
     main_job.set_item("scenario", trowel_sim::scenario::MAIN_JOB_SCENARIO)?;
     m.add("MAIN_JOB", main_job)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
-    m.add("HAS_SDP", cfg!(feature = "sdp"))?;
+    m.add(
+        "HAS_SDP",
+        trowel_robot::identification::Method::PhysicallyConsistent.is_available(),
+    )?;
     Ok(())
 }

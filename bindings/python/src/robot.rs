@@ -8,7 +8,7 @@ use numpy::{IntoPyArray, PyArray1, PyArray2, ToPyArray};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use trowel_robot::identification::{
-    self as id, BaseParameters, ExcitationConfig, FourierTrajectory, Samples,
+    self as id, BaseParameters, ExcitationConfig, FourierTrajectory, IdentifySettings, Samples,
 };
 use trowel_robot::{Data, JacobianFrame, Model};
 
@@ -20,7 +20,8 @@ fn to_dmatrix(a: &Array2<f64>) -> nalgebra::DMatrix<f64> {
     nalgebra::DMatrix::from_fn(a.nrows(), a.ncols(), |r, c| a[(r, c)])
 }
 
-/// Samples (rows per instant) of q, v, a and τ, checked against the model's joints.
+/// Samples (rows per instant) of q, v, a and τ (`None`: motion only, for prediction), each
+/// with one column per joint.
 fn samples(
     n: usize,
     q: &Matrix<'_>,
@@ -28,20 +29,13 @@ fn samples(
     a: &Matrix<'_>,
     tau: Option<&Matrix<'_>>,
 ) -> PyResult<Samples> {
-    let (q, v, a) = (matrix(q, n, "q")?, matrix(v, n, "v")?, matrix(a, n, "a")?);
-    let tau = match tau {
-        Some(t) => matrix(t, n, "tau")?,
-        None => Array2::zeros(q.dim()),
-    };
-    if v.nrows() != q.nrows() || a.nrows() != q.nrows() || tau.nrows() != q.nrows() {
-        return Err(bad("q, v, a and tau must have the same number of rows"));
+    let m = |x: &Matrix<'_>, what: &str| matrix(x, n, what).map(|x| to_dmatrix(&x));
+    let (q, v, a) = (m(q, "q")?, m(v, "v")?, m(a, "a")?);
+    match tau {
+        Some(t) => Samples::new(q, v, a, m(t, "tau")?),
+        None => Samples::motion(q, v, a),
     }
-    Ok(Samples {
-        q: to_dmatrix(&q),
-        v: to_dmatrix(&v),
-        a: to_dmatrix(&a),
-        tau: to_dmatrix(&tau),
-    })
+    .map_err(robot)
 }
 
 /// What `__reduce__` returns: a constructor and its arguments (URDF path or the shipped arm).
@@ -65,7 +59,7 @@ impl Robot {
     }
 
     fn base(&self, py: Python<'_>, seed: u64) -> PyResult<BaseParameters> {
-        py.detach(|| id::base_parameters(&self.model, 40, seed))
+        py.detach(|| id::base_parameters(&self.model, id::BASE_STATES, seed))
             .map_err(robot)
     }
 }
@@ -388,37 +382,27 @@ impl Robot {
         weight: f64,
     ) -> PyResult<Bound<'py, PyDict>> {
         let s = samples(self.model.nv(), &q, &v, &a, Some(&tau))?;
-        let base = self.base(py, seed)?;
+        let settings = IdentifySettings {
+            method: method.parse().map_err(robot)?,
+            seed,
+            // Unchecked here: only a physically consistent fit reads it, and checks it.
+            prior: prior.map(|x| {
+                let x = x.as_array();
+                nalgebra::DVector::from_iterator(x.len(), x.iter().copied())
+            }),
+            weight,
+            ..IdentifySettings::default()
+        };
+        let fit = py
+            .detach(|| id::identify(&self.model, &s, &settings))
+            .map_err(robot)?;
         let d = PyDict::new(py);
-        d.set_item("independent", base.independent.clone())?;
-        match method {
-            "least_squares" => {
-                let fit = py
-                    .detach(|| id::least_squares(&self.model, &base, &s))
-                    .map_err(robot)?;
-                d.set_item("beta", fit.beta.as_slice().to_vec().into_pyarray(py))?;
-                d.set_item("rmse", fit.rmse)?;
-            }
-            "physically_consistent" => {
-                let p = self.model.n_params();
-                let prior = match prior {
-                    Some(x) => nalgebra::DVector::from_vec(vector(&x, p, "prior")?),
-                    None => trowel_robot::model_parameters(&self.model),
-                };
-                let fit = consistent(py, &self.model, &s, &prior, weight)?;
-                d.set_item("pi", fit.pi.as_slice().to_vec().into_pyarray(py))?;
-                d.set_item(
-                    "beta",
-                    base.project(&fit.pi).as_slice().to_vec().into_pyarray(py),
-                )?;
-                d.set_item("rmse", fit.rmse)?;
-            }
-            other => {
-                return Err(bad(format!(
-                    "unknown method `{other}` (least_squares, physically_consistent)"
-                )))
-            }
+        d.set_item("independent", fit.base.independent.clone())?;
+        if let Some(pi) = &fit.pi {
+            d.set_item("pi", pi.as_slice().to_vec().into_pyarray(py))?;
         }
+        d.set_item("beta", fit.beta.as_slice().to_vec().into_pyarray(py))?;
+        d.set_item("rmse", fit.rmse)?;
         Ok(d)
     }
     /// Torques predicted by an `identify` result at samples (rows per instant), N·m.
@@ -466,34 +450,4 @@ impl Robot {
             self.model.total_mass()
         )
     }
-}
-
-#[cfg(feature = "sdp")]
-fn consistent(
-    py: Python<'_>,
-    model: &Model,
-    s: &Samples,
-    prior: &nalgebra::DVector<f64>,
-    weight: f64,
-) -> PyResult<id::ConsistentFit> {
-    py.detach(|| id::physically_consistent(model, s, prior, weight))
-        .map_err(robot)
-}
-
-#[cfg(not(feature = "sdp"))]
-fn consistent(
-    _py: Python<'_>,
-    _model: &Model,
-    _s: &Samples,
-    _prior: &nalgebra::DVector<f64>,
-    _weight: f64,
-) -> PyResult<ConsistentFit> {
-    Err(bad("method `physically_consistent` needs the `sdp` feature, which this wheel was built without: reinstall with MATURIN_PEP517_ARGS=\"--features sdp\" pip install ./bindings/python (needs libopenblas-dev)"))
-}
-
-/// The result type of [`consistent`] in builds without the SDP.
-#[cfg(not(feature = "sdp"))]
-struct ConsistentFit {
-    pi: nalgebra::DVector<f64>,
-    rmse: Vec<f64>,
 }

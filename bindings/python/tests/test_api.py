@@ -8,6 +8,7 @@ import pickle
 import signal
 import subprocess
 import threading
+import typing
 import _thread
 
 import numpy as np
@@ -17,6 +18,7 @@ from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
 import trowel
+from trowel.types import IdentificationMethod
 
 PAPER_A, PAPER_B = 3.05e5, 3.25e3
 SCENARIOS = pathlib.Path(__file__).resolve().parents[3] / "scenarios"
@@ -296,6 +298,16 @@ def test_campaign_returns_the_table_and_reports_progress():
     assert cells["adaptive"]["rel_error_mean_pct"] < 0.5
     assert cells["constant"]["f_max_std_n"] > 3 * cells["adaptive"]["f_max_std_n"]
     assert seen[-1] == (8, 8) and len(res["presses"]) == 8
+
+
+def test_identification_methods_are_the_rust_names():
+    robot = trowel.Robot.arm()
+    z = np.zeros((2, robot.nv))
+    with pytest.raises(ValueError, match="unknown identification method `ridge`") as e:
+        robot.identify(z, z, z, z, method="ridge")
+    # The message lists what the Rust enum accepts, which must be what the Literal promises.
+    known = str(e.value).split("(known: ")[1].rstrip(")").split(", ")
+    assert sorted(known) == sorted(typing.get_args(IdentificationMethod))
 
 
 def test_identification_both_ways():

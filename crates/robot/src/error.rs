@@ -146,6 +146,36 @@ pub enum RobotError {
         /// The length expected.
         expected: usize,
     },
+    /// A name a routine does not know, with the names it does.
+    #[error("unknown {what} `{name}` (known: {})", known.join(", "))]
+    UnknownName {
+        /// What kind of name it is.
+        what: &'static str,
+        /// The name given.
+        name: String,
+        /// Every name accepted.
+        known: &'static [&'static str],
+    },
+    /// What was asked for needs a cargo feature this build was compiled without.
+    #[error(
+        "{what} needs trowel-robot's `{feature}` feature, which this build was compiled without"
+    )]
+    MissingFeature {
+        /// What was asked for.
+        what: &'static str,
+        /// The cargo feature of trowel-robot that provides it.
+        feature: &'static str,
+    },
+    /// Matrices that must agree in shape do not.
+    #[error("`{what}` has shape {got:?}, expected {expected:?}")]
+    Shape {
+        /// The argument, and what it must match.
+        what: &'static str,
+        /// Its (rows, columns).
+        got: (usize, usize),
+        /// The (rows, columns) expected.
+        expected: (usize, usize),
+    },
     /// An index is past the end of what it indexes.
     #[error("`{what}` {index} is out of range: it must be below {len}")]
     OutOfRange {

@@ -223,3 +223,111 @@ fn physically_consistent_fit_is_realisable_and_no_worse_held_out() {
         "physically consistent {pc_sum} vs least squares {ls_sum}"
     );
 }
+
+#[test]
+fn identify_by_default_is_least_squares_on_the_default_base() {
+    let s = setup();
+    let fit = identify(&s.model, &s.train, &IdentifySettings::default()).unwrap();
+    let base = base_parameters(&s.model, BASE_STATES, 1).unwrap();
+    let ls = least_squares(&s.model, &base, &s.train).unwrap();
+    assert_eq!(fit.method, Method::LeastSquares);
+    assert_eq!(
+        (&fit.base, &fit.beta, &fit.rmse),
+        (&base, &ls.beta, &ls.rmse)
+    );
+    assert_eq!(fit.pi, None);
+    let (pred, _) = ls.predict(&s.model, &base, &s.held_out).unwrap();
+    assert_eq!(fit.predict(&s.model, &s.held_out).unwrap(), pred);
+}
+
+#[test]
+fn a_method_is_chosen_by_name() {
+    let s = setup();
+    let by_name = IdentifySettings {
+        method: "least_squares".parse().unwrap(),
+        seed: 3,
+        ..IdentifySettings::default()
+    };
+    let fit = identify(&s.model, &s.train, &by_name).unwrap();
+    assert_eq!(fit.base, base_parameters(&s.model, BASE_STATES, 3).unwrap());
+    let err = "ridge".parse::<Method>().unwrap_err();
+    assert!(matches!(&err, RobotError::UnknownName { name, known, .. }
+        if name == "ridge" && *known == Method::NAMES));
+}
+
+#[test]
+fn samples_must_agree_in_shape() {
+    let (q, v) = (
+        nalgebra::DMatrix::zeros(4, 6),
+        nalgebra::DMatrix::zeros(3, 6),
+    );
+    let err = Samples::new(q.clone(), v, q.clone(), q.clone()).unwrap_err();
+    assert_eq!(
+        err,
+        RobotError::Shape {
+            what: "v (shaped as q)",
+            got: (3, 6),
+            expected: (4, 6),
+        }
+    );
+    let motion = Samples::motion(q.clone(), q.clone(), q.clone()).unwrap();
+    assert_eq!((motion.len(), motion.tau.shape()), (4, (4, 6)));
+}
+
+#[cfg(not(feature = "sdp"))]
+#[test]
+fn physically_consistent_without_the_sdp_feature_says_which_feature() {
+    let (model, _) = arm::model_with_brick().unwrap();
+    let empty = Samples::motion(
+        nalgebra::DMatrix::zeros(0, 6),
+        nalgebra::DMatrix::zeros(0, 6),
+        nalgebra::DMatrix::zeros(0, 6),
+    )
+    .unwrap();
+    let settings = IdentifySettings {
+        method: Method::PhysicallyConsistent,
+        ..IdentifySettings::default()
+    };
+    let err = identify(&model, &empty, &settings).unwrap_err();
+    assert!(
+        matches!(err, RobotError::MissingFeature { feature: "sdp", .. }),
+        "{err:?}"
+    );
+    let msg = err.to_string();
+    assert!(
+        msg.contains("physically_consistent") && msg.contains("`sdp`"),
+        "{msg}"
+    );
+}
+
+#[cfg(feature = "sdp")]
+#[test]
+fn identify_physically_consistent_defaults_its_prior_to_the_model() {
+    let s = setup();
+    let settings = IdentifySettings {
+        method: Method::PhysicallyConsistent,
+        ..IdentifySettings::default()
+    };
+    let fit = identify(&s.model, &s.train, &settings).unwrap();
+    let direct = physically_consistent(
+        &s.model,
+        &s.train,
+        &model_parameters(&s.model),
+        IdentifySettings::default().weight,
+    )
+    .unwrap();
+    assert_eq!(fit.pi.as_ref(), Some(&direct.pi));
+    assert_eq!(fit.beta, fit.base.project(&direct.pi));
+    assert_eq!(fit.rmse, direct.rmse);
+    // A prior is checked where it is read.
+    let mut prior = model_parameters(&s.model);
+    prior[3] = f64::NAN;
+    let bad = IdentifySettings {
+        prior: Some(prior),
+        ..settings
+    };
+    assert!(matches!(
+        identify(&s.model, &s.train, &bad),
+        Err(RobotError::BadArgument { what: "prior", .. })
+    ));
+}

@@ -36,6 +36,10 @@ impl BaseParameters {
     }
 }
 
+/// Random states for [`base_parameters`] when the caller has no reason to choose: 40 nv
+/// regressor rows, over three times the 12 nv columns ([`Model::n_params`]) of any model.
+pub const BASE_STATES: usize = 40;
+
 /// Finds the base parameters of `model` from `states` seeded random (q, q̇, q̈) within the joint
 /// limits: a rank-revealing QR of the stacked regressor, keeping pivots above 1e-8 |R_00|.
 pub fn base_parameters(

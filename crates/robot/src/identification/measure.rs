@@ -20,6 +20,40 @@ pub struct Samples {
 }
 
 impl Samples {
+    /// Samples from q, v, a and τ, one row per instant and one column per joint, which must all
+    /// have q's shape.
+    pub fn new(
+        q: DMatrix<f64>,
+        v: DMatrix<f64>,
+        a: DMatrix<f64>,
+        tau: DMatrix<f64>,
+    ) -> Result<Samples, RobotError> {
+        for (what, m) in [
+            ("v (shaped as q)", &v),
+            ("a (shaped as q)", &a),
+            ("tau (shaped as q)", &tau),
+        ] {
+            if m.shape() != q.shape() {
+                return Err(RobotError::Shape {
+                    what,
+                    got: m.shape(),
+                    expected: q.shape(),
+                });
+            }
+        }
+        Ok(Samples { q, v, a, tau })
+    }
+
+    /// Samples of motion alone, for prediction, which never reads τ (left zero).
+    pub fn motion(
+        q: DMatrix<f64>,
+        v: DMatrix<f64>,
+        a: DMatrix<f64>,
+    ) -> Result<Samples, RobotError> {
+        let tau = DMatrix::zeros(q.nrows(), q.ncols());
+        Samples::new(q, v, a, tau)
+    }
+
     /// Number of instants.
     pub fn len(&self) -> usize {
         self.q.nrows()

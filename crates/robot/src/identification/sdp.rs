@@ -85,6 +85,13 @@ pub fn physically_consistent(
             expected: p,
         });
     }
+    if let Some(&x) = prior.iter().find(|x| !x.is_finite()) {
+        return Err(RobotError::BadArgument {
+            what: "prior",
+            value: x,
+            why: "every prior parameter must be finite",
+        });
+    }
     if !(weight >= 0.0 && weight.is_finite()) {
         return Err(RobotError::BadArgument {
             what: "weight",
