@@ -7,9 +7,9 @@ use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2, ToPyArray};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use trowel_robot::identification::{
-    self as id, BaseParameters, ExcitationConfig, FourierTrajectory, IdentifySettings, Samples,
-};
+use trowel_robot::identification::{self as id, ExcitationConfig, IdentifySettings, Samples};
+use trowel_robot::ik::{self, IkSettings};
+use trowel_robot::spatial::Se3;
 use trowel_robot::{Data, JacobianFrame, Model};
 
 fn dense<'py>(py: Python<'py>, m: &nalgebra::DMatrix<f64>) -> Bound<'py, PyArray2<f64>> {
@@ -56,11 +56,6 @@ impl Robot {
             model,
             source,
         }
-    }
-
-    fn base(&self, py: Python<'_>, seed: u64) -> PyResult<BaseParameters> {
-        py.detach(|| id::base_parameters(&self.model, id::BASE_STATES, seed))
-            .map_err(robot)
     }
 }
 
@@ -170,10 +165,8 @@ impl Robot {
         let f = self.model.frame_id(frame).map_err(robot)?;
         trowel_robot::forward_kinematics(&self.model, &mut self.data, &q).map_err(robot)?;
         let x = trowel_robot::frame_placement(&self.model, &self.data, f).map_err(robot)?;
-        let mut h = nalgebra::DMatrix::identity(4, 4);
-        h.view_mut((0, 0), (3, 3)).copy_from(&x.rotation);
-        h.view_mut((0, 3), (3, 1)).copy_from(&x.translation);
-        Ok(dense(py, &h))
+        let h = x.to_homogeneous();
+        Ok(Array2::from_shape_fn((4, 4), |(r, c)| h[(r, c)]).to_pyarray(py))
     }
     /// Joint positions that put `frame` at the 4 × 4 pose `target`, by damped least squares
     /// from `q0` (default: the middle of the joint limits, or 0), within the joint limits.
@@ -196,38 +189,20 @@ impl Robot {
                 h.nrows()
             )));
         }
-        let pose = trowel_robot::spatial::Se3::new(
-            nalgebra::Matrix3::from_fn(|r, c| h[(r, c)]),
-            nalgebra::Vector3::new(h[(0, 3)], h[(1, 3)], h[(2, 3)]),
-        );
+        let pose = Se3::from_homogeneous(&nalgebra::Matrix4::from_fn(|r, c| h[(r, c)]));
         let f = self.model.frame_id(frame).map_err(robot)?;
-        let mut q = match q0 {
-            Some(x) => vector(&x, n, "q0")?,
-            None => self
-                .model
-                .joints
-                .iter()
-                .map(|j| {
-                    let (l, u) = (j.limits.lower, j.limits.upper);
-                    if l.is_finite() && u.is_finite() {
-                        0.5 * (l + u)
-                    } else {
-                        0.0
-                    }
-                })
-                .collect(),
-        };
-        let settings = trowel_robot::ik::IkSettings {
+        let seed = q0.map(|x| vector(&x, n, "q0")).transpose()?;
+        let settings = IkSettings {
             max_iterations,
             tolerance,
-            ..trowel_robot::ik::IkSettings::default()
+            ..IkSettings::default()
         };
-        trowel_robot::ik::inverse_kinematics(
+        let q = ik::solve(
             &self.model,
             &mut self.data,
             f,
             &pose,
-            &mut q,
+            seed.as_deref(),
             &settings,
         )
         .map_err(robot)?;
@@ -314,11 +289,6 @@ impl Robot {
         seed: u64,
         rate_hz: f64,
     ) -> PyResult<Bound<'py, PyDict>> {
-        if !(rate_hz > 0.0 && rate_hz.is_finite()) {
-            return Err(bad(format!(
-                "rate_hz must be positive and finite, got {rate_hz}"
-            )));
-        }
         let cfg = ExcitationConfig {
             harmonics,
             omega_f: std::f64::consts::TAU * fundamental_hz,
@@ -326,33 +296,16 @@ impl Robot {
             seed,
             ..ExcitationConfig::default()
         };
-        let base = self.base(py, seed)?;
-        let (traj, cond): (FourierTrajectory, f64) = py
-            .detach(|| id::optimize_excitation(&self.model, &base, &cfg))
+        let ex = py
+            .detach(|| id::plan_excitation(&self.model, &cfg, rate_hz))
             .map_err(robot)?;
-        let n = self.model.nv();
-        let count = (traj.period() * rate_hz).round() as usize;
-        let (mut q, mut v, mut a) = (
-            Array2::zeros((count, n)),
-            Array2::zeros((count, n)),
-            Array2::zeros((count, n)),
-        );
-        let (mut qs, mut vs, mut as_) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-        for k in 0..count {
-            traj.sample(k as f64 / rate_hz, &mut qs, &mut vs, &mut as_);
-            for i in 0..n {
-                q[(k, i)] = qs[i];
-                v[(k, i)] = vs[i];
-                a[(k, i)] = as_[i];
-            }
-        }
+        let (traj, s) = (&ex.trajectory, &ex.samples);
         let d = PyDict::new(py);
-        let t: Vec<f64> = (0..count).map(|k| k as f64 / rate_hz).collect();
-        d.set_item("t", t.into_pyarray(py))?;
-        d.set_item("q", q.into_pyarray(py))?;
-        d.set_item("v", v.into_pyarray(py))?;
-        d.set_item("a", a.into_pyarray(py))?;
-        d.set_item("condition", cond)?;
+        d.set_item("t", s.t.clone().into_pyarray(py))?;
+        d.set_item("q", dense(py, &s.q))?;
+        d.set_item("v", dense(py, &s.v))?;
+        d.set_item("a", dense(py, &s.a))?;
+        d.set_item("condition", ex.condition)?;
         d.set_item(
             "a_coeffs",
             PyArray2::from_vec2(py, &traj.a).map_err(|e| bad(e.to_string()))?,

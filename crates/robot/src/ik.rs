@@ -118,6 +118,49 @@ pub fn inverse_kinematics(
     })
 }
 
+/// Where [`solve`] starts without a caller's guess: the middle of each joint's position limits,
+/// or 0 for a joint without finite ones (continuous), so the clamp to the limits never binds at
+/// the start.
+pub fn default_seed(model: &Model) -> Vec<f64> {
+    model
+        .joints
+        .iter()
+        .map(|j| {
+            let (l, u) = (j.limits.lower, j.limits.upper);
+            if l.is_finite() && u.is_finite() {
+                0.5 * (l + u)
+            } else {
+                0.0
+            }
+        })
+        .collect()
+}
+
+/// Joint positions that put `frame` at `target`: [`inverse_kinematics`] from `seed`, or from
+/// [`default_seed`] without one.
+pub fn solve(
+    model: &Model,
+    data: &mut Data,
+    frame: FrameId,
+    target: &Se3,
+    seed: Option<&[f64]>,
+    settings: &IkSettings,
+) -> Result<Vec<f64>, RobotError> {
+    let mut q = match seed {
+        Some(s) if s.len() != model.nv() => {
+            return Err(RobotError::Dimension {
+                what: "seed",
+                got: s.len(),
+                expected: model.nv(),
+            })
+        }
+        Some(s) => s.to_vec(),
+        None => default_seed(model),
+    };
+    inverse_kinematics(model, data, frame, target, &mut q, settings)?;
+    Ok(q)
+}
+
 /// A straight-line press along a fixed axis from a start pose, keeping the orientation: maps
 /// the press-axis position, velocity and acceleration (m, m/s, m/s²) to joint references.
 #[derive(Debug, Clone)]

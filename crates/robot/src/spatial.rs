@@ -116,6 +116,22 @@ impl Se3 {
         }
     }
 
+    /// From a 4 × 4 homogeneous matrix [[R, p], [0, 1]]; its bottom row is not read.
+    pub fn from_homogeneous(h: &nalgebra::Matrix4<f64>) -> Self {
+        Self {
+            rotation: h.fixed_view::<3, 3>(0, 0).into_owned(),
+            translation: h.fixed_view::<3, 1>(0, 3).into_owned(),
+        }
+    }
+
+    /// The 4 × 4 homogeneous matrix [[R, p], [0, 1]].
+    pub fn to_homogeneous(&self) -> nalgebra::Matrix4<f64> {
+        let mut h = nalgebra::Matrix4::identity();
+        h.fixed_view_mut::<3, 3>(0, 0).copy_from(&self.rotation);
+        h.fixed_view_mut::<3, 1>(0, 3).copy_from(&self.translation);
+        h
+    }
+
     /// Composition self * other (aMb * bMc = aMc).
     #[inline(always)]
     pub fn compose(&self, other: &Se3) -> Se3 {
@@ -440,6 +456,21 @@ mod tests {
 
     fn sample_se3() -> Se3 {
         Se3::from_rpy_xyz([0.3, -0.7, 1.1], [0.2, -0.1, 0.5])
+    }
+
+    #[test]
+    fn homogeneous_matrices_round_trip_and_compose_as_placements() {
+        let (a, b) = (
+            sample_se3(),
+            Se3::from_rpy_xyz([-0.2, 0.4, 0.1], [1.0, 2.0, 3.0]),
+        );
+        let h = a.to_homogeneous();
+        assert_eq!(h.row(3), nalgebra::RowVector4::new(0.0, 0.0, 0.0, 1.0));
+        assert_eq!(Se3::from_homogeneous(&h), a);
+        let ab = Se3::from_homogeneous(&(h * b.to_homogeneous()));
+        let want = a.compose(&b);
+        assert!((ab.rotation - want.rotation).amax() < 1e-15);
+        assert!((ab.translation - want.translation).amax() < 1e-15);
     }
 
     #[test]

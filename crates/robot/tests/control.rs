@@ -5,7 +5,7 @@ mod common;
 use common::Rng;
 use nalgebra::Vector3;
 use trowel_robot::control::{JointController, JointReference, PpiGains};
-use trowel_robot::ik::{inverse_kinematics, IkSettings, PressLine};
+use trowel_robot::ik::{inverse_kinematics, solve, IkSettings, PressLine};
 use trowel_robot::*;
 
 const HOME: [f64; 6] = [0.0, -0.6, 1.6, 0.0, 0.6, 0.0];
@@ -146,6 +146,50 @@ fn track(model: &Model, controller: &mut JointController) -> f64 {
         }
     }
     worst
+}
+
+#[test]
+fn ik_without_a_seed_starts_mid_range() {
+    // The tree has a prismatic joint on [0, 0.5] and a continuous one, the arm symmetric limits.
+    let tree = Model::from_urdf_str(common::TREE_URDF).unwrap();
+    let seed = trowel_robot::ik::default_seed(&tree);
+    for (j, s) in tree.joints.iter().zip(&seed) {
+        let want = match j.name.as_str() {
+            "lift" => 0.25,
+            _ => 0.0,
+        };
+        assert_eq!(*s, want, "{}", j.name);
+    }
+    let (model, brick) = arm::model_with_brick().unwrap();
+    assert_eq!(trowel_robot::ik::default_seed(&model), vec![0.0; 6]);
+    // A pose near the seed is reached from it, and a seed of the wrong length is refused.
+    let mut data = Data::new(&model);
+    let near = [0.1, 0.2, 0.3, -0.1, 0.2, 0.1];
+    forward_kinematics(&model, &mut data, &near).unwrap();
+    let target = frame_placement(&model, &data, brick).unwrap();
+    let settings = IkSettings {
+        max_iterations: 200,
+        ..IkSettings::default()
+    };
+    let q = solve(&model, &mut data, brick, &target, None, &settings).unwrap();
+    forward_kinematics(&model, &mut data, &q).unwrap();
+    let reached = frame_placement(&model, &data, brick).unwrap();
+    assert!((reached.translation - target.translation).norm() < 1e-9);
+    assert_eq!(
+        solve(
+            &model,
+            &mut data,
+            brick,
+            &target,
+            Some(&[0.0; 5]),
+            &settings
+        ),
+        Err(RobotError::Dimension {
+            what: "seed",
+            got: 5,
+            expected: 6
+        })
+    );
 }
 
 #[test]

@@ -331,3 +331,39 @@ fn identify_physically_consistent_defaults_its_prior_to_the_model() {
         Err(RobotError::BadArgument { what: "prior", .. })
     ));
 }
+
+#[test]
+fn an_excitation_is_planned_for_the_default_base_and_sampled_over_one_period() {
+    let (model, _) = arm::model_with_brick().unwrap();
+    let cfg = ExcitationConfig {
+        iterations: 5,
+        samples: 40,
+        seed: 4,
+        ..ExcitationConfig::default()
+    };
+    let ex = plan_excitation(&model, &cfg, 20.0).unwrap();
+    let base = base_parameters(&model, BASE_STATES, 4).unwrap();
+    let (traj, cond) = optimize_excitation(&model, &base, &cfg).unwrap();
+    assert_eq!((&ex.trajectory, ex.condition), (&traj, cond));
+    // 10 s at 20 Hz: 200 instants from t = 0, the period's end left to the next repetition.
+    let s = &ex.samples;
+    assert_eq!((s.t.len(), s.q.shape()), (200, (200, 6)));
+    assert_eq!((s.t[0], s.t[199]), (0.0, 199.0 / 20.0));
+    let (mut q, mut v, mut a) = ([0.0; 6], [0.0; 6], [0.0; 6]);
+    traj.sample(s.t[57], &mut q, &mut v, &mut a);
+    let row = |m: &nalgebra::DMatrix<f64>| -> Vec<f64> { m.row(57).iter().copied().collect() };
+    assert_eq!(
+        (row(&s.q), row(&s.v), row(&s.a)),
+        (q.to_vec(), v.to_vec(), a.to_vec())
+    );
+    for bad in [0.0, -5.0, f64::NAN, f64::INFINITY] {
+        assert!(matches!(
+            plan_excitation(&model, &cfg, bad),
+            Err(RobotError::BadArgument {
+                what: "rate_hz",
+                ..
+            })
+        ));
+        assert!(traj.sample_period(bad).is_err());
+    }
+}

@@ -1,7 +1,7 @@
 //! Fourier excitation trajectories (Eq. 26) optimised for the condition number of the stacked
 //! base regressor, within joint position, velocity and acceleration limits.
 
-use super::base::BaseParameters;
+use super::base::{base_parameters, BaseParameters, BASE_STATES};
 use crate::{joint_torque_regressor, Data, Model, RobotError};
 use nalgebra::DMatrix;
 use trowel_rng::Draw;
@@ -48,6 +48,30 @@ impl FourierTrajectory {
         }
     }
 
+    /// One period sampled at `rate_hz` from t = 0: round(period · rate) instants k / rate, so the
+    /// sampled trajectory can be repeated end to end without a doubled instant.
+    pub fn sample_period(&self, rate_hz: f64) -> Result<TrajectorySamples, RobotError> {
+        check_rate(rate_hz)?;
+        let n = self.q0.len();
+        let count = (self.period() * rate_hz).round() as usize;
+        let mut out = TrajectorySamples {
+            t: (0..count).map(|k| k as f64 / rate_hz).collect(),
+            q: DMatrix::zeros(count, n),
+            v: DMatrix::zeros(count, n),
+            a: DMatrix::zeros(count, n),
+        };
+        let (mut q, mut v, mut a) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        for (k, &t) in out.t.iter().enumerate() {
+            self.sample(t, &mut q, &mut v, &mut a);
+            for i in 0..n {
+                out.q[(k, i)] = q[i];
+                out.v[(k, i)] = v[i];
+                out.a[(k, i)] = a[i];
+            }
+        }
+        Ok(out)
+    }
+
     /// Bounds on max |q − q0|, |q̇|, |q̈| of joint `i` over all time (sums of harmonic magnitudes).
     fn bounds(&self, i: usize) -> (f64, f64, f64) {
         let (mut bq, mut bv, mut ba) = (0.0, 0.0, 0.0);
@@ -60,6 +84,30 @@ impl FourierTrajectory {
         }
         (bq, bv, ba)
     }
+}
+
+/// A trajectory at sampled instants: one row per instant, one column per joint.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrajectorySamples {
+    /// The instants, s.
+    pub t: Vec<f64>,
+    /// Joint positions, rad.
+    pub q: DMatrix<f64>,
+    /// Joint velocities, rad/s.
+    pub v: DMatrix<f64>,
+    /// Joint accelerations, rad/s².
+    pub a: DMatrix<f64>,
+}
+
+fn check_rate(rate_hz: f64) -> Result<(), RobotError> {
+    if !(rate_hz > 0.0 && rate_hz.is_finite()) {
+        return Err(RobotError::BadArgument {
+            what: "rate_hz",
+            value: rate_hz,
+            why: "the sampling rate must be positive and finite",
+        });
+    }
+    Ok(())
 }
 
 /// Settings of [`optimize_excitation`].
@@ -224,4 +272,35 @@ pub fn optimize_excitation(
         sigma = sigma.clamp(1e-3, 2.0);
     }
     Ok((best, best_cond))
+}
+
+/// An optimised excitation ready to run: what [`plan_excitation`] returns.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Excitation {
+    /// The optimised trajectory.
+    pub trajectory: FourierTrajectory,
+    /// Condition number of its stacked base regressor.
+    pub condition: f64,
+    /// One period of it sampled at the requested rate.
+    pub samples: TrajectorySamples,
+}
+
+/// An excitation for `model` without base parameters at hand: finds them from [`BASE_STATES`]
+/// random states seeded by `cfg.seed`, optimises for them ([`optimize_excitation`]), and samples
+/// one period at `rate_hz` ([`FourierTrajectory::sample_period`]). The rate is checked before the
+/// optimisation, which is the slow part.
+pub fn plan_excitation(
+    model: &Model,
+    cfg: &ExcitationConfig,
+    rate_hz: f64,
+) -> Result<Excitation, RobotError> {
+    check_rate(rate_hz)?;
+    let base = base_parameters(model, BASE_STATES, cfg.seed)?;
+    let (trajectory, condition) = optimize_excitation(model, &base, cfg)?;
+    let samples = trajectory.sample_period(rate_hz)?;
+    Ok(Excitation {
+        trajectory,
+        condition,
+        samples,
+    })
 }

@@ -12,7 +12,10 @@ mod qr;
 mod sdp;
 
 pub use base::{base_parameters, BaseParameters, BASE_STATES};
-pub use excitation::{optimize_excitation, ExcitationConfig, FourierTrajectory};
+pub use excitation::{
+    optimize_excitation, plan_excitation, Excitation, ExcitationConfig, FourierTrajectory,
+    TrajectorySamples,
+};
 pub use fit::{least_squares, predict, rmse_per_joint, BaseFit};
 pub use identify::{identify, Identification, IdentifySettings, Method};
 pub use measure::{filtfilt_butterworth2, simulate_measurements, MeasurementNoise, Samples};
