@@ -7,9 +7,9 @@ use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2, ToPyArray};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use trowel_robot::identification::{
-    self as id, BaseParameters, ExcitationConfig, FourierTrajectory, Samples,
-};
+use trowel_robot::identification::{self as id, ExcitationConfig, IdentifySettings, Samples};
+use trowel_robot::ik::{self, IkSettings};
+use trowel_robot::spatial::Se3;
 use trowel_robot::{Data, JacobianFrame, Model};
 
 fn dense<'py>(py: Python<'py>, m: &nalgebra::DMatrix<f64>) -> Bound<'py, PyArray2<f64>> {
@@ -20,7 +20,8 @@ fn to_dmatrix(a: &Array2<f64>) -> nalgebra::DMatrix<f64> {
     nalgebra::DMatrix::from_fn(a.nrows(), a.ncols(), |r, c| a[(r, c)])
 }
 
-/// Samples (rows per instant) of q, v, a and τ, checked against the model's joints.
+/// Samples (rows per instant) of q, v, a and τ (`None`: motion only, for prediction), each
+/// with one column per joint.
 fn samples(
     n: usize,
     q: &Matrix<'_>,
@@ -28,20 +29,13 @@ fn samples(
     a: &Matrix<'_>,
     tau: Option<&Matrix<'_>>,
 ) -> PyResult<Samples> {
-    let (q, v, a) = (matrix(q, n, "q")?, matrix(v, n, "v")?, matrix(a, n, "a")?);
-    let tau = match tau {
-        Some(t) => matrix(t, n, "tau")?,
-        None => Array2::zeros(q.dim()),
-    };
-    if v.nrows() != q.nrows() || a.nrows() != q.nrows() || tau.nrows() != q.nrows() {
-        return Err(bad("q, v, a and tau must have the same number of rows"));
+    let m = |x: &Matrix<'_>, what: &str| matrix(x, n, what).map(|x| to_dmatrix(&x));
+    let (q, v, a) = (m(q, "q")?, m(v, "v")?, m(a, "a")?);
+    match tau {
+        Some(t) => Samples::new(q, v, a, m(t, "tau")?),
+        None => Samples::motion(q, v, a),
     }
-    Ok(Samples {
-        q: to_dmatrix(&q),
-        v: to_dmatrix(&v),
-        a: to_dmatrix(&a),
-        tau: to_dmatrix(&tau),
-    })
+    .map_err(robot)
 }
 
 /// What `__reduce__` returns: a constructor and its arguments (URDF path or the shipped arm).
@@ -62,11 +56,6 @@ impl Robot {
             model,
             source,
         }
-    }
-
-    fn base(&self, py: Python<'_>, seed: u64) -> PyResult<BaseParameters> {
-        py.detach(|| id::base_parameters(&self.model, 40, seed))
-            .map_err(robot)
     }
 }
 
@@ -176,10 +165,8 @@ impl Robot {
         let f = self.model.frame_id(frame).map_err(robot)?;
         trowel_robot::forward_kinematics(&self.model, &mut self.data, &q).map_err(robot)?;
         let x = trowel_robot::frame_placement(&self.model, &self.data, f).map_err(robot)?;
-        let mut h = nalgebra::DMatrix::identity(4, 4);
-        h.view_mut((0, 0), (3, 3)).copy_from(&x.rotation);
-        h.view_mut((0, 3), (3, 1)).copy_from(&x.translation);
-        Ok(dense(py, &h))
+        let h = x.to_homogeneous();
+        Ok(Array2::from_shape_fn((4, 4), |(r, c)| h[(r, c)]).to_pyarray(py))
     }
     /// Joint positions that put `frame` at the 4 × 4 pose `target`, by damped least squares
     /// from `q0` (default: the middle of the joint limits, or 0), within the joint limits.
@@ -202,38 +189,20 @@ impl Robot {
                 h.nrows()
             )));
         }
-        let pose = trowel_robot::spatial::Se3::new(
-            nalgebra::Matrix3::from_fn(|r, c| h[(r, c)]),
-            nalgebra::Vector3::new(h[(0, 3)], h[(1, 3)], h[(2, 3)]),
-        );
+        let pose = Se3::from_homogeneous(&nalgebra::Matrix4::from_fn(|r, c| h[(r, c)]));
         let f = self.model.frame_id(frame).map_err(robot)?;
-        let mut q = match q0 {
-            Some(x) => vector(&x, n, "q0")?,
-            None => self
-                .model
-                .joints
-                .iter()
-                .map(|j| {
-                    let (l, u) = (j.limits.lower, j.limits.upper);
-                    if l.is_finite() && u.is_finite() {
-                        0.5 * (l + u)
-                    } else {
-                        0.0
-                    }
-                })
-                .collect(),
-        };
-        let settings = trowel_robot::ik::IkSettings {
+        let seed = q0.map(|x| vector(&x, n, "q0")).transpose()?;
+        let settings = IkSettings {
             max_iterations,
             tolerance,
-            ..trowel_robot::ik::IkSettings::default()
+            ..IkSettings::default()
         };
-        trowel_robot::ik::inverse_kinematics(
+        let q = ik::solve(
             &self.model,
             &mut self.data,
             f,
             &pose,
-            &mut q,
+            seed.as_deref(),
             &settings,
         )
         .map_err(robot)?;
@@ -320,11 +289,6 @@ impl Robot {
         seed: u64,
         rate_hz: f64,
     ) -> PyResult<Bound<'py, PyDict>> {
-        if !(rate_hz > 0.0 && rate_hz.is_finite()) {
-            return Err(bad(format!(
-                "rate_hz must be positive and finite, got {rate_hz}"
-            )));
-        }
         let cfg = ExcitationConfig {
             harmonics,
             omega_f: std::f64::consts::TAU * fundamental_hz,
@@ -332,33 +296,16 @@ impl Robot {
             seed,
             ..ExcitationConfig::default()
         };
-        let base = self.base(py, seed)?;
-        let (traj, cond): (FourierTrajectory, f64) = py
-            .detach(|| id::optimize_excitation(&self.model, &base, &cfg))
+        let ex = py
+            .detach(|| id::plan_excitation(&self.model, &cfg, rate_hz))
             .map_err(robot)?;
-        let n = self.model.nv();
-        let count = (traj.period() * rate_hz).round() as usize;
-        let (mut q, mut v, mut a) = (
-            Array2::zeros((count, n)),
-            Array2::zeros((count, n)),
-            Array2::zeros((count, n)),
-        );
-        let (mut qs, mut vs, mut as_) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-        for k in 0..count {
-            traj.sample(k as f64 / rate_hz, &mut qs, &mut vs, &mut as_);
-            for i in 0..n {
-                q[(k, i)] = qs[i];
-                v[(k, i)] = vs[i];
-                a[(k, i)] = as_[i];
-            }
-        }
+        let (traj, s) = (&ex.trajectory, &ex.samples);
         let d = PyDict::new(py);
-        let t: Vec<f64> = (0..count).map(|k| k as f64 / rate_hz).collect();
-        d.set_item("t", t.into_pyarray(py))?;
-        d.set_item("q", q.into_pyarray(py))?;
-        d.set_item("v", v.into_pyarray(py))?;
-        d.set_item("a", a.into_pyarray(py))?;
-        d.set_item("condition", cond)?;
+        d.set_item("t", s.t.clone().into_pyarray(py))?;
+        d.set_item("q", dense(py, &s.q))?;
+        d.set_item("v", dense(py, &s.v))?;
+        d.set_item("a", dense(py, &s.a))?;
+        d.set_item("condition", ex.condition)?;
         d.set_item(
             "a_coeffs",
             PyArray2::from_vec2(py, &traj.a).map_err(|e| bad(e.to_string()))?,
@@ -388,37 +335,27 @@ impl Robot {
         weight: f64,
     ) -> PyResult<Bound<'py, PyDict>> {
         let s = samples(self.model.nv(), &q, &v, &a, Some(&tau))?;
-        let base = self.base(py, seed)?;
+        let settings = IdentifySettings {
+            method: method.parse().map_err(robot)?,
+            seed,
+            // Unchecked here: only a physically consistent fit reads it, and checks it.
+            prior: prior.map(|x| {
+                let x = x.as_array();
+                nalgebra::DVector::from_iterator(x.len(), x.iter().copied())
+            }),
+            weight,
+            ..IdentifySettings::default()
+        };
+        let fit = py
+            .detach(|| id::identify(&self.model, &s, &settings))
+            .map_err(robot)?;
         let d = PyDict::new(py);
-        d.set_item("independent", base.independent.clone())?;
-        match method {
-            "least_squares" => {
-                let fit = py
-                    .detach(|| id::least_squares(&self.model, &base, &s))
-                    .map_err(robot)?;
-                d.set_item("beta", fit.beta.as_slice().to_vec().into_pyarray(py))?;
-                d.set_item("rmse", fit.rmse)?;
-            }
-            "physically_consistent" => {
-                let p = self.model.nbodies() * trowel_robot::PARAMS_PER_BODY + 2 * self.model.nv();
-                let prior = match prior {
-                    Some(x) => nalgebra::DVector::from_vec(vector(&x, p, "prior")?),
-                    None => trowel_robot::model_parameters(&self.model),
-                };
-                let fit = consistent(py, &self.model, &s, &prior, weight)?;
-                d.set_item("pi", fit.pi.as_slice().to_vec().into_pyarray(py))?;
-                d.set_item(
-                    "beta",
-                    base.project(&fit.pi).as_slice().to_vec().into_pyarray(py),
-                )?;
-                d.set_item("rmse", fit.rmse)?;
-            }
-            other => {
-                return Err(bad(format!(
-                    "unknown method `{other}` (least_squares, physically_consistent)"
-                )))
-            }
+        d.set_item("independent", fit.base.independent.clone())?;
+        if let Some(pi) = &fit.pi {
+            d.set_item("pi", pi.as_slice().to_vec().into_pyarray(py))?;
         }
+        d.set_item("beta", fit.beta.as_slice().to_vec().into_pyarray(py))?;
+        d.set_item("rmse", fit.rmse)?;
         Ok(d)
     }
     /// Torques predicted by an `identify` result at samples (rows per instant), N·m.
@@ -466,34 +403,4 @@ impl Robot {
             self.model.total_mass()
         )
     }
-}
-
-#[cfg(feature = "sdp")]
-fn consistent(
-    py: Python<'_>,
-    model: &Model,
-    s: &Samples,
-    prior: &nalgebra::DVector<f64>,
-    weight: f64,
-) -> PyResult<id::ConsistentFit> {
-    py.detach(|| id::physically_consistent(model, s, prior, weight))
-        .map_err(robot)
-}
-
-#[cfg(not(feature = "sdp"))]
-fn consistent(
-    _py: Python<'_>,
-    _model: &Model,
-    _s: &Samples,
-    _prior: &nalgebra::DVector<f64>,
-    _weight: f64,
-) -> PyResult<ConsistentFit> {
-    Err(bad("method `physically_consistent` needs the `sdp` feature, which this wheel was built without: reinstall with MATURIN_PEP517_ARGS=\"--features sdp\" pip install ./bindings/python (needs libopenblas-dev)"))
-}
-
-/// The result type of [`consistent`] in builds without the SDP.
-#[cfg(not(feature = "sdp"))]
-struct ConsistentFit {
-    pi: nalgebra::DVector<f64>,
-    rmse: Vec<f64>,
 }
