@@ -77,11 +77,12 @@ impl ArmPlant {
         let mut rng = brick.stream(BrickStream::ArmModel);
         let pi = model_parameters(&truth);
         let mut perturbed = pi.clone();
-        let body_params = 10 * truth.nbodies();
+        let per_body = trowel_robot::PARAMS_PER_BODY;
+        let body_params = per_body * truth.nbodies();
         for b in 0..truth.nbodies() {
             let f = 1.0 + cfg.arm.model_error * rng.range(-1.0, 1.0);
-            for k in 0..10 {
-                perturbed[10 * b + k] = pi[10 * b + k] * f;
+            for k in 0..per_body {
+                perturbed[per_body * b + k] = pi[per_body * b + k] * f;
             }
         }
         for k in body_params..pi.len() {
