@@ -142,7 +142,8 @@ def worst_goal(tick_max, h, worst, strategy):
     ok = max(tick_max, worst) <= GOAL_WORST
     return (f"- **Goal: worst case ≤ {nbytes(GOAL_WORST)} instructions.** {met(ok)}. The dearest "
             f"tick of the press is {tick_max} instructions (`strategies.{strategy}.tick_max`); the "
-            f"worst of the {count(h['inputs'])} hostile inputs is {worst}, a tick from {STATE[h['worst_from']]} "
+            f"worst of the {count(h['inputs'])} hostile inputs is {worst}, a tick from "
+            f"{STATE[h['worst_from']]} "
             f"into {CLASS[h['worst_to']]}.")
 
 
@@ -194,14 +195,13 @@ def others(j):
             continue
         n = s[k]["instructions"]
         rows.append(f"| {k} | " + " | ".join(str(n.get(c, "–")) for c in keys)
-                    + f" | {s[k]['tick_mean']} | {s[k]['tick_max']} | {s[k]['instructions_worst']} |")
+                    + f" | {s[k]['tick_mean']} | {s[k]['tick_max']} | "
+                    f"{s[k]['instructions_worst']} |")
     return rows
 
 
 def adaptive(j):
     a = j["adaptive"]
-    if a is None:
-        return ["The JSON has no adaptive section: it was measured with `FIRMWARE_FEATURES=none`."]
     s = j["strategies"]
     labels = dict(CLASS)
     del labels["playback"]
@@ -274,9 +274,8 @@ def stack(j):
     for k in ("constant", "feedforward"):
         if k in s:
             sections.append((f"{k}, the deeper of its press and hostile loop", s[k]["stack_bytes"]))
-    if j["adaptive"] is not None:
-        sections += [("adaptive press", j["adaptive"]["stack"]["press"]),
-                     ("adaptive hostile loop", j["adaptive"]["stack"]["hostile"])]
+    sections += [("adaptive press", j["adaptive"]["stack"]["press"]),
+                 ("adaptive hostile loop", j["adaptive"]["stack"]["hostile"])]
     rows = ["| section | bytes |", "|---|---|"]
     rows += [f"| {name} | {nbytes(n)} |" for name, n in sections]
     peak_name, peak = max(sections, key=lambda x: x[1])
@@ -310,10 +309,9 @@ def hostile_draws(j):
 
 def m4f_ratios(j):
     parts = [f"feedback {j['slowest_over_median']}×"]
-    oks = [Decimal(j["slowest_over_median"]) <= 2]
-    if j["adaptive"] is not None:
-        parts.append(f"the adaptive strategy {j['adaptive']['slowest_over_median']}×")
-        oks.append(Decimal(j["adaptive"]["slowest_over_median"]) <= 2)
+    parts.append(f"the adaptive strategy {j['adaptive']['slowest_over_median']}×")
+    oks = [Decimal(j["slowest_over_median"]) <= 2,
+           Decimal(j["adaptive"]["slowest_over_median"]) <= 2]
     verdict = ("both within 2×" if all(oks) else "both over 2×" if not any(oks)
                else "feedback within 2×, the adaptive strategy over" if oks[0]
                else "feedback over 2×, the adaptive strategy within")
@@ -339,7 +337,8 @@ def m4f_counts(j):
     s = j["strategies"]
     return (f"the dearest feedback tick is {s['feedback']['tick_max']} instructions and the "
             f"adaptive one {nbytes(s['adaptive']['tick_max'])} (goal {nbytes(GOAL_WORST)}; the "
-            f"worst of {count(j['hostile']['inputs'])} hostile inputs {j['instructions_worst']} and "
+            f"worst of {count(j['hostile']['inputs'])} hostile inputs "
+            f"{j['instructions_worst']} and "
             f"{j['adaptive']['instructions_worst']}); {nbytes(j['flash_bytes'])} B of flash, "
             f"{nbytes(j['stack_bytes'])} B of peak stack")
 
@@ -387,6 +386,9 @@ def main():
     ap.add_argument("readmes", type=pathlib.Path, nargs="+")
     args = ap.parse_args()
     j = json.loads(args.json.read_text(), parse_float=Decimal)
+    if j.get("adaptive") is None:
+        sys.exit(f"firmware-readme: {args.json} has no adaptive section (FIRMWARE_FEATURES=none?); "
+                 "the READMEs give the default image's figures")
     stale = False
     for path in args.readmes:
         spans = EMBEDDED if path.resolve().parent.name == "embedded" else TOP
