@@ -7,7 +7,8 @@
 #    calibration, worst step <= 1500 instructions, flash < 32 KiB, stack < 2 KiB), the adaptive
 #    strategy's press bit for bit too, and the safety cases (first-tick stop, encoder glitch,
 #    four faulty load cells, 1000 hostile sequences) checked on the board for every strategy,
-#    their commands bit for bit the host's;
+#    their commands bit for bit the host's, and the firmware figures of embedded/README.md and
+#    README.md checked against the JSON (scripts/firmware-readme.py --check);
 # 2. the C ABI (bindings/c): the staticlib built with `no-panic` (the link of the C example
 #    fails if any entry point can unwind), the C example compiled with the system cc and
 #    compared byte for byte with the Rust run of the same press, and the C safety cases
@@ -79,3 +80,9 @@ diff target/safety.c.txt target/safety.rust.txt ||
   { echo "the C safety cases and their Rust run differ" >&2; exit 1; }
 cat target/safety.c.txt
 echo "C safety cases hold and agree with Rust bit for bit"
+
+step "README figures against target/firmware.json (scripts/firmware-readme.py --check)"
+# A stale figure fails here with a diff. To update the READMEs after a firmware change:
+#   python3 scripts/firmware-readme.py target/firmware.json embedded/README.md README.md
+python3 scripts/firmware-readme.py --check target/firmware.json embedded/README.md README.md
+echo "embedded/README.md and README.md state the figures of target/firmware.json"
