@@ -260,7 +260,14 @@ def flash(j):
                     else "< 32 KiB: **missed**")
             total = f"**{nbytes(tr)} B ({dec(Decimal(tr) / 1024, 1)} KiB)**"
         else:
-            goal, total = "(not a product)", f"{nbytes(tr)} B"
+            # The measurement image's code moves by a few bytes with the checkout path (its
+            # panic locations name files): whole KiB are what is stable enough to state.
+            kib = lambda n: f"≈ {round(n / 1024)} KiB"  # noqa: E731
+            rows.append(f"| {label} | {kib(f['text'])} | {kib(f['rodata'])} | {kib(tr)} | "
+                        f"{nbytes(f['vector_table'])} B | {nbytes(f['data'])} B | "
+                        f"{kib(f['programmed'])} | (not a product; a few bytes vary with the "
+                        f"checkout path) |")
+            continue
         rows.append(f"| {label} | {nbytes(f['text'])} B | {nbytes(f['rodata'])} B | {total} | "
                     f"{nbytes(f['vector_table'])} B | {nbytes(f['data'])} B | "
                     f"{nbytes(f['programmed'])} B | {goal} |")
