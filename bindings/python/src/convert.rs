@@ -53,7 +53,18 @@ pub fn matrix(x: &Matrix<'_>, cols: usize, what: &str) -> PyResult<Array2<f64>> 
 /// keyword overrides on top.
 pub fn scenario(config: Option<&str>, overrides: Option<&Bound<'_, PyDict>>) -> PyResult<Scenario> {
     let base = match config {
-        Some(name_or_path) => Scenario::load(name_or_path).map_err(sim)?,
+        Some(name_or_path) => {
+            let (s, flat) = Scenario::load_noting(name_or_path).map_err(sim)?;
+            if let Some(note) = trowel_sim::scenario::deprecation_note(name_or_path, &flat) {
+                // A file of flat keys still reads; Python says so the way it says it of its own.
+                Python::attach(|py| {
+                    let note = std::ffi::CString::new(note).unwrap_or_default();
+                    let kind = py.get_type::<pyo3::exceptions::PyDeprecationWarning>();
+                    PyErr::warn(py, &kind, &note, 1)
+                })?;
+            }
+            s
+        }
         None => Scenario::default(),
     };
     let mut map = serde_json::Map::new();

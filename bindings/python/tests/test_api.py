@@ -170,6 +170,23 @@ def test_the_cells_calibration_runs_once_and_travels_with_the_controller():
         trowel.PressController("adaptive", 8.0, calibration={"relaxation": {"tau": "soon"}})
 
 
+def test_a_flat_scenario_file_still_reads_with_a_deprecation_warning(tmp_path):
+    flat = tmp_path / "flat.toml"
+    flat.write_text("plant = 'axis'\nsensor_rate_hz = 100.0\n")
+    sectioned = tmp_path / "sectioned.toml"
+    sectioned.write_text("[run]\nplant = 'axis'\n[sensor]\nrate_hz = 100.0\n")
+    with pytest.warns(DeprecationWarning, match=r"sensor_rate_hz → \[sensor\] rate_hz"):
+        old = trowel.simulate_press("feedback", 8.0, config=str(flat))["summary"]
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        new = trowel.simulate_press("feedback", 8.0, config=str(sectioned))["summary"]
+        # Keywords: flat names, as ever, or section.key.
+        by_keywords = trowel.simulate_press("feedback", 8.0, plant="axis", **{"sensor.rate_hz": 100.0})["summary"]
+    assert old == new == by_keywords
+
+
 def test_everything_pickles():
     objs = [trowel.IdentifiedMortar(1e5, 2e3), trowel.HuntCrossleyMortar(3e3, 300.0, 1.5), trowel.feedforward(8.0), trowel.Robot.arm(), trowel.PressController("feedforward", 7.0), trowel.MortarRls(1.0, 2.0, 1.0, 1.0)]
     for o in objs:

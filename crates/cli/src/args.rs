@@ -92,7 +92,8 @@ pub struct Common {
     #[arg(long)]
     pub seed: Option<u64>,
     /// Any scenario key, its value as a scenario file writes it (TOML; a bare word is a string):
-    /// `--set sensor_rate_hz=100 --set plant_mortar=relaxing`. Repeatable; the flags above win.
+    /// `--set sensor.rate_hz=100 --set mortar.plant=relaxing` (or the flat names of
+    /// scenarios/README.md, `--set sensor_rate_hz=100`). Repeatable; the flags above win.
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
     /// Print one JSON object.
@@ -205,16 +206,28 @@ pub fn scenario(c: &Common) -> Result<Scenario, SimError> {
 /// the flags on top.
 pub fn scenario_or(c: &Common, default_name: Option<&str>) -> Result<Scenario, SimError> {
     let mut s = match (&c.config, default_name) {
-        (Some(p), _) => Scenario::load(p)?,
+        (Some(p), _) => {
+            let (s, flat) = Scenario::load_noting(p)?;
+            if let Some(note) = trowel_sim::scenario::deprecation_note(p, &flat) {
+                eprintln!("{note}");
+            }
+            s
+        }
         (None, Some(name)) => Scenario::named(name)?,
         (None, None) => Scenario::default(),
     };
     // Every override, `--set` and the named flags alike, goes through the one path Python's
     // keywords take, so each is checked as a scenario file's key is.
     let mut overrides = serde_json::Map::new();
+    // Keys by where they live (`sensor.rate_hz`), so a flag overrides a `--set` of the same
+    // key however either was spelt.
+    let canonical = |key: &str| {
+        trowel_sim::scenario::keys::locate(key)
+            .map_or_else(|| key.to_string(), |(section, k)| format!("{section}.{k}"))
+    };
     for kv in &c.set {
         let (key, value) = set_pair(kv)?;
-        overrides.insert(key, value);
+        overrides.insert(canonical(&key), value);
     }
     let named: [(&str, Option<serde_json::Value>); 10] = [
         ("thickness_mm", c.thickness_mm.map(Into::into)),
@@ -233,7 +246,7 @@ pub fn scenario_or(c: &Common, default_name: Option<&str>) -> Result<Scenario, S
     ];
     for (key, value) in named {
         if let Some(v) = value {
-            overrides.insert(key.to_string(), v);
+            overrides.insert(canonical(key), v);
         }
     }
     if overrides.is_empty() {
@@ -257,10 +270,10 @@ fn set_pair(kv: &str) -> Result<(String, serde_json::Value), SimError> {
     if key.is_empty()
         || !key
             .chars()
-            .all(|ch| ch.is_ascii_alphanumeric() || ch == '_')
+            .all(|ch| ch.is_ascii_alphanumeric() || ch == '_' || ch == '.')
     {
         return Err(bad(
-            "KEY is a scenario key such as sensor_rate_hz (scenarios/README.md)",
+            "KEY is a scenario key such as sensor.rate_hz or sensor_rate_hz (scenarios/README.md)",
         ));
     }
     let value = value.trim();
@@ -277,4 +290,31 @@ fn set_pair(kv: &str) -> Result<(String, serde_json::Value), SimError> {
 /// The name a report gives the scenario it ran on.
 pub fn scenario_name(c: &Common, default_name: &str) -> String {
     c.config.clone().unwrap_or_else(|| default_name.to_string())
+}
+
+/// The scenario keys that have a flag of their own, and the flag.
+const FLAGGED: [(&str, &str); 9] = [
+    ("thickness.nominal_mm", "--thickness-mm"),
+    ("thickness.brick_mm", "--brick-thickness-mm"),
+    ("thickness.gap_mm", "--gap-mm"),
+    ("controller.v0_mm_s", "--v0-mm-s"),
+    ("controller.vmin_mm_s", "--vmin-mm-s"),
+    ("controller.vmax_mm_s", "--vmax-mm-s"),
+    ("controller.accel_mm_s2", "--accel-mm-s2"),
+    ("mortar.a_n_s_per_mm2", "--mortar-a-n-s-per-mm2"),
+    ("mortar.b_n_per_mm", "--mortar-b-n-per-mm"),
+];
+
+/// `e` as the user reads it: a scenario key that has a flag is named with its flag too
+/// (`thickness.nominal_mm (--thickness-mm) = -1 is outside ...`).
+pub fn in_flag_terms(e: &SimError) -> String {
+    let text = e.to_string();
+    let field = match e {
+        SimError::Scenario { field, .. } | SimError::Implausible { field, .. } => *field,
+        _ => return text,
+    };
+    match FLAGGED.iter().find(|(k, _)| *k == field) {
+        Some((k, flag)) => text.replacen(k, &format!("{k} ({flag})"), 1),
+        None => text,
+    }
 }

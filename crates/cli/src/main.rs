@@ -24,7 +24,7 @@ const STUDY_SCENARIO: &str = trowel_sim::scenario::MAIN_JOB_SCENARIO;
 
 fn press(a: &PressArgs) -> Result<(), SimError> {
     let mut s = scenario(&a.common)?;
-    s.brick_thickness_mm = a.brick_thickness_mm.or(s.brick_thickness_mm);
+    s.thickness.brick_mm = a.brick_thickness_mm.or(s.thickness.brick_mm);
     let cfg = s.to_si()?;
     let outputs = render::Outputs::open(&a.out.mcap, &a.out.plot)?;
     let brick = cfg.brick(a.brick)?;
@@ -168,7 +168,7 @@ fn mismatch_sweep(a: &SweepArgs) -> Result<(), SimError> {
 
 fn wall(a: &WallArgs) -> Result<(), SimError> {
     let mut s = scenario(&a.common)?;
-    s.plant = PlantKind::Arm;
+    s.run.plant = PlantKind::Arm;
     let cfg = s.to_si()?;
     let layout = Layout::load(&a.layout, cfg.mortar().gap)?;
     let outputs = render::Outputs::open(&a.out.mcap, &a.out.plot)?;
@@ -208,7 +208,7 @@ fn main() -> ExitCode {
     match run(&Cli::parse()) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e}");
+            eprintln!("error: {}", args::in_flag_terms(&e));
             ExitCode::from(2)
         }
     }

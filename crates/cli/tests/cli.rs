@@ -90,14 +90,17 @@ fn press_reports_what_the_issue_names() {
 fn bad_input_is_one_line_and_a_non_zero_exit() {
     fails_with(
         &["reach", "--thickness-mm", "-1"],
-        "thickness_mm = -1 is outside the plausible range [0.05, 20] mm",
+        "thickness.nominal_mm (--thickness-mm) = -1 is outside the plausible range [0.05, 20] mm",
     );
     fails_with(
         &["press", "--brick-thickness-mm", "1e308"],
-        "brick_thickness_mm = 1e308 is outside the plausible range",
+        "thickness.brick_mm (--brick-thickness-mm) = 1e308 is outside the plausible range",
     );
     fails_with(&["press", "--force-n", "1e9"], "f_d");
-    fails_with(&["reach", "--gap-mm", "3"], "invalid gap_mm = 3");
+    fails_with(
+        &["reach", "--gap-mm", "3"],
+        "invalid thickness.gap_mm (--gap-mm) = 3",
+    );
     fails_with(&["reach", "--vmin-mm-s", "9"], "v_min");
     let out = trowel(&["press", "--method", "sideways"]);
     assert_eq!(out.status.code(), Some(2));
@@ -232,27 +235,33 @@ fn the_experiments_acceleration_alone_is_accepted_and_a_conflict_names_the_key()
     std::fs::remove_dir_all(&dir).ok();
 }
 
-/// `--set KEY=VALUE` for every key of a scenario file, its value written back as TOML.
+/// `--set section.key=VALUE` for every key of a (sectioned) scenario file, its value written
+/// back as TOML.
 fn as_flags(toml_text: &str) -> Vec<String> {
     let table: toml::Table = toml::from_str(toml_text).expect("a shipped scenario parses");
-    table
-        .iter()
-        .flat_map(|(k, v)| {
-            // An array of tables (faults) as one inline TOML array.
-            let value = match v {
-                toml::Value::Array(items) => format!(
-                    "[{}]",
-                    items
-                        .iter()
-                        .map(|i| i.to_string())
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                ),
-                other => other.to_string(),
-            };
-            ["--set".to_string(), format!("{k}={value}")]
-        })
-        .collect()
+    let inline = |v: &toml::Value| match v {
+        // An array of tables (faults) as one inline TOML array.
+        toml::Value::Array(items) => format!(
+            "[{}]",
+            items
+                .iter()
+                .map(|i| i.to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+        other => other.to_string(),
+    };
+    let mut flags = Vec::new();
+    for (section, entries) in &table {
+        let toml::Value::Table(entries) = entries else {
+            panic!("`{section}` is not a section: the shipped files are sectioned");
+        };
+        for (k, v) in entries {
+            flags.push("--set".to_string());
+            flags.push(format!("{section}.{k}={}", inline(v)));
+        }
+    }
+    flags
 }
 
 #[test]
@@ -282,7 +291,7 @@ fn every_shipped_scenario_given_as_flags_alone_presses_as_its_file() {
         "--plant",
         "axis",
         "--set",
-        "plant_mortar=relaxing",
+        "mortar.plant=relaxing",
     ]));
     assert_eq!(relaxing["mortar"]["law"], "relaxing");
     fails_with(

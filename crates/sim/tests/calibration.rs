@@ -7,12 +7,11 @@ use trowel_sim::scenario::PlantMortarKind;
 use trowel_sim::{Calibration, Method, Scenario};
 
 fn relaxing(tau_s: f64, rho: f64) -> Scenario {
-    Scenario {
-        plant_mortar: PlantMortarKind::Relaxing,
-        relaxation_time_s: tau_s,
-        relaxation_equilibrium: rho,
-        ..Scenario::default()
-    }
+    let mut s = Scenario::default();
+    s.mortar.plant = PlantMortarKind::Relaxing;
+    s.mortar.relaxation_time_s = tau_s;
+    s.mortar.relaxation_equilibrium = rho;
+    s
 }
 
 #[test]

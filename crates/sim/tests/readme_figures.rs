@@ -26,11 +26,10 @@ fn cell(s: Scenario, method: Method) -> CellStats {
 
 /// realistic.toml without mismatch.
 fn realistic(plant: PlantKind) -> Scenario {
-    Scenario {
-        plant,
-        mortar_mismatch: 0.0,
-        ..Scenario::realistic()
-    }
+    let mut s = Scenario::realistic();
+    s.run.plant = plant;
+    s.mortar.mismatch = 0.0;
+    s
 }
 
 /// "Measured on the axis plant at 8 N without mismatch: 3.0 % low on realistic.toml, 1.4 % with
@@ -45,17 +44,19 @@ fn feedback_lands_low_because_of_the_relaxation_not_the_sensor_chain() {
     };
     let base = cell(realistic(PlantKind::Axis), Method::Feedback);
     let elastic = cell(
-        Scenario {
-            plant_mortar: PlantMortarKind::Identified,
-            ..realistic(PlantKind::Axis)
+        {
+            let mut s = realistic(PlantKind::Axis);
+            s.mortar.plant = PlantMortarKind::Identified;
+            s
         },
         Method::Feedback,
     );
     let direct = cell(
-        Scenario {
-            sensor_delay_ms: 0.0,
-            sensor_filter_hz: 0.0,
-            ..realistic(PlantKind::Axis)
+        {
+            let mut s = realistic(PlantKind::Axis);
+            s.sensor.delay_ms = 0.0;
+            s.sensor.filter_hz = 0.0;
+            s
         },
         Method::Feedback,
     );
@@ -76,9 +77,10 @@ fn feedback_lands_low_because_of_the_relaxation_not_the_sensor_chain() {
 fn the_mismatch_sweep_ends_as_the_readme_says() {
     let at = |mismatch: f64, method| {
         cell(
-            Scenario {
-                mortar_mismatch: mismatch,
-                ..Scenario::realistic()
+            {
+                let mut s = Scenario::realistic();
+                s.mortar.mismatch = mismatch;
+                s
             },
             method,
         )

@@ -8,6 +8,13 @@ use trowel_sim::{
     SimConfig,
 };
 
+/// The paper's defaults on the axis plant.
+fn axis() -> Scenario {
+    let mut s = Scenario::default();
+    s.run.plant = PlantKind::Axis;
+    s
+}
+
 fn brick(cfg: &SimConfig, mm: f64) -> BrickSpec {
     BrickSpec {
         thickness: mm * 1e-3,
@@ -21,12 +28,7 @@ fn quiet(_: usize, _: usize) -> ControlFlow<()> {
 
 #[test]
 fn fig9_on_the_axis_plant_with_the_load_cell() {
-    let s = Scenario {
-        plant: PlantKind::Axis,
-        ..Scenario::default()
-    }
-    .to_si()
-    .unwrap();
+    let s = axis().to_si().unwrap();
     for (f_d, l) in [
         (8.0, 2.3),
         (8.0, 2.5),
@@ -104,13 +106,9 @@ fn arm_campaign_reproduces_table_3() {
 #[test]
 fn a_brick_outside_its_own_reach_is_counted_not_averaged() {
     // 2.7 mm of mortar: even the slowest press gives about 7.2 N, so F_d = 7 N is unreachable.
-    let s = Scenario {
-        plant: PlantKind::Axis,
-        brick_thickness_mm: Some(2.7),
-        ..Scenario::default()
-    }
-    .to_si()
-    .unwrap();
+    let mut s = axis();
+    s.thickness.brick_mm = Some(2.7);
+    let s = s.to_si().unwrap();
     let spec = CampaignSpec {
         methods: vec![Method::Feedback],
         forces_n: vec![7.0, 8.0],
@@ -129,12 +127,9 @@ fn a_brick_outside_its_own_reach_is_counted_not_averaged() {
 
 #[test]
 fn campaigns_are_bit_identical_whatever_the_thread_count() {
-    let s = Scenario {
-        plant: PlantKind::Axis,
-        sensor_noise_n: 0.05,
-        mortar_mismatch: 0.1,
-        ..Scenario::default()
-    };
+    let mut s = axis();
+    s.sensor.noise_n = 0.05;
+    s.mortar.mismatch = 0.1;
     let spec = CampaignSpec {
         methods: vec![Method::Feedback, Method::Feedforward],
         forces_n: vec![8.0],
@@ -152,10 +147,8 @@ fn campaigns_are_bit_identical_whatever_the_thread_count() {
         serde_json::to_string(&cells).unwrap()
     };
     assert_eq!(run(1), run(2));
-    let other_seed = Scenario {
-        seed: 2,
-        ..s.clone()
-    };
+    let mut other_seed = s.clone();
+    other_seed.run.seed = 2;
     let cells = run_campaign(&other_seed.to_si().unwrap(), &spec, false, &quiet)
         .unwrap()
         .cells;
@@ -181,13 +174,9 @@ fn sensor_faults_end_in_a_reported_safe_stop() {
             duration_s: 0.05,
             magnitude_n: magnitude,
         };
-        let s = Scenario {
-            plant: PlantKind::Axis,
-            faults: vec![fault],
-            ..Scenario::default()
-        }
-        .to_si()
-        .unwrap();
+        let mut s = axis();
+        s.sensor.faults = vec![fault];
+        let s = s.to_si().unwrap();
         let r = run_press(
             &s,
             &Calibration::none(),
@@ -207,13 +196,9 @@ fn sensor_faults_end_in_a_reported_safe_stop() {
 
 #[test]
 fn the_papers_100_hz_load_cell_still_reaches_the_force() {
-    let s = Scenario {
-        plant: PlantKind::Axis,
-        sensor_rate_hz: 100.0,
-        ..Scenario::default()
-    }
-    .to_si()
-    .unwrap();
+    let mut s = axis();
+    s.sensor.rate_hz = 100.0;
+    let s = s.to_si().unwrap();
     let r = run_press(
         &s,
         &Calibration::none(),
@@ -247,19 +232,15 @@ fn a_faulty_load_cell_ends_in_its_named_fault_and_the_campaign_counts_it() {
             Method::Feedback,
             Method::Adaptive,
         ] {
-            let s = Scenario {
-                plant: PlantKind::Axis,
-                sensor_range_n: range_n,
-                faults: vec![FaultSpec {
-                    kind,
-                    at_s,
-                    duration_s: 3600.0,
-                    magnitude_n,
-                }],
-                ..Scenario::default()
-            }
-            .to_si()
-            .unwrap();
+            let mut s = axis();
+            s.sensor.range_n = range_n;
+            s.sensor.faults = vec![FaultSpec {
+                kind,
+                at_s,
+                duration_s: 3600.0,
+                magnitude_n,
+            }];
+            let s = s.to_si().unwrap();
             let r = run_press(
                 &s,
                 &Calibration::run(&s).unwrap(),

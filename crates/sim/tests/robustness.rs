@@ -29,16 +29,14 @@ fn cell(cells: &[CellStats], m: Method, f_d: f64) -> &CellStats {
 }
 
 fn on_axis(mut s: Scenario) -> Scenario {
-    s.plant = PlantKind::Axis;
+    s.run.plant = PlantKind::Axis;
     s
 }
 
 #[test]
 fn with_20_percent_mismatch_adaptive_spreads_3x_less_than_feedback() {
-    let s = on_axis(Scenario {
-        mortar_mismatch: 0.2,
-        ..Scenario::default()
-    });
+    let mut s = on_axis(Scenario::default());
+    s.mortar.mismatch = 0.2;
     let forces = [7.5, 8.5];
     let c = cells(&s, &[Method::Feedback, Method::Adaptive], &forces, 16);
     for f in forces {

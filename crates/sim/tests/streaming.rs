@@ -12,13 +12,10 @@ fn quiet(_: usize, _: usize) -> ControlFlow<()> {
 }
 
 fn scenario() -> trowel_sim::SimConfig {
-    Scenario {
-        plant: PlantKind::Axis,
-        mortar_mismatch: 0.1,
-        ..Scenario::default()
-    }
-    .to_si()
-    .unwrap()
+    let mut s = Scenario::default();
+    s.run.plant = PlantKind::Axis;
+    s.mortar.mismatch = 0.1;
+    s.to_si().unwrap()
 }
 
 #[test]

@@ -42,7 +42,7 @@ const TABLE_6_FEEDBACK: (f64, f64) = (8.9027, 0.3190);
 
 fn realistic() -> SimConfig {
     let mut s = Scenario::realistic();
-    s.plant = PlantKind::Arm;
+    s.run.plant = PlantKind::Arm;
     s.to_si().unwrap()
 }
 

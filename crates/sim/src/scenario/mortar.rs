@@ -1,0 +1,122 @@
+//! `[mortar]`: the controller's identified law and the law the plant's mortar follows.
+
+use super::check::{range, rule, PER_MM, PER_MM2};
+use super::thickness::ThicknessSi;
+use crate::config::MortarLaw;
+use crate::plausible::{MISMATCH, MORTAR_A, MORTAR_B};
+use crate::SimError;
+use serde::{Deserialize, Serialize};
+use trowel_mortar::Identified;
+
+/// Which law the plant's mortar follows (`mortar.plant`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PlantMortarKind {
+    /// The controller's own law F = (a v + b) p in the rate form (Eq. 30).
+    Identified,
+    /// F = (k + c v) pⁿ with `hunt_crossley_exponent`, equal to the identified law at the
+    /// nominal travel.
+    HuntCrossley,
+    /// A standard linear solid on the identified law (`relaxation_time_s`,
+    /// `relaxation_equilibrium`): the force relaxes while the brick rests.
+    Relaxing,
+}
+
+/// The mortar (defaults: the paper's identified law, Eq. 28, as the plant too).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct MortarSection {
+    /// The controller's mortar a, N·s/mm² (paper 0.305, Eq. 28).
+    pub a_n_s_per_mm2: f64,
+    /// The controller's mortar b, N/mm (paper 3.25).
+    pub b_n_per_mm: f64,
+    /// The plant's a and b each differ from the controller's by a uniform factor within
+    /// ± this fraction, drawn per brick (default 0).
+    pub mismatch: f64,
+    /// The law the plant's mortar follows (default `identified`).
+    pub plant: PlantMortarKind,
+    /// Exponent n of the Hunt-Crossley plant (default 1.5).
+    pub hunt_crossley_exponent: f64,
+    /// Relaxation time τ of the relaxing plant, s (default 3).
+    pub relaxation_time_s: f64,
+    /// Fraction ρ of the elastic stiffness the relaxing plant never loses (default 0.6).
+    pub relaxation_equilibrium: f64,
+}
+
+impl Default for MortarSection {
+    fn default() -> Self {
+        let m = Identified::PAPER;
+        Self {
+            a_n_s_per_mm2: m.a() / PER_MM2,
+            b_n_per_mm: m.b() / PER_MM,
+            mismatch: 0.0,
+            plant: PlantMortarKind::Identified,
+            hunt_crossley_exponent: 1.5,
+            relaxation_time_s: 3.0,
+            relaxation_equilibrium: 0.6,
+        }
+    }
+}
+
+/// `[mortar]` in SI, validated.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MortarSi {
+    /// The controller's identified model.
+    pub model: Identified<f64>,
+    /// The plant's law.
+    pub law: MortarLaw,
+    /// The per-brick mismatch, a fraction.
+    pub mismatch: f64,
+}
+
+impl MortarSection {
+    /// The section in SI; a Hunt-Crossley plant matches the identified law at the nominal
+    /// travel of `thickness`.
+    pub fn to_si(&self, thickness: &ThicknessSi) -> Result<MortarSi, SimError> {
+        let mismatch = range("mortar.mismatch", self.mismatch, MISMATCH, "")?;
+        rule(
+            "mortar.mismatch",
+            mismatch,
+            mismatch < MISMATCH.1,
+            "must be below 0.9 (a and b stay positive)",
+        )?;
+        let law = match self.plant {
+            PlantMortarKind::Identified => MortarLaw::Identified,
+            PlantMortarKind::HuntCrossley => MortarLaw::HuntCrossley {
+                n: range(
+                    "mortar.hunt_crossley_exponent",
+                    self.hunt_crossley_exponent,
+                    (1.0, 3.0),
+                    "",
+                )?,
+                p_ref: thickness.nominal - thickness.gap,
+            },
+            PlantMortarKind::Relaxing => MortarLaw::Relaxing {
+                tau: range(
+                    "mortar.relaxation_time_s",
+                    self.relaxation_time_s,
+                    (1e-3, 1e4),
+                    " s",
+                )?,
+                ratio: range(
+                    "mortar.relaxation_equilibrium",
+                    self.relaxation_equilibrium,
+                    (0.0, 1.0),
+                    "",
+                )?,
+            },
+        };
+        let a = range(
+            "mortar.a_n_s_per_mm2",
+            self.a_n_s_per_mm2,
+            MORTAR_A,
+            " N·s/mm²",
+        )?;
+        let b = range("mortar.b_n_per_mm", self.b_n_per_mm, MORTAR_B, " N/mm")?;
+        Ok(MortarSi {
+            model: Identified::new(a * PER_MM2, b * PER_MM)?,
+            law,
+            mismatch,
+        })
+    }
+}
