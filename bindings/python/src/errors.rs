@@ -68,7 +68,7 @@ pub fn sim(e: SimError) -> PyErr {
         SimError::Robot(r) => robot(r),
         SimError::Output { .. } => PyOSError::new_err(e.to_string()),
         SimError::Cancelled => pyo3::exceptions::PyKeyboardInterrupt::new_err(e.to_string()),
-        other if other.is_bad_input() => TrowelError::new_err(other.to_string()),
+        other if other.is_bad_input() => TrowelError::new_err(in_keyword_terms(&other)),
         other => PyRuntimeError::new_err(other.to_string()),
     }
 }
@@ -81,4 +81,20 @@ pub fn input<E: std::fmt::Display>(e: E) -> PyErr {
 /// A `TrowelError` for an argument that failed a check in the conversion itself.
 pub fn bad(msg: impl Into<String>) -> PyErr {
     TrowelError::new_err(msg.into())
+}
+
+/// `e` as a Python caller reads it: a scenario key is named with the keyword that sets it
+/// (`thickness.nominal_mm (keyword thickness_mm) = -1 is outside ...`).
+fn in_keyword_terms(e: &SimError) -> String {
+    let text = e.to_string();
+    let field = match e {
+        SimError::Scenario { field, .. } | SimError::Implausible { field, .. } => *field,
+        _ => return text,
+    };
+    match trowel_sim::scenario::keys::flat_name(field) {
+        Some(flat) if flat != field => {
+            text.replacen(field, &format!("{field} (keyword {flat})"), 1)
+        }
+        _ => text,
+    }
 }

@@ -186,11 +186,11 @@ fn wall(a: &WallArgs) -> Result<(), SimError> {
 fn run(cli: &Cli) -> Result<(), SimError> {
     match &cli.command {
         Command::Reach(c) => {
-            render::reach(&ReachReport::of(&scenario(c)?.to_si()?)?, c.json);
+            render::reach(&ReachReport::of(&scenario(c)?.nominal_press()?)?, c.json);
         }
         Command::Feedforward { common, force_n } => {
-            let cfg = scenario(common)?.to_si()?;
-            render::feedforward(&FeedforwardReport::of(&cfg, *force_n)?, common.json);
+            let nominal = scenario(common)?.nominal_press()?;
+            render::feedforward(&FeedforwardReport::of(&nominal, *force_n)?, common.json);
         }
         Command::Press(a) => press(a)?,
         Command::Campaign(a) => campaign(a)?,

@@ -231,7 +231,18 @@ fn the_experiments_acceleration_alone_is_accepted_and_a_conflict_names_the_key()
     std::fs::create_dir_all(&dir).unwrap();
     let file = dir.join("creep.toml");
     std::fs::write(&file, "accel_mm_s2 = 20.0\ncreep_mm_s = 0.05\n").unwrap();
-    fails_with(&["reach", "--config", file.to_str().unwrap()], "creep_mm_s");
+    fails_with(
+        &["press", "--config", file.to_str().unwrap()],
+        "controller.creep_mm_s",
+    );
+    // The reachability query (Eq. 6-10) does not use the creep speed, so it is not refused for it.
+    let reach = json(&trowel(&[
+        "reach",
+        "--json",
+        "--config",
+        file.to_str().unwrap(),
+    ]));
+    assert!(reach["f_high_n"].as_f64().unwrap() > reach["f_low_n"].as_f64().unwrap());
     std::fs::remove_dir_all(&dir).ok();
 }
 

@@ -230,6 +230,23 @@ pub struct GripperConfig {
     pub stiffness: Option<f64>,
 }
 
+/// The nominal press of Eq. 6-12, validated on its own: the mortar model, the four profile
+/// limits and the travel over the nominal thickness. The reachability query and the
+/// feedforward solve need nothing else, so they are not refused for a setting they do not use.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NominalPress {
+    /// The controller's identified model.
+    pub model: Identified<f64>,
+    /// v0, v_min, v_max and A_m.
+    pub limits: PressLimits<f64>,
+    /// First contact to the gap over the nominal thickness.
+    pub travel: Travel<f64>,
+    /// Nominal thickness, m.
+    pub thickness: f64,
+    /// Joint gap, m.
+    pub gap: f64,
+}
+
 /// Everything a simulated press needs, validated, in SI units.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SimConfig {
@@ -339,6 +356,17 @@ impl SimConfig {
             v_max: self.press.v_max,
             a_m: self.press.a_m,
         }
+    }
+
+    /// The nominal press: what the reachability query and the feedforward solve use.
+    pub fn nominal_press(&self) -> Result<NominalPress, SimError> {
+        Ok(NominalPress {
+            model: self.mortar.model,
+            limits: self.limits(),
+            travel: self.nominal_travel()?,
+            thickness: self.mortar.nominal_thickness,
+            gap: self.mortar.gap,
+        })
     }
 
     /// The travel from first contact over the nominal thickness to the gap.

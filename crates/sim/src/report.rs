@@ -2,7 +2,7 @@
 //! are both rendered from these, with the output units (mm, mm/s) converted here, once.
 
 use crate::campaign::CellStats;
-use crate::config::{PlantKind, SimConfig};
+use crate::config::{NominalPress, PlantKind};
 use crate::press::PressSummary;
 use crate::wall::WallSummary;
 use crate::SimError;
@@ -27,16 +27,16 @@ pub struct ReachReport {
 }
 
 impl ReachReport {
-    /// The range for `cfg`'s nominal thickness, gap, limits and mortar model.
-    pub fn of(cfg: &SimConfig) -> Result<Self, SimError> {
-        let r = reachability(&cfg.mortar.model, &cfg.limits(), &cfg.nominal_travel()?)?;
+    /// The range for the nominal press `p` (its thickness, gap, limits and mortar model).
+    pub fn of(p: &NominalPress) -> Result<Self, SimError> {
+        let r = reachability(&p.model, &p.limits, &p.travel)?;
         Ok(Self {
             f_low_n: r.low,
             f_high_n: r.high,
             v_s_low_mm_s: r.v_s_low * 1e3,
             v_s_high_mm_s: r.v_s_high * 1e3,
-            thickness_mm: cfg.mortar.nominal_thickness * 1e3,
-            gap_mm: cfg.mortar.gap * 1e3,
+            thickness_mm: p.thickness * 1e3,
+            gap_mm: p.gap * 1e3,
         })
     }
 }
@@ -59,14 +59,9 @@ pub struct FeedforwardReport {
 }
 
 impl FeedforwardReport {
-    /// Solves the profile for `f_d` (N) over `cfg`'s nominal press.
-    pub fn of(cfg: &SimConfig, f_d: f64) -> Result<Self, SimError> {
-        let ff = feedforward(
-            &cfg.mortar.model,
-            &cfg.limits(),
-            &cfg.nominal_travel()?,
-            f_d,
-        )?;
+    /// Solves the profile for `f_d` (N) over the nominal press `p`.
+    pub fn of(p: &NominalPress, f_d: f64) -> Result<Self, SimError> {
+        let ff = feedforward(&p.model, &p.limits, &p.travel, f_d)?;
         let p = ff.profile;
         Ok(Self {
             v_s_mm_s: p.v_s() * 1e3,

@@ -337,7 +337,7 @@ fn the_peak_forces_are_those_of_independent_bricks() {
 fn feedforward_reports_9_n_out_of_reach_on_every_brick() {
     // It is planned for the nominal 2.3 mm, where Eq. (10) at A_m = 20 mm/s² tops out below
     // 9 N, whatever mortar the brick then meets; constant velocity aims at no force at all.
-    let reach = ReachReport::of(&realistic()).unwrap();
+    let reach = ReachReport::of(&realistic().nominal_press().unwrap()).unwrap();
     assert!(reach.f_high_n < F_D, "{reach:?}");
     assert_eq!(summary(Method::Feedforward).unreachable, BRICKS);
     assert_eq!(summary(Method::Constant).unreachable, 0);

@@ -3,8 +3,9 @@
 Thin wrappers over the Rust crates, numpy arrays in and out, SI units throughout (m, s, N,
 rad): mortar models and identification, press profiles and reachability, the press strategies,
 robot dynamics and identification, and simulated presses and campaigns. Scenario keywords
-(``plant="axis"``, ``sensor_noise_n=0.05``, ``config="scenarios/realistic.toml"``) are those of
-the scenario files, in the paper's units with the unit in the name.
+(``plant="axis"``, ``sensor_noise_n=0.05``, ``config="scenarios/realistic.toml"``) are the flat
+names of the scenario files' keys (``[sensor] noise_n`` is ``sensor_noise_n``; a dotted
+``**{"sensor.noise_n": 0.05}`` works too), in the paper's units with the unit in the name.
 
 >>> import trowel
 >>> low, high = trowel.reachability()

@@ -87,3 +87,19 @@ pub fn locate(key: &str) -> Option<(&'static str, String)> {
                 .map(|(k, s)| (*s, k.to_string()))
         })
 }
+
+/// The flat name of `section.key` (`thickness.nominal_mm` → `thickness_mm`): what Python's
+/// keywords call it.
+pub fn flat_name(dotted: &str) -> Option<&'static str> {
+    let (section, key) = dotted.split_once('.')?;
+    FLAT_KEYS
+        .iter()
+        .find(|(_, s, k)| *s == section && *k == key)
+        .map(|(f, _, _)| *f)
+        .or_else(|| {
+            SAME_NAME
+                .iter()
+                .find(|(k, s)| *s == section && *k == key)
+                .map(|(k, _)| *k)
+        })
+}

@@ -118,14 +118,15 @@ impl Scenario {
         Scenario::named("realistic").unwrap_or_default()
     }
 
-    /// Reads a TOML scenario; unknown keys are errors, and the values are checked as by
-    /// [`Scenario::to_si`].
+    /// Reads a TOML scenario; unknown keys and mistyped values are errors. The values are
+    /// checked when used: by [`Scenario::to_si`] for a press, [`Scenario::nominal_press`] for the
+    /// reachability query.
     pub fn from_toml_file(path: &std::path::Path) -> Result<Scenario, SimError> {
         let text = std::fs::read_to_string(path).map_err(|e| SimError::read(path, e))?;
         Ok(Scenario::parse(&text, &path.display().to_string())?.0)
     }
 
-    /// Parses TOML text as a scenario and checks it.
+    /// Parses TOML text as a scenario (keys and types; values are checked when used).
     pub fn from_toml_str(text: &str) -> Result<Scenario, SimError> {
         Ok(Scenario::parse(text, "scenario")?.0)
     }
@@ -162,14 +163,13 @@ impl Scenario {
         }
         let s: Scenario =
             serde_json::from_value(Value::Object(sections)).map_err(|e| parse_error(path, e))?;
-        s.to_si()?;
         Ok((s, flat))
     }
 
     /// This scenario with the keys of `overrides` replaced (values as in a scenario file):
     /// a key may be flat (`sensor_rate_hz`, as Python's keywords are), dotted
     /// (`sensor.rate_hz`), or a section name with a table of its keys. Checked like a file: an
-    /// unknown key is an error that names it.
+    /// unknown key is an error that names it (values are checked when used, as a file's are).
     pub fn with_overrides(&self, overrides: &Map<String, Value>) -> Result<Scenario, SimError> {
         let mut value = serde_json::to_value(self).map_err(|e| parse_error("scenario", e))?;
         let Value::Object(sections) = &mut value else {
@@ -194,9 +194,22 @@ impl Scenario {
             let (section, k) = keys::locate(key).ok_or_else(|| unknown(key))?;
             replace(sections, section, &k, v.clone()).ok_or_else(|| unknown(key))?;
         }
-        let s: Scenario = serde_json::from_value(value).map_err(|e| parse_error("scenario", e))?;
-        s.to_si()?;
-        Ok(s)
+        serde_json::from_value(value).map_err(|e| parse_error("scenario", e))
+    }
+
+    /// The nominal press (Eq. 6-12) with only what it uses validated: `[thickness]`, `[mortar]`
+    /// and the four limits of `[controller]`. A setting the query does not use (the creep
+    /// speed, the load cell) cannot make it fail.
+    pub fn nominal_press(&self) -> Result<crate::config::NominalPress, SimError> {
+        let thickness = self.thickness.to_si()?;
+        let mortar = self.mortar.to_si(&thickness)?;
+        Ok(crate::config::NominalPress {
+            model: mortar.model,
+            limits: self.controller.limits()?,
+            travel: trowel_profile::Travel::from_contact(thickness.nominal, thickness.gap)?,
+            thickness: thickness.nominal,
+            gap: thickness.gap,
+        })
     }
 
     /// The validated SI configuration: each section's own `to_si`, in the order they depend on

@@ -139,7 +139,9 @@ fn the_shipped_scenarios_are_sectioned_and_the_experiment_file_is_the_cores_pres
         let path = entry.unwrap().path();
         if path.extension().is_some_and(|e| e == "toml") {
             let text = std::fs::read_to_string(&path).unwrap();
-            let (_, flat) = Scenario::parse(&text, &path.display().to_string())
+            let (s, flat) = Scenario::parse(&text, &path.display().to_string())
+                .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            s.to_si()
                 .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
             assert!(flat.is_empty(), "{}: flat keys {flat:?}", path.display());
         }
