@@ -331,7 +331,11 @@ def test_identification_both_ways():
     robot = trowel.Robot.arm()
     traj = robot.excitation_trajectory(iterations=5, rate_hz=50.0)
     pi = robot.parameters()
-    tau = np.array([robot.joint_torque_regressor(q, v, a) @ pi for q, v, a in zip(traj["q"], traj["v"], traj["a"])])
+    # Torques by another algorithm than the regressor the fit uses: Newton-Euler (RNEA) plus
+    # each joint's Coulomb and viscous friction, f_c sign(v) + f_v v, with the model's own
+    # coefficients (the last 2 nv entries of π, per joint: Coulomb, then viscous).
+    f_c, f_v = pi[-2 * robot.nv::2], pi[-2 * robot.nv + 1::2]
+    tau = np.array([robot.rnea(q, v, a) + f_c * np.sign(v) + f_v * v for q, v, a in zip(traj["q"], traj["v"], traj["a"])])
     ls = robot.identify(traj["q"], traj["v"], traj["a"], tau)
     # Noise-free torques: the base parameters reproduce them exactly.
     np.testing.assert_allclose(robot.predict(traj["q"], traj["v"], traj["a"], ls), tau, atol=1e-8)
