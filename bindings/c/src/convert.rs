@@ -227,14 +227,7 @@ mod tests {
             };
             assert_eq!(output_to_c(&o).fault as u8, f.code(), "{f:?}");
         }
-        for stage in [
-            Stage::Approach,
-            Stage::Playback,
-            Stage::Regulating(Case::Case1),
-            Stage::Regulating(Case::Case2),
-            Stage::Done,
-            Stage::SafeStop,
-        ] {
+        for stage in Stage::ALL {
             assert_eq!(stage_to_c(stage) as u8, stage.code(), "{stage:?}");
         }
     }

@@ -229,22 +229,19 @@ pub fn scenario_or(c: &Common, default_name: Option<&str>) -> Result<Scenario, S
         let (key, value) = set_pair(kv)?;
         overrides.insert(canonical(&key), value);
     }
-    let named: [(&str, Option<serde_json::Value>); 10] = [
-        ("thickness_mm", c.thickness_mm.map(Into::into)),
-        ("gap_mm", c.gap_mm.map(Into::into)),
-        ("v0_mm_s", c.v0_mm_s.map(Into::into)),
-        ("vmin_mm_s", c.vmin_mm_s.map(Into::into)),
-        ("vmax_mm_s", c.vmax_mm_s.map(Into::into)),
-        ("accel_mm_s2", c.accel_mm_s2.map(Into::into)),
-        (
-            "mortar_a_n_s_per_mm2",
-            c.mortar_a_n_s_per_mm2.map(Into::into),
-        ),
-        ("mortar_b_n_per_mm", c.mortar_b_n_per_mm.map(Into::into)),
-        ("plant", c.plant.map(|p| p.name().into())),
-        ("seed", c.seed.map(Into::into)),
+    let values: [Option<serde_json::Value>; 10] = [
+        c.thickness_mm.map(Into::into),
+        c.gap_mm.map(Into::into),
+        c.v0_mm_s.map(Into::into),
+        c.vmin_mm_s.map(Into::into),
+        c.vmax_mm_s.map(Into::into),
+        c.accel_mm_s2.map(Into::into),
+        c.mortar_a_n_s_per_mm2.map(Into::into),
+        c.mortar_b_n_per_mm.map(Into::into),
+        c.plant.map(|p| p.name().into()),
+        c.seed.map(Into::into),
     ];
-    for (key, value) in named {
+    for (key, value) in NAMED_FLAGS.into_iter().zip(values) {
         if let Some(v) = value {
             overrides.insert(canonical(key), v);
         }
@@ -292,17 +289,19 @@ pub fn scenario_name(c: &Common, default_name: &str) -> String {
     c.config.clone().unwrap_or_else(|| default_name.to_string())
 }
 
-/// The scenario keys that have a flag of their own, and the flag.
-const FLAGGED: [(&str, &str); 9] = [
-    ("thickness.nominal_mm", "--thickness-mm"),
-    ("thickness.brick_mm", "--brick-thickness-mm"),
-    ("thickness.gap_mm", "--gap-mm"),
-    ("controller.v0_mm_s", "--v0-mm-s"),
-    ("controller.vmin_mm_s", "--vmin-mm-s"),
-    ("controller.vmax_mm_s", "--vmax-mm-s"),
-    ("controller.accel_mm_s2", "--accel-mm-s2"),
-    ("mortar.a_n_s_per_mm2", "--mortar-a-n-s-per-mm2"),
-    ("mortar.b_n_per_mm", "--mortar-b-n-per-mm"),
+/// The flat scenario keys [`Common`]'s flags set, in the order `scenario_or` reads them; each
+/// flag is its key with dashes (`accel_mm_s2` is `--accel-mm-s2`).
+const NAMED_FLAGS: [&str; 10] = [
+    "thickness_mm",
+    "gap_mm",
+    "v0_mm_s",
+    "vmin_mm_s",
+    "vmax_mm_s",
+    "accel_mm_s2",
+    "mortar_a_n_s_per_mm2",
+    "mortar_b_n_per_mm",
+    "plant",
+    "seed",
 ];
 
 /// `e` as the user reads it: a scenario key that has a flag is named with its flag too
@@ -313,8 +312,12 @@ pub fn in_flag_terms(e: &SimError) -> String {
         SimError::Scenario { field, .. } | SimError::Implausible { field, .. } => *field,
         _ => return text,
     };
-    match FLAGGED.iter().find(|(k, _)| *k == field) {
-        Some((k, flag)) => text.replacen(k, &format!("{k} ({flag})"), 1),
-        None => text,
+    // `press --brick-thickness-mm` sets its key too (PressArgs).
+    match trowel_sim::scenario::keys::flat_name(field) {
+        Some(flat) if NAMED_FLAGS.contains(&flat) || flat == "brick_thickness_mm" => {
+            let flag = format!("--{}", flat.replace('_', "-"));
+            text.replacen(field, &format!("{field} ({flag})"), 1)
+        }
+        _ => text,
     }
 }

@@ -27,14 +27,15 @@ impl<'de> serde::Deserialize<'de> for Stage {
 }
 
 /// The names of [`Stage::ALL`], for errors.
-const STAGE_NAMES: [&str; 6] = [
-    "approach",
-    "playback",
-    "case1",
-    "case2",
-    "done",
-    "safe_stop",
-];
+const STAGE_NAMES: [&str; 6] = {
+    let mut names = [""; 6];
+    let mut i = 0;
+    while i < names.len() {
+        names[i] = Stage::ALL[i].name();
+        i += 1;
+    }
+    names
+};
 
 #[cfg(feature = "schemars")]
 impl schemars::JsonSchema for Stage {
@@ -212,7 +213,17 @@ mod tests {
 
     #[test]
     fn stages_are_written_by_name_and_read_back() {
-        for (stage, name) in Stage::ALL.into_iter().zip(STAGE_NAMES) {
+        // The names logs, Python and the C example write: spelt out, not read from `name`.
+        let names = [
+            "approach",
+            "playback",
+            "case1",
+            "case2",
+            "done",
+            "safe_stop",
+        ];
+        assert_eq!(STAGE_NAMES, names);
+        for (stage, name) in Stage::ALL.into_iter().zip(names) {
             assert_eq!(stage.name(), name);
             let v = serde_json::to_value(stage).unwrap();
             assert_eq!(v, name);

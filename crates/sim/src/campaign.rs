@@ -138,6 +138,15 @@ impl CampaignResult {
         presses: Vec<CampaignPress>,
     ) -> Result<CampaignResult, SimError> {
         let cells = fold_cells(spec, &presses)?;
+        Ok(CampaignResult::of_cells(spec, cells, presses))
+    }
+
+    /// `cells` with `presses`, given in stream order, reported in (method, force, brick) order.
+    pub fn of_cells(
+        spec: &CampaignSpec,
+        cells: Vec<CellStats>,
+        presses: Vec<CampaignPress>,
+    ) -> CampaignResult {
         let per_brick = spec.methods.len() * spec.forces_n.len();
         let mut order: Vec<(usize, CampaignPress)> = presses
             .into_iter()
@@ -146,10 +155,10 @@ impl CampaignResult {
             .collect();
         // Stable: within a cell, the stream's brick order.
         order.sort_by_key(|(cell, _)| *cell);
-        Ok(CampaignResult {
+        CampaignResult {
             cells,
             presses: order.into_iter().map(|(_, p)| p).collect(),
-        })
+        }
     }
 }
 

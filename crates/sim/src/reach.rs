@@ -52,12 +52,7 @@ impl ReachProbe {
             filter_hz: None,
             faults: Vec::new(),
         };
-        let methods: Vec<Method> = methods
-            .iter()
-            .copied()
-            .filter(|m| m.regulates_force())
-            .collect();
-        let calibration = Calibration::for_methods(&probe, &methods)?;
+        let calibration = Calibration::for_methods(&probe, methods)?;
         Ok(ReachProbe {
             cfg: probe,
             calibration,

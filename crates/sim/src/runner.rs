@@ -68,8 +68,8 @@ pub fn run_campaign(
     if outcome.partial {
         return Err(SimError::Cancelled);
     }
-    // The refold of the streamed presses is the streamed fold, bit for bit (tests/streaming.rs).
-    CampaignResult::from_streamed(spec, presses)
+    // The cells were folded as the presses streamed: only their order is left to change.
+    Ok(CampaignResult::of_cells(spec, outcome.cells, presses))
 }
 
 /// Runs `spec` on `cfg` in waves of bricks and hands every press to `sink` in (brick, method,
