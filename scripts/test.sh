@@ -80,16 +80,15 @@ VENV="$PWD/target/venv"
 [ -x "$VENV/bin/python" ] || "$PY" -m venv "$VENV"
 "$VENV/bin/python" -m pip install -q --upgrade pip
 # Test oracles from PyPI that share no code with trowel: Pinocchio (dynamics), the official mcap
-# reader and jsonschema (logs), mypy's stubtest (stubs); Dask for trowel.distributed, pyarrow
-# (the per-press Parquet table, read back) and pandas.
-"$VENV/bin/python" -m pip install -q maturin pytest hypothesis numpy matplotlib mypy jsonschema mcap pin example-robot-data dask distributed pyarrow pandas
+# reader with its protobuf support, Foxglove's published protobuf messages and jsonschema (logs),
+# websockets (the live view), mypy's stubtest (stubs); Dask for trowel.distributed, pyarrow (the
+# per-press Parquet table, read back) and pandas.
+"$VENV/bin/python" -m pip install -q maturin pytest hypothesis numpy matplotlib mypy jsonschema \
+  mcap mcap-protobuf-support foxglove-schemas-protobuf protobuf websockets \
+  pin example-robot-data dask distributed pyarrow pandas
 # The wheel builds with cargo; sharing the workspace target directory reuses the ci build.
 CARGO_TARGET_DIR="$PWD/target" MATURIN_PEP517_ARGS="--profile ci" "$VENV/bin/python" -m pip install -q --force-reinstall --no-deps ./bindings/python
-# The official Foxglove JSON Schemas (npm's @foxglove/schemas) that the log test holds every
-# foxglove.* message to.
-./scripts/foxglove-schemas.sh target/foxglove-jsonschema
-(cd bindings/python && TROWEL_BIN="$PWD/../../target/ci/trowel" \
-  FOXGLOVE_JSONSCHEMA="$PWD/../../target/foxglove-jsonschema" "$VENV/bin/python" -m pytest -q tests)
+(cd bindings/python && TROWEL_BIN="$PWD/../../target/ci/trowel" "$VENV/bin/python" -m pytest -q tests)
 "$VENV/bin/python" -m pytest -q --doctest-modules --pyargs trowel
 (cd target && "$VENV/bin/python" -m mypy.stubtest trowel._trowel)
 # The opt-in sdp build of the wheel: physically consistent identification through OpenBLAS.

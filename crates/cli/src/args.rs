@@ -101,7 +101,7 @@ pub struct Common {
     pub json: bool,
 }
 
-#[derive(Args)]
+#[derive(Args, Clone)]
 pub struct Outputs {
     /// Write an MCAP log (Foxglove-ready).
     #[arg(long)]
@@ -109,6 +109,14 @@ pub struct Outputs {
     /// Write a PNG plot.
     #[arg(long)]
     pub plot: Option<PathBuf>,
+    /// Stream the log's topics live to the Foxglove app over WebSocket, on HOST:PORT
+    /// (open "Foxglove WebSocket" at ws://HOST:PORT; layouts/foxglove/press.json lays it out).
+    #[arg(long, value_name = "ADDR", num_args = 0..=1,
+          default_missing_value = trowel_sim::log::LiveOptions::DEFAULT_ADDR)]
+    pub live: Option<String>,
+    /// Simulated seconds per second in the live view (0: as fast as it runs).
+    #[arg(long, default_value_t = 1.0, requires = "live", value_parser = non_negative)]
+    pub live_speed: f64,
 }
 
 #[derive(Args)]
@@ -303,6 +311,14 @@ const NAMED_FLAGS: [&str; 10] = [
     "plant",
     "seed",
 ];
+
+/// A number ≥ 0, for clap.
+fn non_negative(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(v) if v.is_finite() && v >= 0.0 => Ok(v),
+        _ => Err(format!("`{s}` is not a number ≥ 0")),
+    }
+}
 
 /// `e` as the user reads it: a scenario key that has a flag is named with its flag too
 /// (`thickness.nominal_mm (--thickness-mm) = -1 is outside ...`).

@@ -26,7 +26,7 @@ fn press(a: &PressArgs) -> Result<(), SimError> {
     let mut s = scenario(&a.common)?;
     s.thickness.brick_mm = a.brick_thickness_mm.or(s.thickness.brick_mm);
     let cfg = s.to_si()?;
-    let outputs = render::Outputs::open(&a.out.mcap, &a.out.plot)?;
+    let outputs = render::Outputs::open(&a.out)?;
     let brick = cfg.brick(a.brick)?;
     let calibration = trowel_sim::Calibration::for_methods(&cfg, &[a.method])?;
     let run = trowel_sim::run_press(
@@ -37,7 +37,7 @@ fn press(a: &PressArgs) -> Result<(), SimError> {
         &brick,
         outputs.any(),
     )?;
-    outputs.press(&cfg, &run, a.force_n, brick.thickness)?;
+    outputs.press(&cfg, &run, a.force_n, &brick)?;
     render::press(&run.summary, a.common.json);
     Ok(())
 }
@@ -51,8 +51,7 @@ fn campaign(a: &CampaignArgs) -> Result<(), SimError> {
         runs: a.runs.unwrap_or(paper.runs),
     };
     spec.validate()?;
-    let mut outputs =
-        render::Outputs::open(&a.out.mcap, &a.out.plot)?.into_campaign(&cfg, &a.out_table)?;
+    let mut outputs = render::Outputs::open(&a.out)?.into_campaign(&cfg, &a.out_table)?;
     let options = trowel_sim::RunOptions {
         keep_traces: outputs.traces_wanted(),
         max_seconds: a.max_seconds,
@@ -111,7 +110,7 @@ fn sweep(a: &SweepArgs) -> Result<(), SimError> {
         return mismatch_sweep(a);
     }
     let cfg = scenario(&a.common)?.to_si()?;
-    let outputs = render::Outputs::open(&a.out.mcap, &a.out.plot)?;
+    let outputs = render::Outputs::open(&a.out)?;
     let family = trowel_sim::Sweep::of(a.kind, &cfg).ok_or(SimError::UnknownName {
         what: "press family",
         given: a.kind.name().into(),
@@ -143,7 +142,12 @@ fn mismatch_sweep(a: &SweepArgs) -> Result<(), SimError> {
         ..paper
     };
     sweep.campaign.validate()?;
-    let outputs = render::Outputs::open(&None, &a.out.plot)?;
+    // A mismatch sweep logs no presses: only its plot is written.
+    let outputs = render::Outputs::open(&args::Outputs {
+        mcap: None,
+        live: None,
+        ..a.out.clone()
+    })?;
     let bar = render::progress(
         (sweep.campaign.presses() * sweep.levels.len()) as u64,
         !a.common.json,
@@ -171,7 +175,7 @@ fn wall(a: &WallArgs) -> Result<(), SimError> {
     s.run.plant = PlantKind::Arm;
     let cfg = s.to_si()?;
     let layout = Layout::load(&a.layout, cfg.mortar().gap)?;
-    let outputs = render::Outputs::open(&a.out.mcap, &a.out.plot)?;
+    let outputs = render::Outputs::open(&a.out)?;
     let methods = a.method.clone().unwrap_or(Method::ALL.to_vec());
     let settings = WallSettings::paper();
     let walls = methods

@@ -5,17 +5,19 @@ use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
 use std::io::IsTerminal;
 use std::path::PathBuf;
-use trowel_sim::log::{LogRate, McapLog};
+use trowel_sim::log::{LiveOptions, LogRate, McapLog};
 use trowel_sim::plot::{plot_campaign, plot_mismatch, plot_presses, plot_wall_forces, Series};
 use trowel_sim::report::{
     CampaignReport, FeedforwardReport, MismatchReport, ReachReport, SweepReport, UrdfReport,
     WallReport,
 };
+use trowel_sim::row::PressRow;
 use trowel_sim::sweep::{Sweep, SweepRun};
 use trowel_sim::table::PressTable;
 use trowel_sim::wall::{Layout, WallBuild};
 use trowel_sim::{
-    CampaignPress, CampaignSpec, Method, PlantKind, PressRun, PressSummary, SimConfig, SimError,
+    BrickSpec, CampaignPress, CampaignSpec, Method, PlantKind, PressRun, PressSummary, SimConfig,
+    SimError,
 };
 
 fn json<T: Serialize>(value: &T) {
@@ -52,8 +54,10 @@ pub struct Outputs {
 }
 
 impl Outputs {
-    /// Opens the MCAP log (as `NAME.partial`) and checks that the plot can be written.
-    pub fn open(mcap: &Option<PathBuf>, plot: &Option<PathBuf>) -> Result<Outputs, SimError> {
+    /// Opens the MCAP log (as `NAME.partial`) and the live view, and checks that the plot can
+    /// be written.
+    pub fn open(out: &crate::args::Outputs) -> Result<Outputs, SimError> {
+        let (mcap, plot) = (&out.mcap, &out.plot);
         if let Some(p) = plot {
             let probe = p.with_extension("partial.png");
             std::fs::File::create(&probe).map_err(|e| SimError::Output {
@@ -62,8 +66,29 @@ impl Outputs {
             })?;
             let _ = std::fs::remove_file(probe);
         }
+        let live = out
+            .live
+            .as_deref()
+            .map(|addr| LiveOptions::parse(addr, out.live_speed))
+            .transpose()?;
+        let log = match (mcap, live) {
+            (None, None) => None,
+            (mcap, live) => {
+                let log = McapLog::open(mcap.as_deref(), live)?;
+                if let Some(v) = log.live() {
+                    let host = out.live.as_deref().and_then(|a| a.rsplit_once(':'));
+                    eprintln!(
+                        "live view on ws://{}:{}: waiting for a viewer (Foxglove: Open connection, Foxglove WebSocket)",
+                        host.map_or("127.0.0.1", |a| a.0),
+                        v.port()
+                    );
+                    v.wait_for_viewer();
+                }
+                Some(log)
+            }
+        };
         Ok(Outputs {
-            mcap: mcap.as_ref().map(|p| McapLog::create(p)).transpose()?,
+            mcap: log,
             plot: plot.clone(),
         })
     }
@@ -86,12 +111,13 @@ impl Outputs {
         cfg: &SimConfig,
         run: &PressRun,
         f_d: f64,
-        thickness: f64,
+        brick: &BrickSpec,
     ) -> Result<(), SimError> {
+        let thickness = brick.thickness;
         if let Some(mut log) = self.mcap {
             let model = Self::arm_model(cfg)?;
             log.write_press(
-                0,
+                &PressRow::of_press(brick.index, brick.seed, &run.summary),
                 &run.trace,
                 &run.summary,
                 model.as_ref(),
@@ -137,7 +163,7 @@ impl Outputs {
         if let Some(mut log) = self.mcap {
             for (k, r) in runs.iter().enumerate() {
                 log.write_press(
-                    k as u64,
+                    &PressRow::of_press(k as u64, r.seed, &r.run.summary),
                     &r.run.trace,
                     &r.run.summary,
                     None,
@@ -224,7 +250,7 @@ impl CampaignOutputs {
         }
         if let Some(log) = self.mcap.as_mut() {
             log.write_press(
-                p.brick,
+                &PressRow::of(&p),
                 &p.trace,
                 &p.summary,
                 self.model.as_ref(),

@@ -93,6 +93,14 @@ pub enum SimError {
         /// What the system said.
         reason: String,
     },
+    /// The live view's WebSocket server could not start.
+    #[error("cannot serve the live view on {addr}: {reason} (pass another --live HOST:PORT)")]
+    Live {
+        /// The address asked for.
+        addr: String,
+        /// Why.
+        reason: String,
+    },
     /// The caller asked a long run to stop (Ctrl-C, a callback).
     #[error("stopped on request")]
     Cancelled,
@@ -128,7 +136,10 @@ impl SimError {
     pub fn is_bad_input(&self) -> bool {
         !matches!(
             self,
-            SimError::Io { .. } | SimError::Output { .. } | SimError::Cancelled
+            SimError::Io { .. }
+                | SimError::Output { .. }
+                | SimError::Live { .. }
+                | SimError::Cancelled
         ) && !matches!(self, SimError::Robot(e) if e.is_convergence_failure())
     }
 }

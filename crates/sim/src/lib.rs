@@ -1,7 +1,8 @@
 //! The bricklaying simulator (Zhou et al. 2025, Sec. 3.4-3.6) as a library: presses on an axis
 //! plant or on the 6-DOF arm with the brick's own mortar and a load cell, campaigns that
-//! reproduce and extend Table 3, the Fig. 9 sweeps, the corner wall of Sec. 3.6, MCAP logs
-//! (feature `mcap`) and PNG plots (feature `plot`). The `trowel` CLI (crate `trowel-cli`) and
+//! reproduce and extend Table 3, the Fig. 9 sweeps, the corner wall of Sec. 3.6, Foxglove logs
+//! (MCAP files, feature `mcap`; a live WebSocket view, feature `live`) and PNG plots (feature
+//! `plot`). The `trowel` CLI (crate `trowel-cli`) and
 //! the Python wheel are thin shells over it.
 //!
 //! A run starts from a [`Scenario`] in the paper's units, converted once by

@@ -4,6 +4,7 @@
 
 use crate::campaign::CampaignPress;
 use crate::plant::PlantMortar;
+use crate::press::PressSummary;
 use serde::Serialize;
 
 /// The physical type of a column.
@@ -169,7 +170,16 @@ press_row! {
 impl PressRow {
     /// The row of campaign press `p`.
     pub fn of(p: &CampaignPress) -> PressRow {
-        let s = &p.summary;
+        let mut row = Self::of_press(p.brick, p.seed, &p.summary);
+        row.reachable = p.reachable;
+        row.reach_low_n = p.reach.map(|r| r.low);
+        row.reach_high_n = p.reach.map(|r| r.high);
+        row
+    }
+
+    /// The row of a press outside a campaign (a single press, a sweep point, a wall brick):
+    /// its reach is what the controller itself reported at activation.
+    pub fn of_press(brick: u64, seed: u64, s: &PressSummary) -> PressRow {
         let (law, m) = match s.mortar {
             PlantMortar::Identified { a, b } => (
                 "identified",
@@ -187,8 +197,8 @@ impl PressRow {
         let names: Vec<&str> = s.faults.iter().map(|f| f.name()).collect();
         let words: Vec<String> = s.faults.iter().map(ToString::to_string).collect();
         PressRow {
-            brick: p.brick,
-            seed: p.seed,
+            brick,
+            seed,
             method: s.method.name().to_string(),
             f_d_n: s.f_d_n,
             thickness_mm: s.thickness_mm,
@@ -203,9 +213,9 @@ impl PressRow {
             f_max_n: s.f_max_n,
             position_error_mm: s.position_error_mm,
             duration_s: s.duration_s,
-            reachable: p.reachable,
-            reach_low_n: p.reach.map(|r| r.low),
-            reach_high_n: p.reach.map(|r| r.high),
+            reachable: s.unreachable.is_none(),
+            reach_low_n: s.unreachable.map(|r| r.0),
+            reach_high_n: s.unreachable.map(|r| r.1),
             completed: s.completed,
             faults: names.join(";"),
             fault_messages: words.join("; "),

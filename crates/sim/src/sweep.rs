@@ -120,6 +120,8 @@ pub struct SweepRun {
     pub point: SweepPoint,
     /// The press, recorded.
     pub run: PressRun,
+    /// The seed of the brick it was pressed on.
+    pub seed: u64,
 }
 
 /// Runs every press of `sweep` on `cfg`'s plant, press `k` on brick `k` of the scenario (its
@@ -136,7 +138,11 @@ pub fn run_sweep(cfg: &SimConfig, sweep: &Sweep) -> Result<Vec<SweepRun>, SimErr
                 ..cfg.brick(k as u64)?
             };
             let run = run_press(cfg, &calibration, sweep.method, point.f_d_n, &brick, true)?;
-            Ok(SweepRun { point: *point, run })
+            Ok(SweepRun {
+                point: *point,
+                run,
+                seed: brick.seed,
+            })
         })
         .collect()
 }

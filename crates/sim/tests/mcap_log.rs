@@ -1,10 +1,12 @@
 //! The MCAP log read back with the `mcap` reader: counts, monotonic log times, a schema on every
-//! channel; and a killed run's `.partial` file whose finished chunks are still readable.
+//! channel (JSON Schema for `trowel.*`, protobuf for `foxglove.*`), the build's metadata record;
+//! and a killed run's `.partial` file whose finished chunks are still readable.
 
 use std::collections::BTreeMap;
 use std::ops::ControlFlow;
 use trowel_sim::log::messages::PressForce;
 use trowel_sim::log::{LogRate, McapLog};
+use trowel_sim::row::PressRow;
 use trowel_sim::{run_campaign, CampaignSpec, Method, Scenario};
 
 fn tmp(name: &str) -> std::path::PathBuf {
@@ -29,7 +31,7 @@ fn a_campaign_log_reads_back_complete() {
     let model = trowel_robot::arm::model_with_brick().unwrap().0;
     for p in &presses {
         log.write_press(
-            p.brick,
+            &PressRow::of(p),
             &p.trace,
             &p.summary,
             Some(&model),
@@ -55,13 +57,16 @@ fn a_campaign_log_reads_back_complete() {
             .schema
             .as_ref()
             .expect("every channel has a schema");
+        *counts.entry(m.channel.topic.clone()).or_default() += 1;
+        if schema.name.starts_with("foxglove.") {
+            assert_eq!(schema.encoding, "protobuf");
+            assert_eq!(m.channel.message_encoding, "protobuf");
+            continue;
+        }
         assert_eq!(schema.encoding, "jsonschema");
         assert_eq!(m.channel.message_encoding, "json");
         let v: serde_json::Value = serde_json::from_slice(&m.data).unwrap();
-        if let Some(b) = v.get("brick") {
-            bricks.insert(b.as_u64().unwrap());
-        }
-        *counts.entry(m.channel.topic.clone()).or_default() += 1;
+        bricks.insert(v["brick"].as_u64().unwrap());
     }
     let ticks: usize = presses.iter().map(|p| p.trace.len()).sum();
     assert_eq!(counts["/press/force"], ticks);

@@ -1,26 +1,33 @@
-//! MCAP logs: chunked, zstd-compressed, JSON messages under JSON Schemas generated from their
-//! types ([`messages`]), so Foxglove opens them as they are. Log time is simulation time; in a
-//! campaign the presses follow each other on one timeline (each starts 0.5 s after the previous
+//! Logs of presses for Foxglove: an MCAP file (chunked, zstd), a live WebSocket view
+//! (feature `live`), or both, written through the official Foxglove SDK. The `trowel.*` topics
+//! are JSON under JSON Schemas generated from their types ([`messages`]); `/tf` and `/scene` are
+//! the SDK's own `foxglove.*` messages in protobuf ([`scene`]). Log time is simulation time; in
+//! a campaign the presses follow each other on one timeline (each starts 0.5 s after the previous
 //! one ended) and every message carries its brick index. The file is written as `NAME.partial`
 //! and renamed when [`McapLog::finish`] succeeds, so a file under its final name is complete; a
 //! killed run leaves the `.partial` file, whose finished chunks stay readable.
 
+#[cfg(feature = "live")]
+mod live;
 pub mod messages;
+pub mod scene;
+
+#[cfg(feature = "live")]
+pub use live::{LiveOptions, LiveView};
 
 use crate::press::{PressSummary, TraceRow};
+use crate::row::PressRow;
 use crate::wall::BrickBuild;
 use crate::SimError;
-use mcap::records::MessageHeader;
-use mcap::{Compression, WriteOptions, Writer};
+use foxglove::{Context, McapCompression, McapWriteOptions, McapWriterHandle, RawChannel, Schema};
 use messages::*;
-use nalgebra::{Rotation3, UnitQuaternion};
 use std::collections::BTreeMap;
 use std::fs::File;
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 use trowel_fpc::Stage;
-use trowel_robot::{forward_kinematics, Data, Model};
-
+use trowel_robot::{Data, Model};
 /// The library string written into every file: crate version and the commit it was built from.
 pub const LIBRARY: &str = concat!(
     "trowel ",
@@ -60,13 +67,65 @@ impl LogRate {
     };
 }
 
-/// An open MCAP log.
-pub struct McapLog {
-    writer: Writer<BufWriter<File>>,
-    channels: BTreeMap<&'static str, u16>,
-    sequence: u32,
+/// The `trowel.*` channels, by topic, and the two `foxglove.*` ones.
+struct Channels {
+    json: BTreeMap<&'static str, Arc<RawChannel>>,
+    tf: foxglove::Channel<foxglove::messages::FrameTransforms>,
+    scene: foxglove::Channel<foxglove::messages::SceneUpdate>,
+}
+
+impl Channels {
+    fn new(ctx: &Arc<Context>) -> Result<Channels, SimError> {
+        let mut json = BTreeMap::new();
+        let mut add = |topic: &'static str, name: &str, schema: Vec<u8>| {
+            let channel = ctx
+                .channel_builder(topic)
+                .message_encoding("json")
+                .schema(Schema::new(name, "jsonschema", schema))
+                .build_raw()
+                .map_err(|e| SimError::output(Path::new(topic), e))?;
+            json.insert(topic, channel);
+            Ok::<(), SimError>(())
+        };
+        add(
+            PressForce::TOPIC,
+            PressForce::SCHEMA,
+            schema_of::<PressForce>(),
+        )?;
+        add(
+            PressState::TOPIC,
+            PressState::SCHEMA,
+            schema_of::<PressState>(),
+        )?;
+        add(
+            JointStates::TOPIC,
+            JointStates::SCHEMA,
+            schema_of::<JointStates>(),
+        )?;
+        add(Event::TOPIC, Event::SCHEMA, schema_of::<Event>())?;
+        add(Summary::TOPIC, Summary::SCHEMA, schema_of::<Summary>())?;
+        Ok(Channels {
+            json,
+            tf: ctx.channel_builder("/tf").build(),
+            scene: ctx.channel_builder("/scene").build(),
+        })
+    }
+}
+
+/// The MCAP file of a log.
+struct McapFile {
+    handle: McapWriterHandle<BufWriter<File>>,
     partial: PathBuf,
     path: PathBuf,
+}
+
+/// An open log: an MCAP file, a live view, or both, fed the same messages.
+pub struct McapLog {
+    ctx: Arc<Context>,
+    channels: Channels,
+    file: Option<McapFile>,
+    #[cfg(feature = "live")]
+    live: Option<LiveView>,
     /// Where the next press starts on the log's timeline, s.
     pub timeline_s: f64,
 }
@@ -78,95 +137,119 @@ pub fn schema_of<T: Channel>() -> Vec<u8> {
     serde_json::to_vec(&schema).unwrap_or_default()
 }
 
+fn nanos(t: f64) -> u64 {
+    (t.max(0.0) * 1e9).round() as u64
+}
+
 impl McapLog {
     /// Creates `path.partial` (so an unwritable path fails before anything runs) and registers
-    /// every channel with its schema.
+    /// every channel with its schema. The build that wrote the file is its `trowel` metadata
+    /// record (the header's library string is the SDK's).
     pub fn create(path: &Path) -> Result<McapLog, SimError> {
-        let partial = SimError::partial_path(path);
-        let file = File::create(&partial).map_err(|e| SimError::output(path, e))?;
-        let options = WriteOptions::new()
-            .compression(Some(Compression::Zstd))
-            .chunk_size(Some(CHUNK_SIZE))
-            .profile("")
-            .library(LIBRARY);
-        let mut writer = options
-            .create(BufWriter::new(file))
-            .map_err(|e| SimError::output(path, e))?;
-        let mut channels = BTreeMap::new();
-        let mut register = |topic: &'static str, name: &str, schema: Vec<u8>| {
-            let schema_id = writer
-                .add_schema(name, "jsonschema", &schema)
-                .map_err(|e| SimError::output(path, e))?;
-            let id = writer
-                .add_channel(schema_id, topic, "json", &BTreeMap::new())
-                .map_err(|e| SimError::output(path, e))?;
-            channels.insert(topic, id);
-            Ok::<(), SimError>(())
+        Self::open(Some(path), None)
+    }
+
+    /// A log into `mcap` (if given) and onto `live` (if given, feature `live`).
+    pub fn open(
+        mcap: Option<&Path>,
+        #[cfg(feature = "live")] live: Option<live::LiveOptions>,
+        #[cfg(not(feature = "live"))] _live: Option<std::convert::Infallible>,
+    ) -> Result<McapLog, SimError> {
+        let ctx = Context::new();
+        let file = match mcap {
+            Some(path) => {
+                let partial = SimError::partial_path(path);
+                let writer = File::create(&partial).map_err(|e| SimError::output(path, e))?;
+                let options = McapWriteOptions::new()
+                    .compression(Some(McapCompression::Zstd))
+                    .chunk_size(Some(CHUNK_SIZE))
+                    .profile("");
+                let handle = ctx
+                    .mcap_writer_with_options(options)
+                    .create(BufWriter::new(writer))
+                    .map_err(|e| SimError::output(path, e))?;
+                let build = BTreeMap::from([
+                    ("library".to_string(), LIBRARY.to_string()),
+                    ("version".to_string(), env!("CARGO_PKG_VERSION").to_string()),
+                    ("commit".to_string(), env!("TROWEL_GIT_HASH").to_string()),
+                ]);
+                handle
+                    .write_metadata("trowel", build)
+                    .map_err(|e| SimError::output(path, e))?;
+                Some(McapFile {
+                    handle,
+                    partial,
+                    path: path.to_path_buf(),
+                })
+            }
+            None => None,
         };
-        register(
-            PressForce::TOPIC,
-            PressForce::SCHEMA,
-            schema_of::<PressForce>(),
-        )?;
-        register(
-            PressState::TOPIC,
-            PressState::SCHEMA,
-            schema_of::<PressState>(),
-        )?;
-        register(
-            JointStates::TOPIC,
-            JointStates::SCHEMA,
-            schema_of::<JointStates>(),
-        )?;
-        register(
-            FrameTransforms::TOPIC,
-            FrameTransforms::SCHEMA,
-            schema_of::<FrameTransforms>(),
-        )?;
-        register(
-            SceneUpdate::TOPIC,
-            SceneUpdate::SCHEMA,
-            schema_of::<SceneUpdate>(),
-        )?;
-        register(Event::TOPIC, Event::SCHEMA, schema_of::<Event>())?;
-        register(Summary::TOPIC, Summary::SCHEMA, schema_of::<Summary>())?;
+        #[cfg(feature = "live")]
+        let live = live.map(|o| LiveView::start(&ctx, o)).transpose()?;
+        let channels = Channels::new(&ctx)?;
         Ok(McapLog {
-            writer,
+            ctx,
             channels,
-            sequence: 0,
-            partial,
-            path: path.to_path_buf(),
+            file,
+            #[cfg(feature = "live")]
+            live,
             timeline_s: 0.0,
         })
     }
 
-    /// Writes one message on its channel at simulation time `t` (s).
+    /// The live view, when one streams.
+    #[cfg(feature = "live")]
+    pub fn live(&self) -> Option<&LiveView> {
+        self.live.as_ref()
+    }
+
+    /// Holds a live view to simulation time `t` (s) before a message stamped `t` goes out.
+    fn pace(&mut self, _t: f64) {
+        #[cfg(feature = "live")]
+        if let Some(live) = self.live.as_mut() {
+            live.pace(_t);
+        }
+    }
+
+    /// Writes one `trowel.*` message on its channel at simulation time `t` (s).
     pub fn write<T: Channel>(&mut self, t: f64, message: &T) -> Result<(), SimError> {
-        let id = self.channels[T::TOPIC];
-        let data = serde_json::to_vec(message).map_err(|e| SimError::output(&self.path, e))?;
-        let time = (t.max(0.0) * 1e9).round() as u64;
-        self.sequence += 1;
-        let header = MessageHeader {
-            channel_id: id,
-            sequence: self.sequence,
-            log_time: time,
-            publish_time: time,
-        };
-        self.writer
-            .write_to_known_channel(&header, &data)
-            .map_err(|e| SimError::output(&self.path, e))
+        self.pace(t);
+        let data = serde_json::to_vec(message).map_err(|e| SimError::output(self.name(), e))?;
+        self.channels.json[T::TOPIC]
+            .log_with_meta(&data, foxglove::PartialMetadata::with_log_time(nanos(t)));
+        Ok(())
+    }
+
+    /// Writes the arm's link transforms (`/tf`) at `t`.
+    pub fn write_tf(&mut self, t: f64, tf: &foxglove::messages::FrameTransforms) {
+        self.pace(t);
+        self.channels.tf.log_with_time(tf, nanos(t));
+    }
+
+    /// Writes a scene update (`/scene`) at `t`.
+    pub fn write_scene(&mut self, t: f64, scene: &foxglove::messages::SceneUpdate) {
+        self.pace(t);
+        self.channels.scene.log_with_time(scene, nanos(t));
+    }
+
+    fn name(&self) -> &Path {
+        self.file
+            .as_ref()
+            .map_or(Path::new("the live view"), |f| f.path.as_path())
     }
 
     /// Writes a press on the timeline after the previous one: force and state, joints, /tf and
-    /// /scene at `rate`, every stage change, faults, the unreachable report and the summary.
+    /// /scene at `rate`, every stage change, faults, the unreachable report, and its row of the
+    /// per-press table on `/summary`.
     pub fn write_press(
         &mut self,
-        brick: u64,
+        row: &PressRow,
         trace: &[TraceRow],
         summary: &PressSummary,
         model: Option<&Model>,
         rate: LogRate,
     ) -> Result<(), SimError> {
+        let brick = row.brick;
         let (force_every, frames_every) = (rate.force_every.max(1), rate.frames_every.max(1));
         let t0 = self.timeline_s;
         let mut data = model.map(Data::new);
@@ -174,18 +257,18 @@ impl McapLog {
             m.joints.iter().map(|j| j.name.clone()).collect()
         });
         let mut last_stage: Option<Stage> = None;
-        for (k, row) in trace.iter().enumerate() {
-            let t = t0 + row.t;
-            if last_stage != Some(row.stage) {
+        for (k, tick) in trace.iter().enumerate() {
+            let t = t0 + tick.t;
+            if last_stage != Some(tick.stage) {
                 self.write(
                     t,
                     &Event {
                         brick,
                         kind: EventKind::Stage,
-                        detail: row.stage.name().into(),
+                        detail: tick.stage.name().into(),
                     },
                 )?;
-                last_stage = Some(row.stage);
+                last_stage = Some(tick.stage);
             }
             if k % force_every != 0 {
                 continue;
@@ -194,9 +277,9 @@ impl McapLog {
                 t,
                 &PressForce {
                     brick,
-                    measured_n: Some(row.f_measured).filter(|f| f.is_finite()),
-                    true_n: row.f_true,
-                    estimated_n: row.f_hat.filter(|f| f.is_finite()),
+                    measured_n: Some(tick.f_measured).filter(|f| f.is_finite()),
+                    true_n: tick.f_true,
+                    estimated_n: tick.f_hat.filter(|f| f.is_finite()),
                     desired_n: summary.f_d_n,
                 },
             )?;
@@ -204,18 +287,19 @@ impl McapLog {
                 t,
                 &PressState {
                     brick,
-                    x_mm: row.x * 1e3,
-                    v_mm_s: row.v * 1e3,
-                    x_ref_mm: row.x_ref * 1e3,
-                    v_ref_mm_s: row.v_ref * 1e3,
-                    a_ref_mm_s2: row.a_ref * 1e3,
-                    stage: row.stage,
+                    x_mm: tick.x * 1e3,
+                    v_mm_s: tick.v * 1e3,
+                    x_ref_mm: tick.x_ref * 1e3,
+                    v_ref_mm_s: tick.v_ref * 1e3,
+                    a_ref_mm_s2: tick.a_ref * 1e3,
+                    stage: tick.stage,
                 },
             )?;
             if k % frames_every == 0 {
-                self.write(t, &press_scene(t, brick, row, summary.thickness_mm * 1e-3))?;
+                let scene = scene::press_scene(t, brick, tick, summary.thickness_mm * 1e-3);
+                self.write_scene(t, &scene);
                 if let (Some(model), Some(data), Some(q), Some(qd)) =
-                    (model, data.as_mut(), &row.q, &row.qd)
+                    (model, data.as_mut(), &tick.q, &tick.qd)
                 {
                     self.write(
                         t,
@@ -226,7 +310,8 @@ impl McapLog {
                             velocity: qd.clone(),
                         },
                     )?;
-                    self.write(t, &transforms(model, data, q, t)?)?;
+                    let tf = scene::transforms(model, data, q, t)?;
+                    self.write_tf(t, &tf);
                 }
             }
         }
@@ -251,13 +336,7 @@ impl McapLog {
                 },
             )?;
         }
-        self.write(
-            end,
-            &Summary {
-                brick,
-                press: summary.clone(),
-            },
-        )?;
+        self.write(end, row)?;
         self.timeline_s = end + PRESS_SPACING_S;
         Ok(())
     }
@@ -282,199 +361,48 @@ impl McapLog {
             for k in 0..=steps {
                 let t = (k as f64 / MOVE_RATE_HZ).min(path.duration());
                 path.sample(t, &mut q, &mut qd, &mut qdd);
-                self.write(t0 + t, &transforms(model, &mut data, &q, t0 + t)?)?;
+                let tf = scene::transforms(model, &mut data, &q, t0 + t)?;
+                self.write_tf(t0 + t, &tf);
             }
             self.timeline_s = t0 + path.duration();
         }
         let r = &build.result;
-        self.write_press(
-            r.index as u64,
-            &build.trace,
-            &r.press,
-            Some(model),
-            LogRate::CAMPAIGN,
-        )?;
+        let row = PressRow::of_press(r.index as u64, build.seed, &r.press);
+        self.write_press(&row, &build.trace, &r.press, Some(model), LogRate::CAMPAIGN)?;
         let t = self.timeline_s;
-        let entities = laid
-            .iter()
-            .map(|b| {
-                let (s, c) = (0.5 * b.design.yaw).sin_cos();
-                let mut e = cube(
-                    &format!("wall/{}", b.index),
-                    t,
-                    b.actual,
-                    size,
-                    [0.85, 0.35, 0.25, 0.95],
-                );
-                e.cubes[0].pose.orientation = Quaternion {
-                    x: 0.0,
-                    y: 0.0,
-                    z: s,
-                    w: c,
-                };
-                e.metadata.push(KeyValuePair {
-                    key: "brick".into(),
-                    value: b.index.to_string(),
-                });
-                e
-            })
-            .collect();
-        self.write(
-            t,
-            &SceneUpdate {
-                deletions: Vec::new(),
-                entities,
-            },
-        )
+        self.write_scene(t, &scene::wall_scene(t, laid, size));
+        Ok(())
     }
 
     /// Closes the current chunk and writes it out, so a reader of the `.partial` file finds
-    /// every message written so far even if the process is killed next.
+    /// every message written so far even if the process is killed next. The SDK reports a
+    /// failed write of a chunk only here (and at [`McapLog::finish`]), so a long run calls it
+    /// after every press.
     pub fn flush(&mut self) -> Result<(), SimError> {
-        self.writer
-            .flush()
-            .map_err(|e| SimError::output(&self.path, e))
+        match &self.file {
+            Some(f) => f.handle.flush().map_err(|e| SimError::output(&f.path, e)),
+            None => Ok(()),
+        }
     }
 
-    /// Finishes the file (summary and index records), flushes it and gives it its final name.
-    pub fn finish(mut self) -> Result<PathBuf, SimError> {
-        self.writer
-            .finish()
-            .map_err(|e| SimError::output(&self.path, e))?;
-        let inner = self.writer.into_inner();
-        inner
-            .into_inner()
-            .map_err(|e| SimError::output(&self.path, e.error()))?
+    /// Finishes the file (summary and index records), flushes it and gives it its final name;
+    /// stops the live view. Returns the file's path (`None` for a live view alone).
+    pub fn finish(self) -> Result<Option<PathBuf>, SimError> {
+        #[cfg(feature = "live")]
+        if let Some(live) = self.live {
+            live.stop();
+        }
+        drop(self.channels);
+        drop(self.ctx);
+        let Some(f) = self.file else {
+            return Ok(None);
+        };
+        let out = f.handle.close().map_err(|e| SimError::output(&f.path, e))?;
+        out.into_inner()
+            .map_err(|e| SimError::output(&f.path, e.error()))?
             .sync_all()
-            .map_err(|e| SimError::output(&self.path, e))?;
-        std::fs::rename(&self.partial, &self.path).map_err(|e| SimError::output(&self.path, e))?;
-        Ok(self.path)
+            .map_err(|e| SimError::output(&f.path, e))?;
+        std::fs::rename(&f.partial, &f.path).map_err(|e| SimError::output(&f.path, e))?;
+        Ok(Some(f.path))
     }
-}
-
-fn cube(id: &str, t: f64, pos: [f64; 3], size: [f64; 3], rgba: [f64; 4]) -> SceneEntity {
-    SceneEntity {
-        timestamp: Time::from_secs(t),
-        frame_id: "world".into(),
-        id: id.into(),
-        lifetime: Time::from_secs(0.0),
-        frame_locked: false,
-        metadata: Vec::new(),
-        arrows: Vec::new(),
-        spheres: Vec::new(),
-        cylinders: Vec::new(),
-        lines: Vec::new(),
-        triangles: Vec::new(),
-        texts: Vec::new(),
-        models: Vec::new(),
-        cubes: vec![CubePrimitive {
-            pose: Pose {
-                position: Vector3 {
-                    x: pos[0],
-                    y: pos[1],
-                    z: pos[2],
-                },
-                orientation: Quaternion {
-                    x: 0.0,
-                    y: 0.0,
-                    z: 0.0,
-                    w: 1.0,
-                },
-            },
-            size: Vector3 {
-                x: size[0],
-                y: size[1],
-                z: size[2],
-            },
-            color: Color {
-                r: rgba[0],
-                g: rgba[1],
-                b: rgba[2],
-                a: rgba[3],
-            },
-        }],
-    }
-}
-
-/// The brick above the lower brick with the mortar between them, in a world frame whose z is the
-/// height above the lower brick's top face.
-fn press_scene(t: f64, brick: u64, row: &TraceRow, thickness: f64) -> SceneUpdate {
-    let b = trowel_robot::arm::Brick::paper();
-    let size = [b.size.x, b.size.y, b.size.z];
-    let gap_at_target = 0.0005_f64.min(thickness);
-    let bottom = gap_at_target - row.x;
-    let mortar_top = (thickness.min(bottom)).max(0.0);
-    let tag = |mut e: SceneEntity| {
-        e.metadata.push(KeyValuePair {
-            key: "brick".into(),
-            value: brick.to_string(),
-        });
-        e
-    };
-    SceneUpdate {
-        deletions: Vec::new(),
-        entities: vec![
-            tag(cube(
-                &format!("brick/{brick}"),
-                t,
-                [0.0, 0.0, bottom + b.size.z / 2.0],
-                size,
-                [0.8, 0.3, 0.2, 0.9],
-            )),
-            tag(cube(
-                &format!("mortar/{brick}"),
-                t,
-                [0.0, 0.0, mortar_top / 2.0],
-                [b.size.x, b.size.y, mortar_top.max(1e-5)],
-                [0.6, 0.6, 0.6, 0.7],
-            )),
-            cube(
-                "lower_brick",
-                t,
-                [0.0, 0.0, -b.size.z / 2.0],
-                size,
-                [0.7, 0.35, 0.25, 1.0],
-            ),
-        ],
-    }
-}
-
-fn transforms(
-    model: &Model,
-    data: &mut Data,
-    q: &[f64],
-    t: f64,
-) -> Result<FrameTransforms, SimError> {
-    forward_kinematics(model, data, q)?;
-    let transforms = model
-        .joints
-        .iter()
-        .enumerate()
-        .map(|(i, j)| {
-            let parent = match j.parent {
-                Some(p) => model.joints[p].link.clone(),
-                None => model.frames[0].name.clone(),
-            };
-            let x = &data.kinematics.li_m_i[i];
-            let uq =
-                UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(x.rotation));
-            FrameTransform {
-                timestamp: Time::from_secs(t),
-                parent_frame_id: parent,
-                child_frame_id: j.link.clone(),
-                translation: Vector3 {
-                    x: x.translation.x,
-                    y: x.translation.y,
-                    z: x.translation.z,
-                },
-                rotation: Quaternion {
-                    x: uq.i,
-                    y: uq.j,
-                    z: uq.k,
-                    w: uq.w,
-                },
-            }
-        })
-        .collect();
-    Ok(FrameTransforms { transforms })
 }

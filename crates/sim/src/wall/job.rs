@@ -105,6 +105,8 @@ pub struct BrickBuild {
     pub moves: BrickMoves,
     /// Its press's time series.
     pub trace: Vec<TraceRow>,
+    /// The brick's own seed (its mortar, sensor noise, placement and planner streams).
+    pub seed: u64,
 }
 
 /// A built wall.
@@ -266,6 +268,7 @@ pub fn build_wall(
             },
             moves,
             trace: run.trace,
+            seed: spec.seed,
         });
         q = q_above.clone();
     }
