@@ -2,7 +2,7 @@
 # Every check CI runs, in one command: ./scripts/test.sh
 # fmt, clippy, the whole test suite (Rust and Python), 10^5 hostile-input property cases, the
 # thumbv7em build of the no_std core, the sdp feature, the benchmark compile, and the Python
-# wheel with its tests against Pinocchio, JSON Schema and stubtest.
+# wheel with its tests against Pinocchio, Foxglove's published messages, JSON Schema and stubtest.
 #
 # One optimised profile (`ci`) builds every artifact: tests, property tests, benchmarks, the
 # CLI and the wheel share its dependency builds, so nothing is compiled twice.
@@ -86,14 +86,14 @@ VENV="$PWD/target/venv"
 "$VENV/bin/python" -m pip install -q maturin pytest hypothesis numpy matplotlib mypy jsonschema \
   mcap mcap-protobuf-support foxglove-schemas-protobuf protobuf websockets \
   pin example-robot-data dask distributed pyarrow pandas
-# The wheel builds with cargo; sharing the workspace target directory reuses the ci build.
-CARGO_TARGET_DIR="$PWD/target" MATURIN_PEP517_ARGS="--profile ci" "$VENV/bin/python" -m pip install -q --force-reinstall --no-deps ./bindings/python
+# One wheel, built with the opt-in `sdp` feature (physically consistent identification through
+# OpenBLAS), for every Python check: the default wheel differs from it only by that feature, whose
+# absence is tested in Rust (trowel-robot without `sdp`), and a second wheel would compile the
+# simulator once more. The wheel builds with cargo; sharing the workspace target directory
+# reuses the ci build of the robot crate with `sdp` from the step above.
+CARGO_TARGET_DIR="$PWD/target" MATURIN_PEP517_ARGS="--profile ci --features sdp" "$VENV/bin/python" -m pip install -q --force-reinstall --no-deps ./bindings/python
 (cd bindings/python && TROWEL_BIN="$PWD/../../target/ci/trowel" "$VENV/bin/python" -m pytest -q tests)
 "$VENV/bin/python" -m pytest -q --doctest-modules --pyargs trowel
-(cd target && "$VENV/bin/python" -m mypy.stubtest trowel._trowel)
-# The opt-in sdp build of the wheel: physically consistent identification through OpenBLAS.
-CARGO_TARGET_DIR="$PWD/target" MATURIN_PEP517_ARGS="--profile ci --features sdp" "$VENV/bin/python" -m pip install -q --force-reinstall --no-deps ./bindings/python
-(cd bindings/python && "$VENV/bin/python" -m pytest -q tests/test_api.py -k "identification or stub or pickles")
 (cd target && "$VENV/bin/python" -m mypy.stubtest trowel._trowel)
 
 printf '\nall checks passed in %ss\n' "$SECONDS"
