@@ -36,9 +36,11 @@ def main() -> None:
         except ImportError as e:
             print(f"(no plot: {e})")
     res = trowel.campaign(runs=args.runs, progress=True)
-    lines += ["", "| method | F_d (N) | mean F_max (N) | std F_max (N) | mean relative error (%) | max position error (mm) |", "|---|---|---|---|---|---|"]
+    lines += ["", "Every brick counted; bias = |mean - F_d| / F_d, Table 3's metric.", "",
+              "| method | F_d (N) | mean F_max (N) | std F_max (N) | bias (%) | unreach | max position error (mm) |",
+              "|---|---|---|---|---|---|---|"]
     for c in res["cells"]:
-        lines.append(f"| {c['method']} | {c['f_d_n']:.1f} | {c['f_max_mean_n']:.4f} | {c['f_max_std_n']:.4f} | {c['rel_error_mean_pct']:.3f} | {c['position_error_max_mm']:.5f} |")
+        lines.append(f"| {c['method']} | {c['f_d_n']:.1f} | {c['f_max_mean_n']:.4f} | {c['f_max_std_n']:.4f} | {c['bias_pct']:.3f} | {c['unreach']} | {c['position_error_max_mm']:.5f} |")
     table = "\n".join(lines)
     (out / "reproduction.md").write_text(table + "\n")
     print(table)

@@ -1,6 +1,6 @@
 """A robustness study on a Dask cluster: a mortar-mismatch x mean-thickness grid on the realistic
 scenario, for the paper's feedback controller and the adaptive one, drawn as heatmaps of the
-mean relative error and the peak-force spread.
+mean absolute error and the peak-force spread.
 
     python robustness_sweep.py [--runs 20] [--force-n 8] [--plant arm|axis] [--scheduler tcp://HOST:8786] [--out DIR]
 
@@ -42,18 +42,18 @@ def main() -> None:
     results = td.sweep(grid, methods=METHODS, forces=[args.force_n], runs=args.runs, client=client,
                        config="realistic", plant=args.plant)
     shape = (len(MISMATCH), len(THICKNESS_MM))
-    maps = {(m, k): np.full(shape, np.nan) for m in METHODS for k in ("rel_error_mean_pct", "f_max_std_n")}
-    print("mismatch_%  thickness_mm  method      rel_err_%  F_max_std_N  unreach")
+    maps = {(m, k): np.full(shape, np.nan) for m in METHODS for k in ("mae_pct", "f_max_std_n")}
+    print("mismatch_%  thickness_mm  method      mae_%      F_max_std_N  unreach")
     for n, (point, result) in enumerate(zip(grid, results)):
         i, j = divmod(n, len(THICKNESS_MM))
         for cell in result["cells"]:
-            for k in ("rel_error_mean_pct", "f_max_std_n"):
+            for k in ("mae_pct", "f_max_std_n"):
                 maps[(cell["method"], k)][i, j] = cell[k]
             print(f"{100 * point['mortar_mismatch']:10.0f}  {point['thickness_mean_mm']:12.2f}  {cell['method']:<10} "
-                  f"{cell['rel_error_mean_pct']:9.3f}  {cell['f_max_std_n']:11.4f}  {cell['unreachable']:7d}")
+                  f"{cell['mae_pct']:9.3f}  {cell['f_max_std_n']:11.4f}  {cell['unreach']:7d}")
     fig, axes = plt.subplots(2, len(METHODS), figsize=(5 * len(METHODS), 8), constrained_layout=True)
     for col, method in enumerate(METHODS):
-        for row, (k, label) in enumerate((("rel_error_mean_pct", "mean relative error [%]"),
+        for row, (k, label) in enumerate((("mae_pct", "mean absolute error [%]"),
                                           ("f_max_std_n", "F_max standard deviation [N]"))):
             ax = axes[row][col]
             # One colour scale per row, so the two controllers compare at a glance.
@@ -65,7 +65,7 @@ def main() -> None:
             ax.set_ylabel("mortar mismatch [%]")
             ax.set_title(f"{method}: {label}")
             for (y, x), v in np.ndenumerate(maps[(method, k)]):
-                ax.text(x, y, f"{v:.2f}" if k == "rel_error_mean_pct" else f"{v:.3f}", ha="center", va="center",
+                ax.text(x, y, f"{v:.2f}" if k == "mae_pct" else f"{v:.3f}", ha="center", va="center",
                         color="white", fontsize=8)
             fig.colorbar(im, ax=ax)
     fig.suptitle(f"realistic scenario, {args.plant} plant, F_d = {args.force_n} N, {args.runs} bricks per point")

@@ -8,6 +8,7 @@ mod campaign;
 mod convert;
 mod errors;
 mod mortar;
+mod plant_fit;
 mod press;
 mod robot;
 
@@ -35,6 +36,8 @@ fn _trowel(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(campaign::campaign_chunk, m)?)?;
     m.add_function(wrap_pyfunction!(campaign::campaign_result, m)?)?;
     m.add_function(wrap_pyfunction!(campaign::press_rows, m)?)?;
+    m.add_function(wrap_pyfunction!(plant_fit::calibrate, m)?)?;
+    m.add_function(wrap_pyfunction!(plant_fit::bond_strength, m)?)?;
     let schemas = pyo3::types::PyDict::new(py);
     for (name, schema) in trowel_sim::schema::json_schemas() {
         schemas.set_item(name, convert::to_py(py, &schema)?)?;
@@ -45,6 +48,7 @@ fn _trowel(m: &Bound<'_, PyModule>) -> PyResult<()> {
         convert::to_py(py, &trowel_sim::row::PressRow::COLUMNS)?,
     )?;
     m.add_class::<robot::Robot>()?;
+    m.add("IDENTIFY_DEFAULTS", robot::identify_defaults(py)?)?;
     m.add("PAPER", press::paper(py)?)?;
     let main_job = convert::to_py(py, &trowel_sim::CampaignSpec::paper())?;
     main_job.set_item("scenario", trowel_sim::scenario::MAIN_JOB_SCENARIO)?;

@@ -404,3 +404,15 @@ impl Robot {
         )
     }
 }
+
+/// `IdentifySettings::default()` as the keywords of `Robot.identify`: the signature repeats
+/// them as literals (stubtest reads literals), and a test holds the two equal.
+pub fn identify_defaults(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
+    let d = IdentifySettings::default();
+    let out = PyDict::new(py);
+    out.set_item("method", d.method.name())?;
+    out.set_item("seed", d.seed)?;
+    out.set_item("prior", d.prior.map(|p| p.as_slice().to_vec()))?;
+    out.set_item("weight", d.weight)?;
+    Ok(out)
+}

@@ -306,15 +306,49 @@ def test_a_progress_callbacks_exception_and_ctrl_c_stop_a_campaign():
 
 def test_campaign_returns_the_table_and_reports_progress():
     seen = []
-    # The realistic scenario (the default): the adaptive regulator's bound of issue 10 is 0.5 %.
     res = trowel.campaign(["adaptive", "constant"], [8.0], runs=4, progress=lambda d, t: seen.append((d, t)), plant="axis")
     assert res["scenario"] == "realistic"
     cells = {c["method"]: c for c in res["cells"]}
-    # A spread needs two counted presses, or the comparison below holds against 0.
-    assert cells["adaptive"]["runs"] - cells["adaptive"]["unreachable"] >= 2
-    assert cells["adaptive"]["rel_error_mean_pct"] < 0.5
-    assert cells["constant"]["f_max_std_n"] > 3 * cells["adaptive"]["f_max_std_n"]
+    # Every brick counts: each cell's statistics are numpy's over all of its presses.
+    for method, cell in cells.items():
+        f = np.array([p["summary"]["f_max_n"] for p in res["presses"] if p["summary"]["method"] == method])
+        assert cell["runs"] == len(f) == 4
+        assert cell["f_max_mean_n"] == pytest.approx(f.mean(), rel=1e-12)
+        assert cell["f_max_std_n"] == pytest.approx(f.std(ddof=1), rel=1e-9)
+        assert cell["bias_pct"] == pytest.approx(abs(f.mean() - 8.0) / 8.0 * 100, rel=1e-9, abs=1e-12)
+        assert cell["mae_pct"] == pytest.approx(np.abs(f - 8.0).mean() / 8.0 * 100, rel=1e-9)
+        assert cell["unreach"] == sum(p["summary"]["unreachable"] is not None for p in res["presses"]
+                                      if p["summary"]["method"] == method)
+    # Aiming at F_d beats ignoring it: the regulator errs less than the constant press.
+    assert cells["adaptive"]["mae_pct"] < cells["constant"]["mae_pct"]
     assert seen[-1] == (8, 8) and len(res["presses"]) == 8
+
+
+def test_bond_strength_is_the_papers_anchor_and_grows_with_force():
+    # Sec. 3.5: 0.124 MPa at the 1 mm/s presses' 8.1333 N; a positive correlation (Fig. 15).
+    at_ref = trowel.bond_strength(8.1333, 0.0)
+    assert at_ref["tau_s_mean_mpa"] == pytest.approx(0.124)
+    assert trowel.bond_strength(9.0, 0.0)["tau_s_mean_mpa"] > at_ref["tau_s_mean_mpa"]
+    # A spread adds to the scatter in quadrature: k² σ_F² + σ_ε².
+    m = at_ref["model"]
+    wide = trowel.bond_strength(8.1333, 1.5)["tau_s_std_mpa"]
+    assert wide == pytest.approx(np.hypot(m["slope_mpa_per_n"] * 1.5, m["scatter_mpa"]), rel=1e-12)
+
+
+def test_calibrate_recovers_a_thickness_from_cells():
+    # Cells measured on a known plant (mean thickness 2.8 mm) with another seed; the fit starts
+    # at 2.5 mm and must land within three of its standard errors.
+    truth = dict(config="paper_experiment", plant="axis", thickness_distribution="normal", thickness_min_mm=1.5,
+                 thickness_max_mm=4.2, thickness_std_mm=0.3)
+    measured = trowel.campaign(["constant", "feedforward"], [8.0], runs=30, seed=99, thickness_mean_mm=2.8, **truth)
+    cells = [dict(method=c["method"], f_d_n=c["f_d_n"], mean_n=c["f_max_mean_n"], std_n=c["f_max_std_n"], n=30)
+             for c in measured["cells"]]
+    report = trowel.calibrate(cells, ["thickness.mean_mm"], runs=30, thickness_mean_mm=2.5, **truth)
+    (key,) = report["keys"]
+    assert abs(key["value"] - 2.8) <= 3 * key["se"] and key["se"] < 0.1
+    assert "thickness" in report["scenario_toml"] and len(report["residuals"]) == 4
+    with pytest.raises(trowel.TrowelError, match="thicc"):
+        trowel.calibrate(cells, ["thickness.thicc_mm"], **truth)
 
 
 def test_identification_methods_are_the_rust_names():

@@ -63,3 +63,28 @@ def test_robustness_sweep_covers_its_grid(tmp_path):
     assert len(rows) == 32
     assert {r[2] for r in rows} == {"feedback", "adaptive"}
     assert all(0 <= int(r[5]) <= 2 for r in rows)  # out-of-reach bricks, of the two pressed
+
+
+def test_the_readme_robustness_figures():
+    # The README's figures of `robustness_sweep.py --runs 12 --plant axis`, recomputed with local
+    # campaigns (a distributed campaign is the local one bit for bit, test_distributed.py).
+    import trowel
+
+    mae = {"feedback": [], "adaptive": []}
+    std = {"feedback": [], "adaptive": []}
+    for m in (0.0, 0.1, 0.2, 0.3):
+        for t in (2.5, 2.75, 3.0, 3.25):
+            res = trowel.campaign(["feedback", "adaptive"], [8.0], runs=12, config="realistic", plant="axis",
+                                  mortar_mismatch=m, thickness_mean_mm=t)
+            cells = {c["method"]: c for c in res["cells"]}
+            for k in mae:
+                mae[k].append(cells[k]["mae_pct"])
+                std[k].append(cells[k]["f_max_std_n"])
+            assert cells["adaptive"]["mae_pct"] < cells["feedback"]["mae_pct"], (m, t)
+            if t == 2.5:
+                assert cells["adaptive"]["unreach"] == 4, (m, t)
+    # "3.0-11.0 % and 0.22-0.86 N; ... 0.5-6.4 % and 0.09-0.90 N", to the last digit given.
+    assert round(min(mae["feedback"]), 1) == 3.0 and round(max(mae["feedback"]), 1) == 11.0
+    assert round(min(std["feedback"]), 2) == 0.22 and round(max(std["feedback"]), 2) == 0.86
+    assert round(min(mae["adaptive"]), 1) == 0.5 and round(max(mae["adaptive"]), 1) == 6.4
+    assert round(min(std["adaptive"]), 2) == 0.09 and round(max(std["adaptive"]), 2) == 0.90

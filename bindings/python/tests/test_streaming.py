@@ -37,7 +37,8 @@ def test_a_huge_campaign_stays_in_constant_memory_and_ends_partial(trowel_cli, t
     for cell in report["cells"]:
         assert cell["runs"] == report["bricks_done"]
     # The constant-memory statistics against exact ones: the same bricks again, every press kept
-    # in a table, and numpy's mean, standard deviation and quantiles of the presses that count.
+    # in a table, and numpy's mean, standard deviation, bias, mean absolute error and quantiles of
+    # every press.
     import numpy as np
     import pyarrow.parquet as pq
 
@@ -47,10 +48,14 @@ def test_a_huge_campaign_stays_in_constant_memory_and_ends_partial(trowel_cli, t
                            capture_output=True, text=True, check=True, timeout=300)
     rows = pq.read_table(table).to_pandas()
     for cell in json.loads(again.stdout)["cells"]:
-        mine = rows[(rows.method == cell["method"]) & (rows.f_d_n == cell["f_d_n"]) & rows.reachable & (rows.faults == "")]
+        mine = rows[(rows.method == cell["method"]) & (rows.f_d_n == cell["f_d_n"])]
         f = mine.f_max_n.to_numpy()
-        assert len(f) == cell["runs"] - cell["unreachable"] - cell["faults"] and len(f) > 10, cell
+        assert len(f) == cell["runs"] == n, cell
+        assert cell["unreach"] == mine.unreach.sum() and cell["faults"] == (mine.faults != "").sum()
         assert np.isclose(cell["f_max_mean_n"], f.mean(), rtol=1e-12)
+        f_d = cell["f_d_n"]
+        assert np.isclose(cell["bias_pct"], abs(f.mean() - f_d) / f_d * 100, rtol=1e-9, atol=1e-12)
+        assert np.isclose(cell["mae_pct"], np.mean(np.abs(f - f_d)) / f_d * 100, rtol=1e-9)
         assert np.isclose(cell["f_max_std_n"], f.std(ddof=1), rtol=1e-9)
         for q, key in ((0.5, "f_max_p50_n"), (0.95, "f_max_p95_n"), (0.99, "f_max_p99_n")):
             # The sketch's stated accuracy: within 0.5 % of the value (between order statistics).

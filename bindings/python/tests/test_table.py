@@ -21,10 +21,14 @@ def test_the_cli_parquet_and_the_python_table_agree(trowel_cli, tmp_path):
     table = presses_table(trowel.campaign(**ARGS))
     key = [("method", "ascending"), ("f_d_n", "ascending"), ("brick", "ascending")]
     assert from_cli.sort_by(key).equals(table.sort_by(key), check_metadata=False)
-    # Out-of-reach bricks are rows too, marked, with their reach.
+    # Out-of-reach bricks are rows too, marked by what the controller reported, with its range;
+    # the oracle's reach is a separate diagnostic, and the two agree on which side F_d lies.
     rows = table.to_pylist()
-    out = [r for r in rows if not r["reachable"]]
-    assert out and all(r["method"] == "feedback" and r["reach_low_n"] is not None for r in out)
+    out = [r for r in rows if r["unreach"]]
+    assert out and all(r["method"] == "feedback" and r["unreach_low_n"] < r["unreach_high_n"] for r in out)
+    for r in out:
+        assert not (r["unreach_low_n"] <= r["f_d_n"] <= r["unreach_high_n"])
+    assert all(r["oracle_reach_low_n"] is not None for r in rows if r["method"] == "feedback")
     assert all(r["mortar_law"] == "relaxing" and r["mortar_tau_s"] == 5.0 for r in rows)
 
 
@@ -33,4 +37,4 @@ def test_the_pandas_frame_has_the_same_rows():
     frame = presses_table(result, kind="pandas")
     assert list(frame.columns) == [c for c, _ in COLUMNS]
     assert list(frame["brick"]) == [0, 1, 2]
-    assert frame["reach_low_n"].isna().all()
+    assert frame["oracle_reach_low_n"].isna().all() and not frame["unreach"].any()

@@ -10,7 +10,10 @@ import trowel
 from trowel import _trowel, types
 
 #: Keys the Python layer adds on top of the Rust shape, with the reason.
-ADDED_IN_PYTHON = {"CampaignResult": {"scenario"}}  # the scenario name the campaign ran on
+ADDED_IN_PYTHON = {
+    "CampaignResult": {"scenario"},  # the scenario name the campaign ran on
+    "FitReport": {"scenario_toml"},  # the fitted scenario, written by the binding
+}
 
 
 def _resolve(schema, root):
@@ -112,3 +115,13 @@ def test_the_table_columns_are_the_rust_row():
     result = trowel.campaign(methods=["feedback"], forces=[8.0], runs=1, plant="axis")
     (row,) = _trowel.press_rows(result["presses"])
     assert list(row) == [c for c, _ in COLUMNS]
+
+
+def test_identify_defaults_are_the_rust_ones():
+    # Robot.identify's keyword defaults are literals (stubtest reads literals); Rust's
+    # IdentifySettings::default() is the one definition they must equal.
+    import inspect
+
+    params = inspect.signature(_trowel.Robot.identify).parameters
+    for key, value in _trowel.IDENTIFY_DEFAULTS.items():
+        assert params[key].default == value, (key, params[key].default, value)

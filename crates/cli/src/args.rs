@@ -43,6 +43,9 @@ pub enum Command {
     /// Build a wall (Sec. 3.6): pick, dip, plan, press, release for every brick of a layout.
     #[command(allow_negative_numbers = true)]
     Wall(WallArgs),
+    /// Fit scenario keys so simulated presses match measured ones (`trowel calibrate`).
+    #[command(allow_negative_numbers = true)]
+    Calibrate(CalibrateArgs),
     /// What a URDF model holds.
     Urdf {
         /// The URDF file.
@@ -117,6 +120,31 @@ pub struct Outputs {
     /// Simulated seconds per second in the live view (0: as fast as it runs).
     #[arg(long, default_value_t = 1.0, requires = "live", value_parser = non_negative)]
     pub live_speed: f64,
+}
+
+#[derive(Args)]
+pub struct CalibrateArgs {
+    #[command(flatten)]
+    pub common: Common,
+    /// The measured presses: `[[cell]]` tables (method, f_d_n, mean_n, std_n, n) and
+    /// `[[presses]]` files (a trowel .parquet or .mcap, or a .csv of press,t_s,position_mm,force_n).
+    #[arg(long)]
+    pub targets: PathBuf,
+    /// The scenario keys to fit, comma-separated (`thickness.mean_mm,thickness.std_mm`).
+    #[arg(long, value_delimiter = ',', required = true)]
+    pub fit: Vec<String>,
+    /// Simulated bricks per target cell and evaluation (default 40).
+    #[arg(long)]
+    pub runs: Option<usize>,
+    /// Levenberg-Marquardt steps at most (default 20).
+    #[arg(long)]
+    pub max_iterations: Option<usize>,
+    /// Targets files the fit does not use, predicted by the fitted plant (comma-separated).
+    #[arg(long, value_delimiter = ',')]
+    pub validate: Vec<PathBuf>,
+    /// Write the fitted scenario here, with its provenance.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
 }
 
 #[derive(Args)]

@@ -7,14 +7,13 @@ mod args;
 mod render;
 
 use args::{
-    scenario, scenario_name, scenario_or, CampaignArgs, Cli, Command, PressArgs, SweepArgs,
-    WallArgs,
+    scenario, scenario_name, scenario_or, CalibrateArgs, CampaignArgs, Cli, Command, PressArgs,
+    SweepArgs, WallArgs,
 };
 use clap::Parser;
 use std::process::ExitCode;
 use trowel_sim::report::{
     CampaignReport, FeedforwardReport, MismatchReport, ReachReport, SweepReport, UrdfReport,
-    PAPER_TABLE3,
 };
 use trowel_sim::wall::{build_wall, Layout, WallSettings};
 use trowel_sim::{CampaignSpec, Method, MismatchSweep, PlantKind, SimError, SweepKind};
@@ -90,16 +89,13 @@ fn campaign(a: &CampaignArgs) -> Result<(), SimError> {
     bar.finish_and_clear();
     outputs.finish(&spec)?;
     render::campaign(
-        &CampaignReport {
-            scenario: scenario_name(&a.common, STUDY_SCENARIO),
-            plant: cfg.plant(),
-            runs: spec.runs,
-            seed: cfg.seed(),
-            cells: outcome.cells,
-            paper_table3: PAPER_TABLE3.to_vec(),
-            bricks_done: outcome.bricks,
-            partial: outcome.partial,
-        },
+        &CampaignReport::new(
+            scenario_name(&a.common, STUDY_SCENARIO),
+            cfg.plant(),
+            cfg.seed(),
+            outcome,
+            spec.runs,
+        )?,
         a.common.json,
     );
     Ok(())
@@ -183,7 +179,47 @@ fn wall(a: &WallArgs) -> Result<(), SimError> {
         .map(|&m| build_wall(&cfg, &layout, m, a.force_n, &settings))
         .collect::<Result<Vec<_>, _>>()?;
     outputs.walls(&layout, &walls)?;
-    render::walls(&layout, &walls, a.common.json);
+    render::walls(&layout, &walls, a.common.json)?;
+    Ok(())
+}
+
+fn calibrate(a: &CalibrateArgs) -> Result<(), SimError> {
+    use trowel_sim::plant_fit::{fit, fitted_toml, validate, FitSettings, Targets};
+    let base = scenario(&a.common)?;
+    let targets = Targets::load(&a.targets)?;
+    let mut validation = Vec::new();
+    for path in &a.validate {
+        validation.extend(Targets::load(path)?.cells);
+    }
+    let mut settings = FitSettings::new(a.fit.clone());
+    settings.runs = a.runs.unwrap_or(settings.runs);
+    settings.max_iterations = a.max_iterations.unwrap_or(settings.max_iterations);
+    settings.seed = base.run.seed;
+    // The output is checked before the fit runs, so a bad path fails first.
+    if let Some(out) = &a.out {
+        let partial = SimError::partial_path(out);
+        std::fs::write(&partial, "").map_err(|e| SimError::output(out, e))?;
+    }
+    let bar = render::spinner(!a.common.json);
+    let mut report = fit(&base, &targets, &settings, &mut |n| {
+        bar.set_message(format!("{n} simulated campaigns"))
+    })?;
+    if !validation.is_empty() {
+        report = validate(report, &Targets::new(validation)?, &settings)?;
+    }
+    bar.finish_and_clear();
+    if let Some(out) = &a.out {
+        let command: Vec<String> = std::env::args().collect();
+        let text = fitted_toml(
+            &report,
+            &a.targets.display().to_string(),
+            &command.join(" "),
+        )?;
+        let partial = SimError::partial_path(out);
+        std::fs::write(&partial, text).map_err(|e| SimError::output(out, e))?;
+        std::fs::rename(&partial, out).map_err(|e| SimError::output(out, e))?;
+    }
+    render::calibrate(&report, a.common.json);
     Ok(())
 }
 
@@ -200,6 +236,7 @@ fn run(cli: &Cli) -> Result<(), SimError> {
         Command::Campaign(a) => campaign(a)?,
         Command::Sweep(a) => sweep(a)?,
         Command::Wall(a) => wall(a)?,
+        Command::Calibrate(a) => calibrate(a)?,
         Command::Urdf { file, json } => {
             let model = trowel_robot::Model::from_urdf_file(file)?;
             render::urdf(&UrdfReport::of(&model), *json);

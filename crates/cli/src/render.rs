@@ -47,6 +47,67 @@ pub fn progress(total: u64, visible: bool) -> ProgressBar {
     bar
 }
 
+/// A spinner on a terminal for work of unknown length, hidden when piped or for JSON.
+pub fn spinner(visible: bool) -> ProgressBar {
+    let bar = if visible && std::io::stderr().is_terminal() {
+        ProgressBar::new_spinner()
+    } else {
+        ProgressBar::hidden()
+    };
+    bar.enable_steady_tick(std::time::Duration::from_millis(200));
+    bar
+}
+
+/// `trowel calibrate`: every fitted key with its uncertainty, every target's residual, and χ².
+pub fn calibrate(r: &trowel_sim::plant_fit::FitReport, as_json: bool) {
+    if as_json {
+        return json(r);
+    }
+    println!(
+        "{:<34} {:>12} {:>12} {:>12}",
+        "key", "start", "fitted", "std_err"
+    );
+    for k in &r.keys {
+        println!(
+            "{:<34} {:>12.6} {:>12.6} {:>12.6}",
+            k.key, k.start, k.value, k.se
+        );
+    }
+    println!();
+    println!(
+        "{:<12} {:>6} {:>5} {:>10} {:>12} {:>9} {:>7}",
+        "method", "F_d_N", "stat", "target_N", "predicted_N", "sigma_N", "z"
+    );
+    let rows = |residuals: &[trowel_sim::plant_fit::Residual]| {
+        for x in residuals {
+            println!(
+                "{:<12} {:>6.2} {:>5} {:>10.4} {:>12.4} {:>9.4} {:>7.2}",
+                x.method.name(),
+                x.f_d_n,
+                x.statistic,
+                x.target_n,
+                x.predicted_n,
+                x.sigma_n,
+                x.z
+            );
+        }
+    };
+    rows(&r.residuals);
+    println!(
+        "chi2 {:.2} on {} degrees of freedom, {} simulated campaigns",
+        r.chi2, r.dof, r.evaluations
+    );
+    if !r.validation.is_empty() {
+        println!("\nvalidation, predicted without refitting:");
+        rows(&r.validation);
+        println!(
+            "validation chi2 {:.2} over {} figures",
+            r.validation_chi2,
+            r.validation.len()
+        );
+    }
+}
+
 /// The files a command writes, opened before any simulation so a bad path fails first.
 pub struct Outputs {
     mcap: Option<McapLog>,
@@ -348,43 +409,57 @@ pub fn campaign(r: &CampaignReport, as_json: bool) {
         r.seed
     );
     println!(
-        "{:<12} {:>6} {:>6} {:>7} {:>12} {:>12} {:>10} {:>15} {:>14} {:>11} {:>11}",
+        "{:<12} {:>6} {:>5} {:>7} {:>12} {:>11} {:>7} {:>7} {:>14} {:>12} {:>11} {:>9} {:>13} {:>13}",
         "method",
         "F_d_N",
         "runs",
         "unreach",
         "F_max_mean_N",
         "F_max_std_N",
-        "rel_err_%",
-        "pos_err_mean_mm",
+        "bias_%",
+        "mae_%",
         "pos_err_max_mm",
-        "paper_err_%",
-        "paper_std_N"
+        "paper_bias_%",
+        "paper_std_N",
+        "tau_s_MPa",
+        "tau_s_std_MPa",
+        "paper_tau_std"
     );
-    for c in &r.cells {
+    for (c, b) in r.cells.iter().zip(&r.bond) {
         let paper = trowel_sim::report::paper_entry(c.method, c.f_d_n);
+        let paper_tau = trowel_sim::bond::paper_tau_s_std(c.method, c.f_d_n);
         println!(
-            "{:<12} {:>6.2} {:>6} {:>7} {:>12.4} {:>12.4} {:>10.3} {:>15.5} {:>14.5} {:>11} {:>11}",
+            "{:<12} {:>6.2} {:>5} {:>7} {:>12.4} {:>11.4} {:>7.3} {:>7.3} {:>14.5} {:>12} {:>11} {:>9.4} {:>13.4} {:>13}",
             c.method.name(),
             c.f_d_n,
             c.runs,
-            c.unreachable,
+            c.unreach,
             c.f_max_mean_n,
             c.f_max_std_n,
-            c.rel_error_mean_pct,
-            c.position_error_mean_mm,
+            c.bias_pct,
+            c.mae_pct,
             c.position_error_max_mm,
-            paper.map_or("".into(), |p| format!("{:.2}", p.rel_error_pct)),
+            paper.map_or("".into(), |p| format!("{:.2}", p.bias_pct)),
             paper.map_or("".into(), |p| format!("{:.4}", p.f_max_std_n)),
+            b.tau_s_mean_mpa,
+            b.tau_s_std_mpa,
+            paper_tau.map_or("".into(), |t| format!("{t:.4}")),
         );
     }
+    println!(
+        "every brick counts; unreach = the controller's own report at activation; bias = |mean - F_d| / F_d (Table 3's metric), mae = mean |F - F_d| / F_d"
+    );
     if r.cells.iter().any(|c| c.method == Method::Constant) {
         let (mean, std) = trowel_sim::report::PAPER_CONSTANT_BASELINE;
-        println!("paper, constant 1 mm/s: F_max_mean_N {mean:.4}, F_max_std_N {std:.4}");
+        let (tau, tau_std) = trowel_sim::bond::PAPER_CONSTANT_TAU_S;
+        println!(
+            "paper, constant 1 mm/s: F_max_mean_N {mean:.4}, F_max_std_N {std:.4}, tau_s_MPa {tau:.4}, tau_s_std_MPa {tau_std:.4}"
+        );
     }
+    bond_note(&r.bond_model);
     let faults: usize = r.cells.iter().map(|c| c.faults).sum();
     if faults > 0 {
-        println!("{faults} presses ended in a fault and are excluded");
+        println!("{faults} presses ended in a fault; they count with the peak force they reached");
     }
     if r.partial {
         println!(
@@ -394,6 +469,27 @@ pub fn campaign(r: &CampaignReport, as_json: bool) {
             r.bricks_done.saturating_sub(1)
         );
     }
+}
+
+fn report_bond_model() -> Result<trowel_sim::bond::BondModel, SimError> {
+    trowel_sim::bond::BondModel::paper(trowel_sim::report::PAPER_PRESSES_PER_CELL)
+}
+
+/// The bond-strength model the tau_s columns come from, with its uncertainty.
+fn bond_note(m: &trowel_sim::bond::BondModel) {
+    println!(
+        "tau_s = {:.4} ± {:.4} MPa + ({:.4} ± {:.4} MPa/N)(F_max - {:.2} N), scatter {:.4} ± {:.4} MPa: fitted to Sec. 3.5 and Tables 3-4 at n = {} (chi2 {:.1} on {} dof); paper_tau_std = Table 4",
+        m.tau_0_mpa,
+        m.tau_0_se_mpa,
+        m.slope_mpa_per_n,
+        m.slope_se_mpa_per_n,
+        m.f_ref_n,
+        m.scatter_mpa,
+        m.scatter_se_mpa,
+        m.n_assumed,
+        m.chi2,
+        m.dof
+    );
 }
 
 /// `trowel sweep mismatch`: error and spread against the mortar mismatch.
@@ -409,19 +505,20 @@ pub fn mismatch(r: &MismatchReport, as_json: bool) {
         r.runs
     );
     println!(
-        "{:>10} {:<12} {:>7} {:>12} {:>12} {:>10}",
-        "mismatch_%", "method", "unreach", "F_max_mean_N", "F_max_std_N", "rel_err_%"
+        "{:>10} {:<12} {:>7} {:>12} {:>12} {:>10} {:>9}",
+        "mismatch_%", "method", "unreach", "F_max_mean_N", "F_max_std_N", "bias_%", "mae_%"
     );
     for level in &r.levels {
         for c in &level.cells {
             println!(
-                "{:>10.1} {:<12} {:>7} {:>12.4} {:>12.4} {:>10.3}",
+                "{:>10.1} {:<12} {:>7} {:>12.4} {:>12.4} {:>10.3} {:>9.3}",
                 level.mismatch_pct,
                 c.method.name(),
-                c.unreachable,
+                c.unreach,
                 c.f_max_mean_n,
                 c.f_max_std_n,
-                c.rel_error_mean_pct
+                c.bias_pct,
+                c.mae_pct
             );
         }
     }
@@ -451,17 +548,18 @@ pub fn sweep(r: &SweepReport, as_json: bool) {
 }
 
 /// `trowel wall`: Tables 5-6.
-pub fn walls(layout: &Layout, walls: &[WallBuild], as_json: bool) {
-    let report = WallReport {
-        layout: layout.name.clone(),
-        bricks: layout.bricks.len(),
-        walls: walls.iter().map(|w| w.summary.clone()).collect(),
-    };
+pub fn walls(layout: &Layout, walls: &[WallBuild], as_json: bool) -> Result<(), SimError> {
+    let report = WallReport::new(
+        layout.name.clone(),
+        layout.bricks.len(),
+        walls.iter().map(|w| w.summary.clone()).collect(),
+    )?;
     if as_json {
-        return json(&report);
+        json(&report);
+        return Ok(());
     }
     println!(
-        "{:<12} {:>7} {:>7} {:>22} {:>14} {:>14} {:>13} {:>10}",
+        "{:<12} {:>7} {:>7} {:>22} {:>14} {:>14} {:>13} {:>8} {:>10} {:>10} {:>14}",
         "method",
         "bricks",
         "unreach",
@@ -469,21 +567,29 @@ pub fn walls(layout: &Layout, walls: &[WallBuild], as_json: bool) {
         "shape_rmse_mm",
         "F_max_mean_N",
         "F_max_std_N",
-        "travel_s"
+        "bias_%",
+        "travel_s",
+        "tau_s_MPa",
+        "tau_s_std_MPa"
     );
-    for w in &report.walls {
+    for (w, b) in report.walls.iter().zip(&report.bond) {
         println!(
-            "{:<12} {:>7} {:>7} {:>22.4} {:>14.4} {:>14.4} {:>13.4} {:>10.2}",
+            "{:<12} {:>7} {:>7} {:>22.4} {:>14.4} {:>14.4} {:>13.4} {:>8.2} {:>10.2} {:>10.4} {:>14.4}",
             w.method.name(),
             w.bricks,
-            w.unreachable,
+            w.unreach,
             w.shape_max_deviation_mm,
             w.shape_rmse_mm,
             w.f_max_mean_n,
             w.f_max_std_n,
-            w.travel_s
+            w.bias_pct,
+            w.travel_s,
+            b.tau_s_mean_mpa,
+            b.tau_s_std_mpa
         );
     }
+    bond_note(&report_bond_model()?);
+    Ok(())
 }
 
 /// `trowel urdf`.

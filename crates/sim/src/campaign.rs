@@ -65,7 +65,8 @@ impl CampaignSpec {
     }
 }
 
-/// Statistics of one (method, force) cell: a row of Table 3.
+/// Statistics of one (method, force) cell: a row of Table 3. Every brick pressed counts in
+/// every statistic, as in the paper: those out of reach and those that faulted too.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct CellStats {
@@ -73,19 +74,25 @@ pub struct CellStats {
     pub method: Method,
     /// Desired peak force, N.
     pub f_d_n: f64,
-    /// Bricks pressed.
+    /// Bricks pressed, every one of them in the statistics.
     pub runs: usize,
-    /// Bricks whose F_d lies outside what the method can reach on them (excluded from the
-    /// statistics; always 0 for methods that do not aim per brick).
-    pub unreachable: usize,
-    /// Presses that ended in a fault (excluded from the statistics).
+    /// Presses whose controller reported F_d outside its reach at activation, by its own
+    /// runtime check (Eq. 7, 10 on its model); they are pressed as close as the limits allow.
+    pub unreach: usize,
+    /// Diagnostic only: presses whose F_d lies outside the reach measured by pressing the
+    /// brick's true mortar on an ideal sensor, which no work cell knows. It filters nothing.
+    pub oracle_unreach: usize,
+    /// Presses that ended in a fault (counted with the peak force they reached).
     pub faults: usize,
     /// Mean peak force, N.
     pub f_max_mean_n: f64,
     /// Standard deviation of the peak force, N.
     pub f_max_std_n: f64,
-    /// Mean relative error |F_max − F_d| / F_d, %.
-    pub rel_error_mean_pct: f64,
+    /// Bias |mean F_max − F_d| / F_d, %: Table 3's "relative error" (its spreads rule out a
+    /// mean of |F_max − F_d|, see the README).
+    pub bias_pct: f64,
+    /// Mean absolute relative error, mean |F_max − F_d| / F_d, %.
+    pub mae_pct: f64,
     /// Mean |position error|, mm.
     pub position_error_mean_mm: f64,
     /// Largest |position error|, mm.
@@ -106,10 +113,9 @@ pub struct CampaignPress {
     pub brick: u64,
     /// The brick's own seed (its sensor noise and arm perturbation streams).
     pub seed: u64,
-    /// Whether F_d was within the method's reach on this brick.
-    pub reachable: bool,
-    /// The method's reach on this brick, N (none for open-loop methods).
-    pub reach: Option<BrickReach>,
+    /// Diagnostic only: the method's reach on this brick measured on its true mortar with an
+    /// ideal sensor, N (none for open-loop methods). No statistic is filtered by it.
+    pub oracle_reach: Option<BrickReach>,
     /// The press.
     pub summary: PressSummary,
     /// Its time series (kept only when asked for).
@@ -232,12 +238,13 @@ pub struct CellAccumulator {
     method: Method,
     f_d: f64,
     runs: usize,
-    unreachable: usize,
+    unreach: usize,
+    oracle_unreach: usize,
     faults: usize,
     f_max: crate::stats::Welford,
     f_max_sum: f64,
     sketch: crate::stats::QuantileSketch,
-    rel_error_sum: f64,
+    abs_error_sum: f64,
     position_error_sum: f64,
     position_error_max: f64,
 }
@@ -249,34 +256,30 @@ impl CellAccumulator {
             method,
             f_d,
             runs: 0,
-            unreachable: 0,
+            unreach: 0,
+            oracle_unreach: 0,
             faults: 0,
             f_max: Default::default(),
             f_max_sum: 0.0,
             sketch: Default::default(),
-            rel_error_sum: 0.0,
+            abs_error_sum: 0.0,
             position_error_sum: 0.0,
             position_error_max: 0.0,
         }
     }
 
-    /// Folds in one press of this cell. Presses out of the method's reach and faulted ones are
-    /// counted and left out of the statistics.
+    /// Folds in one press of this cell. Every press counts; those the controller found out of
+    /// reach, those out of the oracle's reach and faulted ones are also counted apart.
     pub fn push(&mut self, p: &CampaignPress) {
-        self.runs += 1;
-        if !p.reachable {
-            self.unreachable += 1;
-            return;
-        }
-        if !p.summary.faults.is_empty() {
-            self.faults += 1;
-            return;
-        }
         let s = &p.summary;
+        self.runs += 1;
+        self.unreach += usize::from(s.unreachable.is_some());
+        self.oracle_unreach += usize::from(p.oracle_reach.is_some_and(|r| !r.contains(self.f_d)));
+        self.faults += usize::from(!s.faults.is_empty());
         self.f_max.push(s.f_max_n);
         self.f_max_sum += s.f_max_n;
         self.sketch.push(s.f_max_n);
-        self.rel_error_sum += (s.f_max_n - self.f_d).abs() / self.f_d * 100.0;
+        self.abs_error_sum += (s.f_max_n - self.f_d).abs();
         self.position_error_sum += s.position_error_mm.abs();
         self.position_error_max = self.position_error_max.max(s.position_error_mm.abs());
     }
@@ -286,15 +289,18 @@ impl CellAccumulator {
     pub fn stats(&self) -> CellStats {
         let n = self.f_max.count();
         let mean = |sum: f64| if n == 0 { f64::NAN } else { sum / n as f64 };
+        let f_max_mean = mean(self.f_max_sum);
         CellStats {
             method: self.method,
             f_d_n: self.f_d,
             runs: self.runs,
-            unreachable: self.unreachable,
+            unreach: self.unreach,
+            oracle_unreach: self.oracle_unreach,
             faults: self.faults,
-            f_max_mean_n: mean(self.f_max_sum),
+            f_max_mean_n: f_max_mean,
             f_max_std_n: self.f_max.std(),
-            rel_error_mean_pct: mean(self.rel_error_sum),
+            bias_pct: (f_max_mean - self.f_d).abs() / self.f_d * 100.0,
+            mae_pct: mean(self.abs_error_sum) / self.f_d * 100.0,
             position_error_mean_mm: mean(self.position_error_sum),
             position_error_max_mm: self.position_error_max,
             f_max_p50_n: self.sketch.quantile(0.5),

@@ -10,6 +10,7 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+pub mod bond;
 pub mod calibration;
 pub mod campaign;
 pub mod config;
@@ -19,6 +20,7 @@ pub mod hold_test;
 #[cfg(feature = "mcap")]
 pub mod log;
 pub mod plant;
+pub mod plant_fit;
 pub mod plausible;
 #[cfg(feature = "plot")]
 pub mod plot;

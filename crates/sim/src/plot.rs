@@ -155,8 +155,8 @@ pub fn plot_presses(path: &Path, title: &str, series: &[Series<'_>]) -> Result<(
     std::fs::rename(&tmp, path).map_err(|e| SimError::output(path, e))
 }
 
-/// Peak-force distributions per method (reachable, fault-free presses), one panel per desired
-/// force: the spread the paper's Fig. 13 and Table 3 compare.
+/// Peak-force distributions per method (every press, as the statistics count them), one panel
+/// per desired force: the spread the paper's Fig. 13 and Table 3 compare.
 pub fn plot_campaign(
     path: &Path,
     presses: &[CampaignPress],
@@ -174,12 +174,7 @@ pub fn plot_campaign(
             let vals = |m: Method| -> Vec<f64> {
                 presses
                     .iter()
-                    .filter(|p| {
-                        p.reachable
-                            && p.summary.faults.is_empty()
-                            && p.summary.method == m
-                            && p.summary.f_d_n == f_d
-                    })
+                    .filter(|p| p.summary.method == m && p.summary.f_d_n == f_d)
                     .map(|p| p.summary.f_max_n)
                     .collect()
             };
@@ -373,8 +368,8 @@ pub fn plot_mismatch(path: &Path, report: &crate::report::MismatchReport) -> Res
         let (top, bottom) = root.split_vertically(450);
         type Panel<'a, A> = (&'a A, &'a str, fn(&crate::CellStats) -> f64);
         let panels: [Panel<DrawingArea<_, _>>; 2] = [
-            (&top, "mean relative error of the peak force [%]", |c| {
-                c.rel_error_mean_pct
+            (&top, "mean absolute error |F_max - F_d| / F_d [%]", |c| {
+                c.mae_pct
             }),
             (&bottom, "standard deviation of the peak force [N]", |c| {
                 c.f_max_std_n

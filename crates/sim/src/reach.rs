@@ -3,6 +3,9 @@
 //! and presses mortar that is not its model. So a brick's range for a method is measured: the
 //! peak forces the method gives on that brick's own plant mortar, thickness and gripper when it
 //! aims as low and as high as its parameters allow, on the axis plant with an ideal load cell.
+//! That is an oracle no work cell has (it presses the brick's *true* mortar), so it is only a
+//! diagnostic: campaigns report it as `oracle_unreach`, and no statistic is filtered by it. What
+//! a press counts as out of reach is what its controller reported at activation.
 
 use crate::calibration::Calibration;
 use crate::config::{BrickSpec, PlantKind, SensorConfig, SimConfig};
@@ -60,7 +63,7 @@ impl ReachProbe {
     }
 
     /// The range of `method` on `brick`, or `None` for a method that does not aim at a force
-    /// per brick (constant velocity, feedforward playback): all of its presses count.
+    /// per brick (constant velocity, feedforward playback).
     pub fn reach(&self, method: Method, brick: &BrickSpec) -> Result<Option<BrickReach>, SimError> {
         if !method.regulates_force() {
             return Ok(None);

@@ -1,6 +1,7 @@
 //! What the commands report, as types: the JSON a caller reads and the tables a person reads
 //! are both rendered from these, with the output units (mm, mm/s) converted here, once.
 
+use crate::bond::{BondModel, BondPrediction};
 use crate::campaign::CellStats;
 use crate::config::{NominalPress, PlantKind};
 use crate::press::PressSummary;
@@ -84,17 +85,18 @@ pub struct PaperRow {
     pub method: crate::Method,
     /// Desired peak force, N.
     pub f_d_n: f64,
-    /// Relative error of the actual against the desired peak force, %.
-    pub rel_error_pct: f64,
+    /// Table 3's "relative error" of the peak force, %: the bias |mean − F_d| / F_d (a mean
+    /// of |F_max − F_d| is ruled out by the table's own spreads; see the README).
+    pub bias_pct: f64,
     /// Standard deviation of the actual peak force, N.
     pub f_max_std_n: f64,
 }
 
-const fn paper_row(method: crate::Method, f_d_n: f64, rel: f64, std: f64) -> PaperRow {
+const fn paper_row(method: crate::Method, f_d_n: f64, bias: f64, std: f64) -> PaperRow {
     PaperRow {
         method,
         f_d_n,
-        rel_error_pct: rel,
+        bias_pct: bias,
         f_max_std_n: std,
     }
 }
@@ -138,10 +140,48 @@ pub struct CampaignReport {
     pub cells: Vec<CellStats>,
     /// The paper's Table 3, to compare with.
     pub paper_table3: Vec<PaperRow>,
+    /// The shear-bond-strength model fitted to the paper's figures (Sec. 3.5, Table 4).
+    pub bond_model: BondModel,
+    /// Each cell's predicted shear bond strength, in the order of `cells`.
+    pub bond: Vec<BondPrediction>,
     /// Bricks whose presses all ran: the rows cover bricks 0..bricks_done.
     pub bricks_done: u64,
     /// Whether the campaign stopped before its last brick (time limit or Ctrl-C).
     pub partial: bool,
+}
+
+/// Presses assumed behind each of the paper's figures, which gives no count: the sampling
+/// uncertainty that fits and comparisons are held to.
+pub const PAPER_PRESSES_PER_CELL: usize = 10;
+
+impl CampaignReport {
+    /// The report of `cells`, with the paper's Table 3 and every cell's predicted bond strength.
+    pub fn new(
+        scenario: String,
+        plant: PlantKind,
+        seed: u64,
+        outcome: crate::CampaignOutcome,
+        runs: usize,
+    ) -> Result<CampaignReport, SimError> {
+        let bond_model = BondModel::paper(PAPER_PRESSES_PER_CELL)?;
+        let bond = outcome
+            .cells
+            .iter()
+            .map(|c| bond_model.predict(c.f_max_mean_n, c.f_max_std_n))
+            .collect();
+        Ok(CampaignReport {
+            scenario,
+            plant,
+            runs,
+            seed,
+            cells: outcome.cells,
+            paper_table3: PAPER_TABLE3.to_vec(),
+            bond_model,
+            bond,
+            bricks_done: outcome.bricks,
+            partial: outcome.partial,
+        })
+    }
 }
 
 /// A mismatch sweep: per level, the campaign's cells.
@@ -214,6 +254,29 @@ pub struct WallReport {
     pub bricks: usize,
     /// One per method.
     pub walls: Vec<WallSummary>,
+    /// Each wall's predicted shear bond strength, in the order of `walls`.
+    pub bond: Vec<BondPrediction>,
+}
+
+impl WallReport {
+    /// The report of `walls` built from a layout of `bricks` bricks, with their bond strength.
+    pub fn new(
+        layout: String,
+        bricks: usize,
+        walls: Vec<WallSummary>,
+    ) -> Result<WallReport, SimError> {
+        let model = BondModel::paper(PAPER_PRESSES_PER_CELL)?;
+        let bond = walls
+            .iter()
+            .map(|w| model.predict(w.f_max_mean_n, w.f_max_std_n))
+            .collect();
+        Ok(WallReport {
+            layout,
+            bricks,
+            walls,
+            bond,
+        })
+    }
 }
 
 /// One joint of a URDF model.

@@ -153,12 +153,16 @@ press_row! {
     position_error_mm: f64,
     /// Time from first contact to the end of the press, s.
     duration_s: f64,
-    /// Whether F_d was within the method's reach on this brick.
-    reachable: bool,
-    /// The method's reach on this brick, low end, N (null for open-loop methods).
-    reach_low_n: Option<f64>,
-    /// The method's reach on this brick, high end, N (null for open-loop methods).
-    reach_high_n: Option<f64>,
+    /// Whether the controller reported F_d outside its reach at activation (its own check).
+    unreach: bool,
+    /// The range the controller reported when it did, low end, N (null otherwise).
+    unreach_low_n: Option<f64>,
+    /// The range the controller reported when it did, high end, N (null otherwise).
+    unreach_high_n: Option<f64>,
+    /// Diagnostic: the reach on the brick's true mortar, ideal sensor, low end, N (null for open-loop methods and outside campaigns); filters nothing.
+    oracle_reach_low_n: Option<f64>,
+    /// Diagnostic: the same reach, high end, N.
+    oracle_reach_high_n: Option<f64>,
     /// Whether the press ended at the target.
     completed: bool,
     /// The faults that stopped it, by name (`over_force`, `timeout`, …), `;`-separated.
@@ -171,14 +175,13 @@ impl PressRow {
     /// The row of campaign press `p`.
     pub fn of(p: &CampaignPress) -> PressRow {
         let mut row = Self::of_press(p.brick, p.seed, &p.summary);
-        row.reachable = p.reachable;
-        row.reach_low_n = p.reach.map(|r| r.low);
-        row.reach_high_n = p.reach.map(|r| r.high);
+        row.oracle_reach_low_n = p.oracle_reach.map(|r| r.low);
+        row.oracle_reach_high_n = p.oracle_reach.map(|r| r.high);
         row
     }
 
-    /// The row of a press outside a campaign (a single press, a sweep point, a wall brick):
-    /// its reach is what the controller itself reported at activation.
+    /// The row of a press outside a campaign (a single press, a sweep point, a wall brick),
+    /// without the oracle's diagnostic reach.
     pub fn of_press(brick: u64, seed: u64, s: &PressSummary) -> PressRow {
         let (law, m) = match s.mortar {
             PlantMortar::Identified { a, b } => (
@@ -213,9 +216,11 @@ impl PressRow {
             f_max_n: s.f_max_n,
             position_error_mm: s.position_error_mm,
             duration_s: s.duration_s,
-            reachable: s.unreachable.is_none(),
-            reach_low_n: s.unreachable.map(|r| r.0),
-            reach_high_n: s.unreachable.map(|r| r.1),
+            unreach: s.unreachable.is_some(),
+            unreach_low_n: s.unreachable.map(|r| r.0),
+            unreach_high_n: s.unreachable.map(|r| r.1),
+            oracle_reach_low_n: None,
+            oracle_reach_high_n: None,
             completed: s.completed,
             faults: names.join(";"),
             fault_messages: words.join("; "),
@@ -232,8 +237,10 @@ mod tests {
         let p = CampaignPress {
             brick: 3,
             seed: u64::MAX,
-            reachable: true,
-            reach: None,
+            oracle_reach: Some(crate::reach::BrickReach {
+                low: 6.5,
+                high: 9.5,
+            }),
             summary: crate::press::PressSummary {
                 method: crate::Method::Feedback,
                 f_d_n: 8.0,
@@ -248,7 +255,7 @@ mod tests {
                 final_velocity_mm_s: 0.0,
                 duration_s: 1.0,
                 faults: vec![crate::PressFault::Timeout { max_time_s: 10.0 }],
-                unreachable: None,
+                unreachable: Some((8.5, 9.5)),
                 completed: false,
             },
             trace: Vec::new(),
@@ -268,5 +275,15 @@ mod tests {
         assert_eq!(row.mortar_k, Some(1.0));
         assert_eq!(row.mortar_a_n_s_per_m2, None);
         assert_eq!(row.faults, "timeout");
+        // What the controller reported, and the oracle's diagnostic, are separate columns.
+        assert!(row.unreach);
+        assert_eq!(
+            (row.unreach_low_n, row.unreach_high_n),
+            (Some(8.5), Some(9.5))
+        );
+        assert_eq!(
+            (row.oracle_reach_low_n, row.oracle_reach_high_n),
+            (Some(6.5), Some(9.5))
+        );
     }
 }

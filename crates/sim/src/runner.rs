@@ -136,8 +136,8 @@ pub fn stream_campaign_bricks(
             .map(|i| cfg.brick(i))
             .collect::<Result<Vec<_>, _>>()?;
         let nb = bricks.len();
-        // One job per (brick, method): its reach is measured once, then every force is
-        // pressed. Workers take jobs in index order from a shared counter, so when a stop
+        // One job per (brick, method): its oracle reach (a diagnostic) is measured once, then
+        // every force is pressed. Workers take jobs in index order from a shared counter, so when a stop
         // comes only the jobs in flight are unfinished and the done bricks form a prefix. A
         // job cut short by a stop gives None and its brick is not counted.
         let n_jobs = methods.len() * nb;
@@ -167,8 +167,7 @@ pub fn stream_campaign_bricks(
                 out.push(CampaignPress {
                     brick: brick.index,
                     seed: brick.seed,
-                    reachable: reach.is_none_or(|r| r.contains(f_d)),
-                    reach,
+                    oracle_reach: reach,
                     summary: run.summary,
                     trace: run.trace,
                 });

@@ -19,5 +19,11 @@ pub fn json_schemas() -> Vec<(&'static str, Value)> {
         ("CampaignPress", of::<crate::CampaignPress>()),
         ("CampaignResult", of::<crate::CampaignResult>()),
         ("PressRow", of::<crate::row::PressRow>()),
+        ("BondModel", of::<crate::bond::BondModel>()),
+        ("BondPrediction", of::<crate::bond::BondPrediction>()),
+        ("TargetCell", of::<crate::plant_fit::TargetCell>()),
+        ("FittedKey", of::<crate::plant_fit::FittedKey>()),
+        ("Residual", of::<crate::plant_fit::Residual>()),
+        ("FitReport", of::<crate::plant_fit::FitReport>()),
     ]
 }

@@ -1,8 +1,8 @@
 //! The README's figures about why feedback lands low on realistic.toml, and its mismatch sweep,
-//! each run here and held to the figure the README states (its last digit's half-width, widened
-//! where the README gives a range). They are the simulator's own results, stated as such in
-//! the README; what this adds is that the README cannot drift from them, and that the causal
-//! claim they support (the relaxation, not the delay, makes feedback land low) stays true.
+//! every brick counted, each run here and held to the figure the README states (its last
+//! digit's half-width). They are the simulator's own results, stated as such in the README; what
+//! this adds is that the README cannot drift from them, and that the claims they support (the
+//! sensor chain does not make feedback land low; adaptive errs and spreads less) stay true.
 
 use std::ops::ControlFlow;
 use trowel_sim::{run_campaign, CampaignSpec, CellStats, Method, PlantKind, Scenario};
@@ -32,16 +32,12 @@ fn realistic(plant: PlantKind) -> Scenario {
     s
 }
 
-/// "Measured on the axis plant at 8 N without mismatch: 3.0 % low on realistic.toml, 1.4 % with
-/// the relaxation taken out, 3.2 % with the delay and filter taken out."
+/// "Measured on the axis plant at 8 N without mismatch, every brick counted: 4.1 % low with a
+/// 0.30 N spread on realistic.toml, 4.3 % low with the delay and filter taken out; with the
+/// relaxation taken out, 6.6 % high with a 1.02 N spread."
 #[test]
-fn feedback_lands_low_because_of_the_relaxation_not_the_sensor_chain() {
+fn feedback_lands_low_whatever_the_sensor_chain() {
     use trowel_sim::scenario::PlantMortarKind;
-    // The README's figure is the cell's mean relative error; every one of these presses is low.
-    let low = |c: &CellStats| {
-        assert!(c.f_max_mean_n < 8.0, "{c:?}");
-        c.rel_error_mean_pct
-    };
     let base = cell(realistic(PlantKind::Axis), Method::Feedback);
     let elastic = cell(
         {
@@ -60,19 +56,38 @@ fn feedback_lands_low_because_of_the_relaxation_not_the_sensor_chain() {
         },
         Method::Feedback,
     );
-    let (b, e, d) = (low(&base), low(&elastic), low(&direct));
-    assert!((2.95..3.05).contains(&b), "realistic: {b:.3} % low");
-    assert!((1.35..1.45).contains(&e), "no relaxation: {e:.3} % low");
     assert!(
-        (3.15..3.25).contains(&d),
-        "no delay or filter: {d:.3} % low"
+        base.f_max_mean_n < 8.0 && direct.f_max_mean_n < 8.0,
+        "{base:?} {direct:?}"
     );
-    // The claim: taking the relaxation out removes most of it, the sensor chain none of it.
-    assert!(e < 0.5 * b && d >= b, "{b} {e} {d}");
+    assert!(elastic.f_max_mean_n > 8.0, "{elastic:?}");
+    assert!((4.05..4.15).contains(&base.bias_pct), "realistic: {base:?}");
+    assert!(
+        (0.295..0.305).contains(&base.f_max_std_n),
+        "realistic: {base:?}"
+    );
+    assert!(
+        (4.25..4.35).contains(&direct.bias_pct),
+        "no delay or filter: {direct:?}"
+    );
+    assert!(
+        (6.55..6.65).contains(&elastic.bias_pct),
+        "no relaxation: {elastic:?}"
+    );
+    assert!(
+        (1.015..1.025).contains(&elastic.f_max_std_n),
+        "no relaxation: {elastic:?}"
+    );
+    // The claim: the sensor chain does not make it land low (taking it out changes < 0.5 %).
+    assert!(
+        (direct.bias_pct - base.bias_pct).abs() < 0.5,
+        "{base:?} {direct:?}"
+    );
 }
 
-/// "Feedback's error grows from 3.0 % to 4.5 % and its spread from 0.07 N to 0.29 N; the
-/// adaptive controller stays at 0.16-0.26 % and 0.018-0.023 N" (arm plant, 8 N, 20 bricks).
+/// "Feedback's bias stays at 4.1-4.6 % while its spread grows from 0.30 N to 0.76 N and its
+/// mean absolute error from 4.1 % to 7.1 %; the adaptive controller's spread grows from 0.25 N
+/// to 0.62 N and its mean absolute error from 1.0 % to 2.7 %" (arm plant, 8 N, 20 bricks).
 #[test]
 fn the_mismatch_sweep_ends_as_the_readme_says() {
     let at = |mismatch: f64, method| {
@@ -86,12 +101,17 @@ fn the_mismatch_sweep_ends_as_the_readme_says() {
         )
     };
     let (f0, f30) = (at(0.0, Method::Feedback), at(0.3, Method::Feedback));
-    assert!((2.95..3.05).contains(&f0.rel_error_mean_pct), "{f0:?}");
-    assert!((4.45..4.55).contains(&f30.rel_error_mean_pct), "{f30:?}");
-    assert!((0.065..0.075).contains(&f0.f_max_std_n), "{f0:?}");
-    assert!((0.285..0.295).contains(&f30.f_max_std_n), "{f30:?}");
-    for a in [at(0.0, Method::Adaptive), at(0.3, Method::Adaptive)] {
-        assert!((0.155..0.265).contains(&a.rel_error_mean_pct), "{a:?}");
-        assert!((0.0175..0.0235).contains(&a.f_max_std_n), "{a:?}");
+    assert!((4.05..4.15).contains(&f0.bias_pct), "{f0:?}");
+    assert!((4.55..4.65).contains(&f30.bias_pct), "{f30:?}");
+    assert!((0.295..0.305).contains(&f0.f_max_std_n), "{f0:?}");
+    assert!((0.755..0.765).contains(&f30.f_max_std_n), "{f30:?}");
+    assert!((4.05..4.15).contains(&f0.mae_pct) && (7.05..7.15).contains(&f30.mae_pct));
+    let (a0, a30) = (at(0.0, Method::Adaptive), at(0.3, Method::Adaptive));
+    assert!((0.245..0.255).contains(&a0.f_max_std_n), "{a0:?}");
+    assert!((0.615..0.625).contains(&a30.f_max_std_n), "{a30:?}");
+    assert!((0.95..1.05).contains(&a0.mae_pct) && (2.65..2.75).contains(&a30.mae_pct));
+    // At every end the adaptive controller errs and spreads less than feedback.
+    for (a, f) in [(&a0, &f0), (&a30, &f30)] {
+        assert!(a.mae_pct < f.mae_pct && a.f_max_std_n < f.f_max_std_n);
     }
 }

@@ -73,12 +73,8 @@ fn arm_campaign_reproduces_table_3() {
     };
     for f in [7.5, 9.0] {
         let fb = get(Method::Feedback, f);
-        assert_eq!(fb.unreachable + fb.faults, 0);
-        assert!(
-            fb.rel_error_mean_pct < 1.0,
-            "feedback {f} N: {} %",
-            fb.rel_error_mean_pct
-        );
+        assert_eq!(fb.unreach + fb.oracle_unreach + fb.faults, 0);
+        assert!(fb.bias_pct < 1.0, "feedback {f} N: {} %", fb.bias_pct);
         assert!(
             fb.f_max_std_n < 0.1,
             "feedback {f} N: std {}",
@@ -104,7 +100,7 @@ fn arm_campaign_reproduces_table_3() {
 }
 
 #[test]
-fn a_brick_outside_its_own_reach_is_counted_not_averaged() {
+fn a_brick_outside_its_own_reach_is_counted_and_averaged() {
     // 2.7 mm of mortar: even the slowest press gives about 7.2 N, so F_d = 7 N is unreachable.
     let mut s = axis();
     s.thickness.brick_mm = Some(2.7);
@@ -116,9 +112,18 @@ fn a_brick_outside_its_own_reach_is_counted_not_averaged() {
     };
     let r = run_campaign(&s, &spec, false, &quiet).unwrap();
     let (cells, presses) = (r.cells, r.presses);
-    assert_eq!(cells[0].unreachable, 3);
-    assert!(cells[0].f_max_mean_n.is_nan());
-    assert_eq!(cells[1].unreachable, 0);
+    // The controller's own check and the oracle agree here, and every brick is in the mean,
+    // pressed as softly as the limits allow: above F_d, so the bias is what it costs.
+    assert_eq!(
+        (cells[0].runs, cells[0].unreach, cells[0].oracle_unreach),
+        (3, 3, 3)
+    );
+    assert!(cells[0].f_max_mean_n > 7.0, "{:?}", cells[0]);
+    let bias = (cells[0].f_max_mean_n - 7.0) / 7.0 * 100.0;
+    assert!(
+        (cells[0].bias_pct - bias).abs() < 1e-12 && cells[0].mae_pct >= cells[0].bias_pct - 1e-9
+    );
+    assert_eq!((cells[1].unreach, cells[1].oracle_unreach), (0, 0));
     assert!(presses
         .iter()
         .filter(|p| p.summary.f_d_n == 7.0)

@@ -34,37 +34,56 @@ fn on_axis(mut s: Scenario) -> Scenario {
 }
 
 #[test]
-fn with_20_percent_mismatch_adaptive_spreads_3x_less_than_feedback() {
+fn with_20_percent_mismatch_adaptive_errs_and_spreads_less_than_feedback() {
     let mut s = on_axis(Scenario::default());
     s.mortar.mismatch = 0.2;
     let forces = [7.5, 8.5];
     let c = cells(&s, &[Method::Feedback, Method::Adaptive], &forces, 16);
     for f in forces {
         let (fb, ad) = (cell(&c, Method::Feedback, f), cell(&c, Method::Adaptive, f));
-        assert!(fb.runs - fb.unreachable >= 12, "{f} N: too few reachable");
-        assert!(ad.runs - ad.unreachable >= 12, "{f} N: too few reachable");
+        assert_eq!((fb.runs, ad.runs), (16, 16), "every brick counts");
+        // Every brick counted, the bricks out of reach dominate both spreads, so the margin is
+        // smaller than on the bricks in reach alone (3x before they counted).
         assert!(
-            3.0 * ad.f_max_std_n <= fb.f_max_std_n,
-            "{f} N: adaptive std {} vs feedback {}",
-            ad.f_max_std_n,
-            fb.f_max_std_n
+            ad.f_max_std_n < fb.f_max_std_n && ad.mae_pct < fb.mae_pct,
+            "{f} N: adaptive {ad:?} vs feedback {fb:?}"
         );
     }
 }
 
 #[test]
-fn on_realistic_mortar_adaptive_stays_within_half_a_percent_and_005_n() {
+fn on_realistic_mortar_every_brick_counted_adaptive_beats_feedback() {
+    // realistic.toml is a stress scenario the paper's data rejects (see the README), so the
+    // claim is comparative: every brick counted, the adaptive regulator's mean absolute error and
+    // spread are no larger than the paper's feedback's at every F_d. (The bricks it did not
+    // report out of reach do not all land within 0.5 %: its check at activation uses the prior,
+    // and a brick found out of reach mid-press is not reported. See the README.)
     let s = on_axis(Scenario::realistic());
     let forces = [6.0, 7.0, 8.0, 9.0];
-    let c = cells(&s, &[Method::Adaptive], &forces, 20);
+    let spec = CampaignSpec {
+        methods: vec![Method::Feedback, Method::Adaptive],
+        forces_n: forces.to_vec(),
+        runs: 20,
+    };
+    let r = run_campaign(&s.to_si().unwrap(), &spec, false, &quiet).unwrap();
     for f in forces {
-        let ad = cell(&c, Method::Adaptive, f);
-        assert_eq!(ad.faults, 0);
-        assert!(ad.runs - ad.unreachable >= 5, "{f} N: {ad:?}");
-        assert!(ad.rel_error_mean_pct <= 0.5, "{f} N: {ad:?}");
-        assert!(ad.f_max_std_n <= 0.05, "{f} N: {ad:?}");
+        let (fb, ad) = (
+            cell(&r.cells, Method::Feedback, f),
+            cell(&r.cells, Method::Adaptive, f),
+        );
+        assert_eq!((ad.runs, ad.faults), (20, 0));
+        assert!(ad.mae_pct <= fb.mae_pct, "{f} N: {ad:?} vs {fb:?}");
+        assert!(ad.f_max_std_n <= fb.f_max_std_n, "{f} N: {ad:?} vs {fb:?}");
         // The gripper gives 0.016 mm at 8 N (500 N/mm): the brick still lands within 0.02 mm.
         assert!(ad.position_error_max_mm <= 0.02, "{f} N: {ad:?}");
+        // `unreach` is exactly the presses whose controller said so.
+        let said = r
+            .presses
+            .iter()
+            .filter(|p| p.summary.method == Method::Adaptive && p.summary.f_d_n == f)
+            .filter(|p| p.summary.unreachable.is_some())
+            .count();
+        assert_eq!(said, ad.unreach);
     }
 }
 
@@ -77,16 +96,16 @@ fn with_no_mismatch_and_no_delay_adaptive_is_no_worse_than_feedback() {
     for f in forces {
         let (fb, ad) = (cell(&c, Method::Feedback, f), cell(&c, Method::Adaptive, f));
         assert_eq!(
-            ad.unreachable, fb.unreachable,
+            ad.oracle_unreach, fb.oracle_unreach,
             "{f} N: same bricks in reach"
         );
         // "No worse", up to what 16 bricks can tell apart: a twentieth of a percent of F_d on
         // the mean error, a sixteenth of the 0.08 N load-cell step on the spread.
         assert!(
-            ad.rel_error_mean_pct <= fb.rel_error_mean_pct + 0.05,
+            ad.mae_pct <= fb.mae_pct + 0.05,
             "{f} N: adaptive {} % vs feedback {} %",
-            ad.rel_error_mean_pct,
-            fb.rel_error_mean_pct
+            ad.mae_pct,
+            fb.mae_pct
         );
         assert!(
             ad.f_max_std_n <= fb.f_max_std_n + 0.005,
@@ -116,17 +135,23 @@ fn a_force_out_of_some_bricks_reach_is_counted_and_the_rest_run() {
             .filter(|p| p.summary.method == c.method)
             .collect();
         assert_eq!(presses.len(), 12);
-        // The count is exactly the bricks whose own reach excludes F_d...
-        let out = presses
+        // The oracle's diagnostic is exactly the bricks whose own reach excludes F_d, and
+        // `unreach` exactly the presses whose controller said so at activation...
+        let outside = |p: &&&trowel_sim::CampaignPress| !p.oracle_reach.unwrap().contains(9.0);
+        let out = presses.iter().filter(outside).count();
+        assert_eq!(c.oracle_unreach, out, "{:?}", c.method);
+        let said = presses
             .iter()
-            .filter(|p| !p.reach.as_ref().unwrap().contains(9.0))
+            .filter(|p| p.summary.unreachable.is_some())
             .count();
-        assert_eq!(c.unreachable, out, "{:?}", c.method);
-        // The outcome, not the label: a brick counted out of reach at 9 N did stay below 9 N.
+        assert_eq!(c.unreach, said, "{:?}", c.method);
+        // The outcome, not the label: a brick out of reach at 9 N did stay below 9 N, and it
+        // is in the mean, which is then below F_d.
         assert!(presses
             .iter()
-            .filter(|p| !p.reachable)
+            .filter(outside)
             .all(|p| p.summary.f_max_n < 9.0));
+        assert!(c.f_max_mean_n < 9.0 && c.runs == 12);
         assert!(
             out > 0 && out < 12,
             "{:?}: {out} of 12 out of reach",
@@ -136,8 +161,8 @@ fn a_force_out_of_some_bricks_reach_is_counted_and_the_rest_run() {
         // ...and those bricks still land on x_d. The adaptive controller also gets as close
         // to F_d as its limits allow (its reach's top) and says so; the paper's feedback,
         // which predicts with the prior, stops short of its top by up to 5 %.
-        for p in presses.iter().filter(|p| !p.reachable) {
-            let reach = p.reach.as_ref().unwrap();
+        for p in presses.iter().filter(outside) {
+            let reach = p.oracle_reach.unwrap();
             assert!(p.summary.completed);
             assert!(p.summary.position_error_mm.abs() <= 0.02);
             if c.method == Method::Adaptive {

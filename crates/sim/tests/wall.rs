@@ -326,9 +326,9 @@ fn the_peak_forces_are_those_of_independent_bricks() {
         let lo = binomial_quantile(BRICKS, p - dp, 0.0005);
         let hi = binomial_quantile(BRICKS, p + dp, 0.9995);
         assert!(
-            (lo..=hi).contains(&s.unreachable),
+            (lo..=hi).contains(&s.unreach),
             "{m:?}: {} not in {lo}..={hi}",
-            s.unreachable
+            s.unreach
         );
     }
 }
@@ -339,8 +339,8 @@ fn feedforward_reports_9_n_out_of_reach_on_every_brick() {
     // 9 N, whatever mortar the brick then meets; constant velocity aims at no force at all.
     let reach = ReachReport::of(&realistic().nominal_press().unwrap()).unwrap();
     assert!(reach.f_high_n < F_D, "{reach:?}");
-    assert_eq!(summary(Method::Feedforward).unreachable, BRICKS);
-    assert_eq!(summary(Method::Constant).unreachable, 0);
+    assert_eq!(summary(Method::Feedforward).unreach, BRICKS);
+    assert_eq!(summary(Method::Constant).unreach, 0);
 }
 
 #[test]

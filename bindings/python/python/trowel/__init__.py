@@ -32,7 +32,7 @@ from ._trowel import (
     Robot,
     TrowelError,
 )
-from .types import Calibration, CampaignResult, Method, PressRun
+from .types import BondStrength, Calibration, CampaignResult, FitReport, Method, PressRun, TargetCell
 
 __version__ = _trowel.__version__
 #: Whether this wheel includes physically consistent identification (the ``sdp`` feature).
@@ -40,7 +40,7 @@ HAS_SDP: bool = _trowel.HAS_SDP
 __all__ = [
     "ConvergenceError", "Fit", "HuntCrossleyMortar", "calibrate_cell", "IdentifiedMortar", "MAIN_JOB", "MortarRls", "PAPER",
     "PressController", "Profile", "Robot", "TrowelError", "campaign", "feedforward", "fit_mortar",
-    "force", "reachability", "run_press", "sample_profile", "simulate_press",
+    "force", "reachability", "run_press", "sample_profile", "simulate_press", "calibrate", "bond_strength",
 ]
 
 ArrayLike = Union[float, Sequence[float], np.ndarray]
@@ -120,6 +120,26 @@ def calibrate_cell(config: Optional[str] = None, **scenario) -> Calibration:
     """The cell's calibration experiments on the scenario (the mortar batch's hold test, 30
     simulated seconds), to pass to `simulate_press` or `PressController` so they run once."""
     return _trowel.calibrate_cell(config, **scenario)
+
+
+def calibrate(targets: Union[str, Sequence[TargetCell]], fit: Sequence[str], config: Optional[str] = None,
+              runs: int = 40, max_iterations: int = 20, out: Optional[str] = None, **scenario) -> FitReport:
+    """`trowel calibrate`: fits the scenario keys `fit` (``"thickness.mean_mm"``) so simulated
+    presses match `targets` (a targets TOML path, or cells with method, f_d_n, mean_n, std_n and
+    n), by least squares on z-scores with one seed for every evaluation. Returns every fitted key
+    with its standard error, every target's residual, chi2 and the fitted scenario as TOML
+    (`scenario_toml`, also written to `out`)."""
+    return _trowel.calibrate(targets, list(fit), config, runs, max_iterations, out, **scenario)
+
+
+def bond_strength(f_max_mean_n: float, f_max_std_n: float, n: int = 10) -> BondStrength:
+    """Shear bond strength (MPa, Eq. 34) predicted for presses of peak-force mean and spread (N),
+    from the model fitted to Sec. 3.5 and Tables 3-4 at `n` presses per figure.
+
+    >>> round(bond_strength(8.1333, 0.0)["tau_s_mean_mpa"], 3)
+    0.124
+    """
+    return _trowel.bond_strength(f_max_mean_n, f_max_std_n, n)
 
 
 def run_press(method: Method = "feedback", force: float = PAPER["f_d"], thickness: Optional[float] = 2.3e-3, **scenario) -> PressRun:

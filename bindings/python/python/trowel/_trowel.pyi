@@ -8,6 +8,9 @@ from typing_extensions import Self, final
 
 from trowel.types import (
     BaseParameters,
+    BondStrength,
+    FitReport,
+    TargetCell,
     Calibration,
     CampaignPress,
     CampaignResult,
@@ -24,7 +27,7 @@ from trowel.types import (
 __all__ = [
     "ConvergenceError", "HAS_SDP", "HuntCrossleyMortar", "IdentifiedMortar", "MAIN_JOB", "MortarRls",
     "PAPER", "PressController", "Profile", "Robot", "TrowelError", "__version__", "calibrate_cell", "campaign",
-    "JSON_SCHEMAS", "PRESS_COLUMNS", "campaign_result", "campaign_chunk", "press_rows",
+    "JSON_SCHEMAS", "IDENTIFY_DEFAULTS", "PRESS_COLUMNS", "campaign_result", "campaign_chunk", "press_rows", "calibrate", "bond_strength",
     "feedforward", "fit_mortar_arrays", "reachability", "simulate_press",
 ]
 __version__: str
@@ -111,7 +114,10 @@ def campaign_chunk(methods: Sequence[Method], forces: Sequence[float], first: in
 def press_rows(presses: Sequence[CampaignPress]) -> List[Dict[str, object]]: ...
 PRESS_COLUMNS: List[Dict[str, str]]
 JSON_SCHEMAS: Dict[str, Dict[str, object]]
+IDENTIFY_DEFAULTS: Dict[str, object]
 def campaign_result(methods: Sequence[Method], forces: Sequence[float], presses: Sequence[CampaignPress]) -> CampaignResult: ...
+def calibrate(targets: Union[str, Sequence[TargetCell]], fit: Sequence[str], config: Optional[str] = None, runs: int = 40, max_iterations: int = 20, out: Optional[str] = None, **scenario: object) -> FitReport: ...
+def bond_strength(f_max_mean_n: float, f_max_std_n: float, n: int = 10) -> BondStrength: ...
 
 @final
 class Robot:

@@ -13,7 +13,8 @@ import numpy.typing as npt
 
 __all__ = [
     "Method", "Plant", "Stage", "FaultKind", "IdentificationMethod", "PlantMortar", "PressFault", "PressRow", "PressSummary", "PressRun", "StepOutput",
-    "CellStats", "CampaignPress", "Relaxation", "Calibration", "CampaignResult", "BaseParameters", "Excitation", "Identification",
+    "CellStats", "CampaignPress", "BondModel", "BondPrediction", "BondStrength", "TargetCell", "FittedKey",
+    "Residual", "FitReport", "Relaxation", "Calibration", "CampaignResult", "BaseParameters", "Excitation", "Identification",
 ]
 
 Array = npt.NDArray[np.float64]
@@ -124,16 +125,21 @@ class StepOutput(TypedDict):
 
 
 class CellStats(TypedDict):
-    """One (method, force) row of a campaign: the Table 3 statistics."""
+    """One (method, force) row of a campaign: the Table 3 statistics over every brick pressed.
+    ``unreach`` counts the presses whose controller reported F_d out of its reach at activation;
+    ``oracle_unreach`` is a diagnostic from the bricks' true mortar that filters nothing.
+    ``bias_pct`` is |mean - F_d| / F_d (Table 3's metric), ``mae_pct`` mean |F - F_d| / F_d."""
 
     method: Method
     f_d_n: float
     runs: int
-    unreachable: int
+    unreach: int
+    oracle_unreach: int
     faults: int
     f_max_mean_n: float
     f_max_std_n: float
-    rel_error_mean_pct: float
+    bias_pct: float
+    mae_pct: float
     position_error_mean_mm: float
     position_error_max_mm: float
     f_max_p50_n: float
@@ -149,12 +155,12 @@ class BrickReach(TypedDict):
 
 
 class CampaignPress(TypedDict):
-    """One press of a campaign; ``reach`` is ``None`` for methods that do not aim at a force."""
+    """One press of a campaign; ``oracle_reach`` (a diagnostic from the brick's true mortar) is
+    ``None`` for methods that do not aim at a force."""
 
     brick: int
     seed: int
-    reachable: bool
-    reach: Optional[BrickReach]
+    oracle_reach: Optional[BrickReach]
     summary: PressSummary
 
 
@@ -186,12 +192,87 @@ class PressRow(TypedDict):
     f_max_n: float
     position_error_mm: float
     duration_s: float
-    reachable: bool
-    reach_low_n: Optional[float]
-    reach_high_n: Optional[float]
+    unreach: bool
+    unreach_low_n: Optional[float]
+    unreach_high_n: Optional[float]
+    oracle_reach_low_n: Optional[float]
+    oracle_reach_high_n: Optional[float]
     completed: bool
     faults: str
     fault_messages: str
+
+
+class BondModel(TypedDict):
+    """The shear-bond-strength model fitted to Sec. 3.5 and Tables 3-4:
+    tau_s = tau_0 + k (F_max - f_ref) with scatter sigma_e, each with its standard error."""
+
+    tau_0_mpa: float
+    tau_0_se_mpa: float
+    f_ref_n: float
+    slope_mpa_per_n: float
+    slope_se_mpa_per_n: float
+    scatter_mpa: float
+    scatter_se_mpa: float
+    n_assumed: int
+    chi2: float
+    dof: int
+
+
+class BondPrediction(TypedDict):
+    """Predicted shear bond strength of presses with a given peak-force mean and spread, MPa."""
+
+    tau_s_mean_mpa: float
+    tau_s_std_mpa: float
+
+
+class BondStrength(BondPrediction):
+    """`trowel.bond_strength`: the prediction with the model it came from."""
+
+    model: BondModel
+
+
+class TargetCell(TypedDict):
+    """A measured cell a plant is fitted to: presses of `method` at `f_d_n`."""
+
+    method: Method
+    f_d_n: float
+    mean_n: float
+    std_n: float
+    n: int
+
+
+class FittedKey(TypedDict):
+    """One fitted scenario key: its start, fitted value and standard error."""
+
+    key: str
+    start: float
+    value: float
+    se: float
+
+
+class Residual(TypedDict):
+    """How one target is met: (predicted - target) / sigma as `z`."""
+
+    method: Method
+    f_d_n: float
+    statistic: str
+    target_n: float
+    predicted_n: float
+    sigma_n: float
+    z: float
+
+
+class FitReport(TypedDict):
+    """`trowel.calibrate`: the fitted keys, every residual, chi2, and the fitted scenario's TOML."""
+
+    keys: List[FittedKey]
+    residuals: List[Residual]
+    chi2: float
+    dof: int
+    evaluations: int
+    validation: List[Residual]
+    validation_chi2: float
+    scenario_toml: str
 
 
 class BaseParameters(TypedDict):

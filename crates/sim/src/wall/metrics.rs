@@ -17,7 +17,7 @@ pub struct WallSummary {
     /// Bricks whose press reported F_d outside its reach (by the strategy's own check at
     /// activation); they are pressed as close as the limits allow and stay in the statistics,
     /// as every brick does in the paper's Table 6.
-    pub unreachable: usize,
+    pub unreach: usize,
     /// Largest deviation of a brick corner from the design, mm.
     pub shape_max_deviation_mm: f64,
     /// RMS deviation over all brick corners, mm.
@@ -26,6 +26,12 @@ pub struct WallSummary {
     pub f_max_mean_n: f64,
     /// Standard deviation of the peak contact force, N.
     pub f_max_std_n: f64,
+    /// The desired peak force every brick was pressed at, N.
+    pub f_d_n: f64,
+    /// Bias |mean F_max − F_d| / F_d, % (Table 3's metric).
+    pub bias_pct: f64,
+    /// Mean |F_max − F_d| / F_d, %.
+    pub mae_pct: f64,
     /// Total planned travel time, s.
     pub travel_s: f64,
 }
@@ -56,10 +62,12 @@ pub fn summarize(method: Method, layout: &Layout, results: &[&BrickResult]) -> W
     } else {
         0.0
     };
+    let f_d = results.first().map_or(f64::NAN, |r| r.press.f_d_n);
+    let mae = f.iter().map(|x| (x - f_d).abs()).sum::<f64>() / n / f_d * 100.0;
     WallSummary {
         method,
         bricks: results.len(),
-        unreachable: results
+        unreach: results
             .iter()
             .filter(|r| r.press.unreachable.is_some())
             .count(),
@@ -67,6 +75,9 @@ pub fn summarize(method: Method, layout: &Layout, results: &[&BrickResult]) -> W
         shape_rmse_mm: (devs.iter().map(|d| d * d).sum::<f64>() / devs.len().max(1) as f64).sqrt(),
         f_max_mean_n: mean,
         f_max_std_n: std,
+        f_d_n: f_d,
+        bias_pct: (mean - f_d).abs() / f_d * 100.0,
+        mae_pct: mae,
         travel_s: results.iter().map(|r| r.travel_s).sum(),
     }
 }
