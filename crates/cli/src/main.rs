@@ -199,6 +199,7 @@ fn calibrate(a: &CalibrateArgs) -> Result<(), SimError> {
     if let Some(out) = &a.out {
         let partial = SimError::partial_path(out);
         std::fs::write(&partial, "").map_err(|e| SimError::output(out, e))?;
+        let _ = std::fs::remove_file(partial);
     }
     let bar = render::spinner(!a.common.json);
     let mut report = fit(&base, &targets, &settings, &mut |n| {
