@@ -40,3 +40,93 @@ fn fitted_on_the_open_loop_figures_the_family_misses_the_closed_loop_ones() {
         );
     }
 }
+
+/// The README's table of fitted families, row by row: open-loop χ² (to 0.1) and closed-loop χ²
+/// (to 1) as stated, each far outside the closed-loop χ²'s 99.9 % range on 14 figures (36.1).
+#[test]
+fn the_readme_family_table() {
+    let set = |s: &mut Scenario, key: &str, v: serde_json::Value| {
+        *s = s
+            .with_overrides(&serde_json::Map::from_iter([(key.to_string(), v)]))
+            .unwrap();
+    };
+    let mut validation = targets("paper_closed_loop.toml").cells;
+    validation.extend(targets("paper_wall.toml").cells);
+    let validation = Targets::new(validation).unwrap();
+    type Row = (
+        &'static [(&'static str, f64)],
+        &'static [&'static str],
+        f64,
+        f64,
+    );
+    let rows: [Row; 5] = [
+        (
+            &[],
+            &["thickness.mean_mm", "thickness.std_mm", "mortar.mismatch"],
+            9.4,
+            2949.0,
+        ),
+        (
+            &[("mortar.mismatch", 0.0)],
+            &["thickness.mean_mm", "thickness.std_mm"],
+            9.4,
+            16005.0,
+        ),
+        (
+            &[("mortar.mismatch", 0.0), ("mortar.relaxation_time_s", 2.0)],
+            &[
+                "thickness.mean_mm",
+                "thickness.std_mm",
+                "mortar.relaxation_time_s",
+            ],
+            7.2,
+            11517.0,
+        ),
+        (
+            &[("mortar.mismatch", 0.0), ("mortar.relaxation_time_s", 1.0)],
+            &[
+                "thickness.mean_mm",
+                "thickness.std_mm",
+                "mortar.relaxation_equilibrium",
+            ],
+            6.8,
+            11010.0,
+        ),
+        (
+            &[("thickness.std_mm", 0.05)],
+            &["thickness.mean_mm", "mortar.mismatch"],
+            9.6,
+            4801.0,
+        ),
+    ];
+    for (i, (fixed, keys, open_chi2, closed_chi2)) in rows.iter().enumerate() {
+        let mut base = Scenario::realistic();
+        base.run.plant = PlantKind::Axis;
+        if i == 1 {
+            set(&mut base, "mortar.plant", "identified".into());
+        }
+        for (k, v) in *fixed {
+            set(&mut base, k, (*v).into());
+        }
+        let settings = FitSettings::new(keys.iter().map(|k| k.to_string()).collect());
+        let report = plant_fit::fit(
+            &base,
+            &targets("paper_open_loop.toml"),
+            &settings,
+            &mut |_| {},
+        )
+        .unwrap();
+        let report = plant_fit::validate(report, &validation, &settings).unwrap();
+        assert!(
+            (report.chi2 - open_chi2).abs() < 0.05,
+            "row {i}: open chi2 {}",
+            report.chi2
+        );
+        assert!(
+            (report.validation_chi2 - closed_chi2).abs() < 0.5,
+            "row {i}: closed chi2 {}",
+            report.validation_chi2
+        );
+        assert!(report.validation_chi2 > 36.1);
+    }
+}

@@ -115,3 +115,31 @@ fn the_mismatch_sweep_ends_as_the_readme_says() {
         assert!(a.mae_pct < f.mae_pct && a.f_max_std_n < f.f_max_std_n);
     }
 }
+
+/// "A Herschel-Bulkley law (b_y + K v^m) p through the identified law at 1 and 5 mm/s gives at
+/// most s(8 mm/s) / s(0.2 mm/s) = 1.97 (a pure power law, m = 0.18), against 1.72 for the linear
+/// law": the closed form over a fine grid of exponents.
+#[test]
+fn a_rate_law_through_fig_7_cannot_widen_the_reach_past_two() {
+    let (a, b): (f64, f64) = (0.305, 3.25); // Fig. 7, N·s/mm² and N/mm, speeds in mm/s
+    let (s1, s5) = (a + b, 5.0 * a + b);
+    let linear = (8.0 * a + b) / (0.2 * a + b);
+    assert!((linear - 1.72).abs() < 0.005, "{linear}");
+    let mut best = (0.0, 0.0);
+    for i in 1..=100_000 {
+        let m = i as f64 / 100_000.0;
+        let k = (s5 - s1) / (5f64.powf(m) - 1.0);
+        let b_y = s1 - k;
+        if b_y < 0.0 {
+            continue; // a negative yield term is no squeeze flow
+        }
+        let ratio = (b_y + k * 8f64.powf(m)) / (b_y + k * 0.2f64.powf(m));
+        if ratio > best.0 {
+            best = (ratio, m);
+        }
+    }
+    assert!(
+        (best.0 - 1.97).abs() < 0.005 && (best.1 - 0.18).abs() < 0.005,
+        "{best:?}"
+    );
+}
