@@ -11,10 +11,12 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+mod herschel_bulkley;
 pub mod identify;
 mod models;
 pub mod plant;
 mod real;
 
+pub use herschel_bulkley::{HerschelBulkley, FIG7_SPEEDS, V_REF};
 pub use models::{HuntCrossley, Identified, KelvinVoigt, LinearInParams, ModelError, MortarModel};
 pub use real::Real;

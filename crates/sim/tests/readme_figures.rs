@@ -116,30 +116,28 @@ fn the_mismatch_sweep_ends_as_the_readme_says() {
     }
 }
 
-/// "A Herschel-Bulkley law (b_y + K v^m) p through the identified law at 1 and 5 mm/s gives at
-/// most s(8 mm/s) / s(0.2 mm/s) = 1.97 (a pure power law, m = 0.18), against 1.72 for the linear
-/// law": the closed form over a fine grid of exponents.
+/// "A Herschel-Bulkley law (b_y + k v^m) p that reproduces the identified law over Fig. 7's
+/// speeds (R² ≥ 99.5 %) needs m ≥ 0.69, and then gives s(8 mm/s) / s(0.2 mm/s) at most 1.745,
+/// against 1.72 for the linear law": the least-squares match over a fine grid of exponents.
 #[test]
-fn a_rate_law_through_fig_7_cannot_widen_the_reach_past_two() {
-    let (a, b): (f64, f64) = (0.305, 3.25); // Fig. 7, N·s/mm² and N/mm, speeds in mm/s
-    let (s1, s5) = (a + b, 5.0 * a + b);
-    let linear = (8.0 * a + b) / (0.2 * a + b);
+fn a_rate_law_through_fig_7_cannot_widen_the_reach() {
+    use trowel_mortar::{HerschelBulkley, Identified};
+    let id = Identified::<f64>::PAPER;
+    let s = |v: f64| id.a() * v + id.b();
+    let linear = s(8e-3) / s(0.2e-3);
     assert!((linear - 1.72).abs() < 0.005, "{linear}");
-    let mut best = (0.0, 0.0);
-    for i in 1..=100_000 {
-        let m = i as f64 / 100_000.0;
-        let k = (s5 - s1) / (5f64.powf(m) - 1.0);
-        let b_y = s1 - k;
-        if b_y < 0.0 {
-            continue; // a negative yield term is no squeeze flow
+    let (mut best, mut m_min) = (0.0, f64::INFINITY);
+    for i in 1..=10_000 {
+        let m = i as f64 / 10_000.0;
+        let Ok(hb) = HerschelBulkley::matched(&id, m) else {
+            continue; // a negative yield part is no squeeze flow
+        };
+        if hb.r_squared(&id) < 0.995 {
+            continue;
         }
-        let ratio = (b_y + k * 8f64.powf(m)) / (b_y + k * 0.2f64.powf(m));
-        if ratio > best.0 {
-            best = (ratio, m);
-        }
+        m_min = m_min.min(m);
+        best = f64::max(best, hb.stiffness(8e-3) / hb.stiffness(0.2e-3));
     }
-    assert!(
-        (best.0 - 1.97).abs() < 0.005 && (best.1 - 0.18).abs() < 0.005,
-        "{best:?}"
-    );
+    assert!((m_min - 0.69).abs() < 0.005, "{m_min}");
+    assert!((best - 1.745).abs() < 0.001, "{best}");
 }
