@@ -426,8 +426,8 @@ pub fn campaign(r: &CampaignReport, as_json: bool) {
         "paper_tau_std"
     );
     for (c, b) in r.cells.iter().zip(&r.bond) {
-        let paper = trowel_sim::report::paper_entry(c.method, c.f_d_n);
-        let paper_tau = trowel_sim::bond::paper_tau_s_std(c.method, c.f_d_n);
+        let paper = trowel_sim::paper::paper_entry(c.method, c.f_d_n);
+        let paper_tau = trowel_sim::paper::paper_tau_s_std(c.method, c.f_d_n);
         println!(
             "{:<12} {:>6.2} {:>5} {:>7} {:>12.4} {:>11.4} {:>7.3} {:>7.3} {:>14.5} {:>12} {:>11} {:>9.4} {:>13.4} {:>13}",
             c.method.name(),
@@ -450,8 +450,8 @@ pub fn campaign(r: &CampaignReport, as_json: bool) {
         "every brick counts; unreach = the controller's own report at activation; bias = |mean - F_d| / F_d (Table 3's metric), mae = mean |F - F_d| / F_d"
     );
     if r.cells.iter().any(|c| c.method == Method::Constant) {
-        let (mean, std) = trowel_sim::report::PAPER_CONSTANT_BASELINE;
-        let (tau, tau_std) = trowel_sim::bond::PAPER_CONSTANT_TAU_S;
+        let (mean, std) = trowel_sim::paper::PAPER_CONSTANT_BASELINE;
+        let (tau, tau_std) = trowel_sim::paper::PAPER_CONSTANT_TAU_S;
         println!(
             "paper, constant 1 mm/s: F_max_mean_N {mean:.4}, F_max_std_N {std:.4}, tau_s_MPa {tau:.4}, tau_s_std_MPa {tau_std:.4}"
         );
@@ -472,7 +472,7 @@ pub fn campaign(r: &CampaignReport, as_json: bool) {
 }
 
 fn report_bond_model() -> Result<trowel_sim::bond::BondModel, SimError> {
-    trowel_sim::bond::BondModel::paper(trowel_sim::report::PAPER_PRESSES_PER_CELL)
+    trowel_sim::bond::BondModel::paper(trowel_sim::paper::PAPER_PRESSES_PER_CELL)
 }
 
 /// The bond-strength model the tau_s columns come from, with its uncertainty.

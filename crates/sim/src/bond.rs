@@ -12,32 +12,9 @@
 //! Fig. 15's means are only drawn, so k rests on the spreads, and "a positive correlation" is
 //! the only check on its sign.
 
+use crate::paper::{paper_entry, PAPER_CONSTANT_BASELINE, PAPER_CONSTANT_TAU_S, PAPER_TABLE4};
 use crate::SimError;
 use serde::Serialize;
-
-/// The paper's shear bond strength at the constant 1 mm/s press (Sec. 3.5): mean and standard
-/// deviation, MPa, at the peak force of the same presses, 8.1333 ± 1.4946 N.
-pub const PAPER_CONSTANT_TAU_S: (f64, f64) = (0.124, 1.66e-2);
-
-/// Table 4: standard deviation of τ_s, MPa, at F_d = 6, 7, 8, 9 N, feedforward then feedback.
-pub const PAPER_TABLE4: [(crate::Method, f64, f64); 8] = [
-    (crate::Method::Feedforward, 6.0, 2.16e-2),
-    (crate::Method::Feedforward, 7.0, 1.25e-2),
-    (crate::Method::Feedforward, 8.0, 3.16e-2),
-    (crate::Method::Feedforward, 9.0, 1.08e-2),
-    (crate::Method::Feedback, 6.0, 4.80e-3),
-    (crate::Method::Feedback, 7.0, 6.84e-3),
-    (crate::Method::Feedback, 8.0, 7.02e-3),
-    (crate::Method::Feedback, 9.0, 4.72e-3),
-];
-
-/// Table 4's τ_s spread for a method and force, MPa, if it has one.
-pub fn paper_tau_s_std(method: crate::Method, f_d_n: f64) -> Option<f64> {
-    PAPER_TABLE4
-        .iter()
-        .find(|r| r.0 == method && r.1 == f_d_n)
-        .map(|r| r.2)
-}
 
 /// One figure the model is fitted to: the peak-force and τ_s spreads of the same presses.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -51,11 +28,11 @@ pub struct SpreadPair {
 /// The paper's nine spread pairs: the 1 mm/s presses, then Table 3 beside Table 4.
 pub fn paper_pairs() -> Vec<SpreadPair> {
     let mut pairs = vec![SpreadPair {
-        f_max_std_n: crate::report::PAPER_CONSTANT_BASELINE.1,
+        f_max_std_n: PAPER_CONSTANT_BASELINE.1,
         tau_s_std_mpa: PAPER_CONSTANT_TAU_S.1,
     }];
     for (m, f, tau_std) in PAPER_TABLE4 {
-        if let Some(row) = crate::report::paper_entry(m, f) {
+        if let Some(row) = paper_entry(m, f) {
             pairs.push(SpreadPair {
                 f_max_std_n: row.f_max_std_n,
                 tau_s_std_mpa: tau_std,
@@ -181,7 +158,7 @@ impl BondModel {
         Self::fit(
             &paper_pairs(),
             n,
-            crate::report::PAPER_CONSTANT_BASELINE.0,
+            PAPER_CONSTANT_BASELINE.0,
             PAPER_CONSTANT_TAU_S,
         )
     }

@@ -19,6 +19,7 @@ pub mod fault;
 pub mod hold_test;
 #[cfg(feature = "mcap")]
 pub mod log;
+pub mod paper;
 pub mod plant;
 pub mod plant_fit;
 pub mod plausible;

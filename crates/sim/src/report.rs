@@ -4,6 +4,7 @@
 use crate::bond::{BondModel, BondPrediction};
 use crate::campaign::CellStats;
 use crate::config::{NominalPress, PlantKind};
+use crate::paper::{PaperRow, PAPER_PRESSES_PER_CELL, PAPER_TABLE3};
 use crate::press::PressSummary;
 use crate::wall::WallSummary;
 use crate::SimError;
@@ -78,53 +79,6 @@ impl FeedforwardReport {
     }
 }
 
-/// One entry of the paper's Table 3 (the real robot on real mortar, Sec. 3.5).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct PaperRow {
-    /// Strategy.
-    pub method: crate::Method,
-    /// Desired peak force, N.
-    pub f_d_n: f64,
-    /// Table 3's "relative error" of the peak force, %: the bias |mean − F_d| / F_d (a mean
-    /// of |F_max − F_d| is ruled out by the table's own spreads; see the README).
-    pub bias_pct: f64,
-    /// Standard deviation of the actual peak force, N.
-    pub f_max_std_n: f64,
-}
-
-const fn paper_row(method: crate::Method, f_d_n: f64, bias: f64, std: f64) -> PaperRow {
-    PaperRow {
-        method,
-        f_d_n,
-        bias_pct: bias,
-        f_max_std_n: std,
-    }
-}
-
-/// The paper's Table 3, as printed.
-pub const PAPER_TABLE3: [PaperRow; 8] = [
-    paper_row(crate::Method::Feedforward, 6.0, 16.83, 0.9016),
-    paper_row(crate::Method::Feedforward, 7.0, 21.24, 0.7965),
-    paper_row(crate::Method::Feedforward, 8.0, 18.72, 1.2362),
-    paper_row(crate::Method::Feedforward, 9.0, 13.53, 1.6739),
-    paper_row(crate::Method::Feedback, 6.0, 0.88, 0.0483),
-    paper_row(crate::Method::Feedback, 7.0, 0.62, 0.0588),
-    paper_row(crate::Method::Feedback, 8.0, 0.09, 0.0817),
-    paper_row(crate::Method::Feedback, 9.0, 0.63, 0.0958),
-];
-
-/// The paper's constant 1 mm/s baseline (Sec. 3.5): mean and standard deviation of the peak
-/// force, N.
-pub const PAPER_CONSTANT_BASELINE: (f64, f64) = (8.1333, 1.4946);
-
-/// The paper's Table 3 entry for a method and force, if it has one.
-pub fn paper_entry(method: crate::Method, f_d_n: f64) -> Option<PaperRow> {
-    PAPER_TABLE3
-        .iter()
-        .copied()
-        .find(|r| r.method == method && r.f_d_n == f_d_n)
-}
-
 /// A campaign's table with what it ran on.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct CampaignReport {
@@ -149,10 +103,6 @@ pub struct CampaignReport {
     /// Whether the campaign stopped before its last brick (time limit or Ctrl-C).
     pub partial: bool,
 }
-
-/// Presses assumed behind each of the paper's figures, which gives no count: the sampling
-/// uncertainty that fits and comparisons are held to.
-pub const PAPER_PRESSES_PER_CELL: usize = 10;
 
 impl CampaignReport {
     /// The report of `cells`, with the paper's Table 3 and every cell's predicted bond strength.
