@@ -6,7 +6,9 @@ use crate::errors::sim;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use trowel_sim::bond::BondModel;
-use trowel_sim::plant_fit::{fit as run_fit, fitted_toml, FitSettings, TargetCell, Targets};
+use trowel_sim::plant_fit::{
+    fit as run_fit, fitted_toml, save_fitted, FitSettings, TargetCell, Targets,
+};
 
 /// Fits the scenario keys `fit` so the simulated presses match `targets`: a targets TOML path, or a
 /// list of cells (method, f_d_n, mean_n, std_n, n). The GIL is released while it runs. Returns
@@ -51,13 +53,12 @@ pub fn calibrate<'py>(
     let report = py
         .detach(|| run_fit(&base, &targets, &settings, &mut |_| {}))
         .map_err(sim)?;
-    let toml = fitted_toml(&report, &source, "trowel.calibrate (Python)").map_err(sim)?;
-    if let Some(path) = &out {
-        let partial = trowel_sim::SimError::partial_path(path);
-        std::fs::write(&partial, &toml)
-            .and_then(|_| std::fs::rename(&partial, path))
-            .map_err(|e| sim(trowel_sim::SimError::output(path, e)))?;
+    let command = "trowel.calibrate (Python)";
+    let toml = match &out {
+        Some(path) => save_fitted(&report, &source, command, path),
+        None => fitted_toml(&report, &source, command),
     }
+    .map_err(sim)?;
     let d = to_py(py, &report)?;
     d.set_item("scenario_toml", toml)?;
     Ok(d)

@@ -184,7 +184,7 @@ fn wall(a: &WallArgs) -> Result<(), SimError> {
 }
 
 fn calibrate(a: &CalibrateArgs) -> Result<(), SimError> {
-    use trowel_sim::plant_fit::{fit, fitted_toml, validate, FitSettings, Targets};
+    use trowel_sim::plant_fit::{fit, save_fitted, validate, FitSettings, Targets};
     let base = scenario(&a.common)?;
     let targets = Targets::load(&a.targets)?;
     let mut validation = Vec::new();
@@ -211,14 +211,12 @@ fn calibrate(a: &CalibrateArgs) -> Result<(), SimError> {
     bar.finish_and_clear();
     if let Some(out) = &a.out {
         let command: Vec<String> = std::env::args().collect();
-        let text = fitted_toml(
+        save_fitted(
             &report,
             &a.targets.display().to_string(),
             &command.join(" "),
+            out,
         )?;
-        let partial = SimError::partial_path(out);
-        std::fs::write(&partial, text).map_err(|e| SimError::output(out, e))?;
-        std::fs::rename(&partial, out).map_err(|e| SimError::output(out, e))?;
     }
     render::calibrate(&report, a.common.json);
     Ok(())

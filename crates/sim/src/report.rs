@@ -204,6 +204,8 @@ pub struct WallReport {
     pub bricks: usize,
     /// One per method.
     pub walls: Vec<WallSummary>,
+    /// The shear-bond-strength model fitted to the paper's figures (Sec. 3.5, Table 4).
+    pub bond_model: BondModel,
     /// Each wall's predicted shear bond strength, in the order of `walls`.
     pub bond: Vec<BondPrediction>,
 }
@@ -215,15 +217,16 @@ impl WallReport {
         bricks: usize,
         walls: Vec<WallSummary>,
     ) -> Result<WallReport, SimError> {
-        let model = BondModel::paper(PAPER_PRESSES_PER_CELL)?;
+        let bond_model = BondModel::paper(PAPER_PRESSES_PER_CELL)?;
         let bond = walls
             .iter()
-            .map(|w| model.predict(w.f_max_mean_n, w.f_max_std_n))
+            .map(|w| bond_model.predict(w.f_max_mean_n, w.f_max_std_n))
             .collect();
         Ok(WallReport {
             layout,
             bricks,
             walls,
+            bond_model,
             bond,
         })
     }

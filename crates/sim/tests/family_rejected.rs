@@ -41,8 +41,10 @@ fn fitted_on_the_open_loop_figures_the_family_misses_the_closed_loop_ones() {
     }
 }
 
-/// The README's table of fitted families, row by row: open-loop χ² (to 0.1) and closed-loop χ²
-/// (to 1) as stated, each far outside the closed-loop χ²'s 99.9 % range on 14 figures (36.1).
+/// The README's table of fitted families, row by row. The stated χ² values (open-loop to 0.1,
+/// closed-loop to 1) are a snapshot of the simulator's own result that keeps the README in step;
+/// the evidence is the bound: every closed-loop χ² is far outside its 99.9 % range on 14 figures
+/// (36.1, the χ² quantile).
 #[test]
 fn the_readme_family_table() {
     let set = |s: &mut Scenario, key: &str, v: serde_json::Value| {

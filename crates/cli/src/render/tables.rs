@@ -199,10 +199,6 @@ pub fn campaign(r: &CampaignReport, as_json: bool) {
     }
 }
 
-fn report_bond_model() -> Result<trowel_sim::bond::BondModel, SimError> {
-    trowel_sim::bond::BondModel::paper(trowel_sim::paper::PAPER_PRESSES_PER_CELL)
-}
-
 /// The bond-strength model the tau_s columns come from, with its uncertainty.
 fn bond_note(m: &trowel_sim::bond::BondModel) {
     println!(
@@ -316,7 +312,7 @@ pub fn walls(layout: &Layout, walls: &[WallBuild], as_json: bool) -> Result<(), 
             b.tau_s_std_mpa
         );
     }
-    bond_note(&report_bond_model()?);
+    bond_note(&report.bond_model);
     Ok(())
 }
 

@@ -45,7 +45,7 @@ pub fn minimise<E>(
         let jt = j.transpose();
         let jtj = &jt * &j;
         let g = &jt * DVector::from_column_slice(&r);
-        let mut improved = false;
+        let (mut improved, mut moved) = (false, false);
         for _ in 0..8 {
             let mut a = jtj.clone();
             for d in 0..k {
@@ -65,20 +65,22 @@ pub fn minimise<E>(
                     chi2 = sum_sq(&r);
                     lambda = (lambda / 10.0).max(1e-7);
                     improved = relative > 1e-4;
+                    moved = true;
                     iterations += 1;
                     break;
                 }
                 _ => lambda *= 10.0,
             }
         }
-        j = jacobian(&x, &r, steps, residuals, &mut evaluations)?;
+        // Where no step was taken the Jacobian still holds: the covariance uses it as it is.
+        if moved {
+            j = jacobian(&x, &r, steps, residuals, &mut evaluations)?;
+        }
         if !improved {
             break;
         }
     }
-    let jtj = j.transpose() * &j;
-    let covariance = jtj
-        .clone()
+    let covariance = (j.transpose() * &j)
         .try_inverse()
         .unwrap_or_else(|| DMatrix::from_element(k, k, f64::INFINITY));
     Ok(Some(Solution {

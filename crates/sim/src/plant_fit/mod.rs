@@ -139,7 +139,15 @@ pub fn predict(
 ) -> Result<Vec<(f64, f64)>, SimError> {
     let mut s = s.clone();
     s.run.seed = seed;
-    let cfg = s.to_si()?;
+    predict_on(&s.to_si()?, cells, runs)
+}
+
+/// [`predict`] on a configuration already validated, with its own seed.
+fn predict_on(
+    cfg: &crate::SimConfig,
+    cells: &[TargetCell],
+    runs: usize,
+) -> Result<Vec<(f64, f64)>, SimError> {
     let mut methods: Vec<Method> = Vec::new();
     for c in cells {
         if !methods.contains(&c.method) {
@@ -159,7 +167,7 @@ pub fn predict(
             forces_n: forces,
             runs,
         };
-        let result = run_campaign(&cfg, &spec, false, &quiet)?;
+        let result = run_campaign(cfg, &spec, false, &quiet)?;
         for (i, c) in cells.iter().enumerate().filter(|(_, c)| c.method == m) {
             if let Some(cell) = result
                 .cells
@@ -230,12 +238,13 @@ pub fn fit(
     let mut evaluate = |x: &[f64]| -> Result<Option<Vec<f64>>, SimError> {
         count += 1;
         progress(count);
-        let s = with_values(base, &settings.keys, x)?;
+        let mut s = with_values(base, &settings.keys, x)?;
+        s.run.seed = settings.seed;
         // A value outside its plausible range (or inconsistent with another) is refused.
-        if s.to_si().is_err() {
+        let Ok(cfg) = s.to_si() else {
             return Ok(None);
-        }
-        let predicted = predict(&s, &targets.cells, settings.runs, settings.seed)?;
+        };
+        let predicted = predict_on(&cfg, &targets.cells, settings.runs)?;
         if predicted
             .iter()
             .any(|(m, s)| !(m.is_finite() && s.is_finite()))
@@ -335,6 +344,20 @@ pub fn fitted_toml(
         ));
     }
     Ok(format!("{}\n\n{body}", head.join("\n")))
+}
+
+/// Writes [`fitted_toml`] to `out` as `out.partial`, renamed when complete.
+pub fn save_fitted(
+    report: &FitReport,
+    targets_path: &str,
+    command: &str,
+    out: &std::path::Path,
+) -> Result<String, SimError> {
+    let text = fitted_toml(report, targets_path, command)?;
+    let partial = SimError::partial_path(out);
+    std::fs::write(&partial, &text).map_err(|e| SimError::output(out, e))?;
+    std::fs::rename(&partial, out).map_err(|e| SimError::output(out, e))?;
+    Ok(text)
 }
 
 /// Today's date from the system clock, as YYYY-MM-DD (civil from days since 1970).
