@@ -307,7 +307,7 @@ def test_a_progress_callbacks_exception_and_ctrl_c_stop_a_campaign():
 def test_campaign_returns_the_table_and_reports_progress():
     seen = []
     res = trowel.campaign(["adaptive", "constant"], [8.0], runs=4, progress=lambda d, t: seen.append((d, t)), plant="axis")
-    assert res["scenario"] == "realistic"
+    assert res["scenario"] == "twin"
     cells = {c["method"]: c for c in res["cells"]}
     # Every brick counts: each cell's statistics are numpy's over all of its presses.
     for method, cell in cells.items():

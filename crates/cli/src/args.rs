@@ -59,9 +59,9 @@ pub enum Command {
 /// Scenario overrides shared by every command; each sets the scenario key of the same name.
 #[derive(Args, Clone)]
 pub struct Common {
-    /// Scenario: a shipped one by name (paper, paper_experiment, realistic, faults, dead_cell) or a TOML
+    /// Scenario: a shipped one by name (paper, paper_experiment, realistic, twin, faults, dead_cell) or a TOML
     /// file (keys in scenarios/README.md); flags override it. Default: the paper's simulation
-    /// settings; for `campaign` and `sweep mismatch`, realistic.
+    /// settings; for `campaign` and `sweep mismatch`, twin.
     #[arg(long)]
     pub config: Option<String>,
     /// Nominal mortar thickness the plan uses, mm (paper 2.3).

@@ -14,6 +14,24 @@ pub const V_REF: f64 = 1e-3;
 /// Fig. 7's pressing speeds, m/s: the identification's data.
 pub const FIG7_SPEEDS: [f64; 5] = [1e-3, 2e-3, 3e-3, 4e-3, 5e-3];
 
+/// R² of a stiffness law `s(v)` against `model`'s a v + b over Fig. 7's speeds: how well a
+/// plant law reproduces the identification (Sec. 3.3).
+pub(crate) fn fig7_r_squared<T: Real>(model: &Identified<T>, s: impl Fn(T) -> T) -> T {
+    let n = T::lit(FIG7_SPEEDS.len() as f64);
+    let line = |v: T| model.a() * v + model.b();
+    let mean = FIG7_SPEEDS
+        .iter()
+        .fold(T::zero(), |acc, &v| acc + line(T::lit(v)))
+        / n;
+    let (mut ss_res, mut ss_tot) = (T::zero(), T::zero());
+    for v in FIG7_SPEEDS {
+        let v = T::lit(v);
+        ss_res = ss_res + (line(v) - s(v)).powi(2);
+        ss_tot = ss_tot + (line(v) - mean).powi(2);
+    }
+    T::one() - ss_res / ss_tot
+}
+
 /// F = (b_y + k (v / v_ref)^m) p.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HerschelBulkley<T> {
@@ -64,19 +82,7 @@ impl<T: Real> HerschelBulkley<T> {
     /// R² of this law's stiffness against `model`'s over Fig. 7's speeds: how well it
     /// reproduces the identification (Sec. 3.3).
     pub fn r_squared(&self, model: &Identified<T>) -> T {
-        let n = T::lit(FIG7_SPEEDS.len() as f64);
-        let mean = FIG7_SPEEDS
-            .iter()
-            .fold(T::zero(), |s, &v| s + model.a() * T::lit(v) + model.b())
-            / n;
-        let (mut ss_res, mut ss_tot) = (T::zero(), T::zero());
-        for v in FIG7_SPEEDS {
-            let v = T::lit(v);
-            let y = model.a() * v + model.b();
-            ss_res = ss_res + (y - self.stiffness(v)).powi(2);
-            ss_tot = ss_tot + (y - mean).powi(2);
-        }
-        T::one() - ss_res / ss_tot
+        fig7_r_squared(model, |v| self.stiffness(v))
     }
 
     /// ∂F/∂p = b_y + k (v / v_ref)^m at speed `v` (m/s; a speed ≤ 0 leaves the yield part).

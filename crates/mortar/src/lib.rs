@@ -14,9 +14,11 @@
 mod herschel_bulkley;
 pub mod identify;
 mod models;
+mod papanastasiou;
 pub mod plant;
 mod real;
 
 pub use herschel_bulkley::{HerschelBulkley, FIG7_SPEEDS, V_REF};
 pub use models::{HuntCrossley, Identified, KelvinVoigt, LinearInParams, ModelError, MortarModel};
+pub use papanastasiou::Papanastasiou;
 pub use real::Real;

@@ -4,7 +4,7 @@
 pub use crate::plant::PlantMortar;
 use crate::SimError;
 use trowel_fpc::{PressConfig, PressParams};
-use trowel_mortar::{HuntCrossley, Identified};
+use trowel_mortar::{HuntCrossley, Identified, Papanastasiou};
 use trowel_profile::{PressLimits, Travel};
 use trowel_rng::{Draw, Rng, RngCore};
 
@@ -76,6 +76,23 @@ pub enum ThicknessDraw {
 const TRUNCATED_NORMAL_TRIES: usize = 64;
 
 impl ThicknessDraw {
+    /// The draw's centre, m: the fixed value, the uniform midpoint or the normal's mean.
+    pub fn mean(&self) -> f64 {
+        match *self {
+            ThicknessDraw::Fixed(t) => t,
+            ThicknessDraw::Uniform { min, max } => 0.5 * (min + max),
+            ThicknessDraw::Normal { mean, .. } => mean,
+        }
+    }
+
+    /// The thickest mortar this draw can give, m.
+    pub fn max(&self) -> f64 {
+        match *self {
+            ThicknessDraw::Fixed(t) => t,
+            ThicknessDraw::Uniform { max, .. } | ThicknessDraw::Normal { max, .. } => max,
+        }
+    }
+
     /// One brick's thickness, m.
     pub fn draw(&self, rng: &mut Rng) -> f64 {
         match *self {
@@ -123,6 +140,12 @@ pub enum MortarLaw {
         /// Fraction ρ of the elastic stiffness that never relaxes.
         ratio: f64,
     },
+    /// F = (a v + b (1 − e^(−v/v_y))) p, its a and b fitted so that pressing at 1-5 mm/s gives
+    /// the identified law's forces (least squares on Fig. 7's speeds).
+    Papanastasiou {
+        /// Yield speed v_y, m/s.
+        v_y: f64,
+    },
 }
 
 /// The mortar under the bricks, and what the controller believes about it.
@@ -143,6 +166,9 @@ pub struct MortarConfig {
     /// The plant's a and b each differ from the model's by a uniform factor in
     /// [1 − mismatch, 1 + mismatch], drawn per brick.
     pub mismatch: f64,
+    /// A brick's whole law is scaled by 1 − softening · (h − h̄), per m of thickness h above the
+    /// draw's mean h̄: a wetter batch is both thicker and softer.
+    pub softening: f64,
 }
 
 /// The kinds of injectable load-cell fault.
@@ -413,7 +439,9 @@ impl SimConfig {
         let mut rng = trowel_rng::stream(self.seed, index);
         let seed = rng.next_u64();
         let thickness = self.mortar.thickness.draw(&mut rng);
-        let mortar = self.draw_plant_mortar(&mut rng)?;
+        let mortar = self
+            .draw_plant_mortar(&mut rng)?
+            .scaled(self.softening_scale(thickness));
         Ok(BrickSpec {
             index,
             thickness,
@@ -437,10 +465,25 @@ impl SimConfig {
                 unit: " m (above the gap)",
             });
         }
+        let drawn = self.brick(index)?;
+        // The drawn mortar's softening undone, and this thickness's applied.
+        let scale = self.softening_scale(thickness) / self.softening_scale(drawn.thickness);
         Ok(BrickSpec {
             thickness,
-            ..self.brick(index)?
+            mortar: drawn.mortar.scaled(scale),
+            ..drawn
         })
+    }
+
+    /// The factor 1 − softening · (h − h̄) on the law of a brick of thickness `h` (m); validated
+    /// to stay at or above 0.1 over the draw's bounds.
+    pub fn softening_scale(&self, h: f64) -> f64 {
+        let m = &self.mortar;
+        if m.softening == 0.0 {
+            1.0
+        } else {
+            (1.0 - m.softening * (h - m.thickness.mean())).max(0.1)
+        }
     }
 
     /// A plant mortar: the scenario's law on the controller's a and b, each scaled by its own
@@ -475,6 +518,14 @@ impl SimConfig {
                     self.nominal_travel()?.distance,
                 );
                 PlantMortar::Relaxing { a, b, tau, ratio }
+            }
+            MortarLaw::Papanastasiou { v_y } => {
+                let law = Papanastasiou::matched(&Identified::new(a, b)?, v_y)?;
+                PlantMortar::Papanastasiou {
+                    a: law.a(),
+                    b: law.b(),
+                    v_y,
+                }
             }
         };
         mortar.plant()?;

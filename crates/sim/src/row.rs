@@ -131,11 +131,11 @@ press_row! {
     f_d_n: f64,
     /// Mortar thickness, mm.
     thickness_mm: f64,
-    /// The plant mortar's law (`identified`, `relaxing`, `hunt_crossley`).
+    /// The plant mortar's law (`identified`, `relaxing`, `hunt_crossley`, `papanastasiou`).
     mortar_law: String,
-    /// a of the identified and relaxing laws, N·s/m².
+    /// a of the identified, relaxing and Papanastasiou laws, N·s/m².
     mortar_a_n_s_per_m2: Option<f64>,
-    /// b of the identified and relaxing laws, N/m.
+    /// b of the identified, relaxing and Papanastasiou laws, N/m.
     mortar_b_n_per_m: Option<f64>,
     /// τ of the relaxing law, s.
     mortar_tau_s: Option<f64>,
@@ -147,6 +147,8 @@ press_row! {
     mortar_c: Option<f64>,
     /// n of the Hunt-Crossley law.
     mortar_n: Option<f64>,
+    /// Yield speed v_y of the Papanastasiou law, m/s.
+    mortar_v_y_m_s: Option<f64>,
     /// Peak true contact force, N.
     f_max_n: f64,
     /// Final brick position minus target, mm.
@@ -186,15 +188,28 @@ impl PressRow {
         let (law, m) = match s.mortar {
             PlantMortar::Identified { a, b } => (
                 "identified",
-                [Some(a), Some(b), None, None, None, None, None],
+                [Some(a), Some(b), None, None, None, None, None, None],
             ),
             PlantMortar::Relaxing { a, b, tau, ratio } => (
                 "relaxing",
-                [Some(a), Some(b), Some(tau), Some(ratio), None, None, None],
+                [
+                    Some(a),
+                    Some(b),
+                    Some(tau),
+                    Some(ratio),
+                    None,
+                    None,
+                    None,
+                    None,
+                ],
             ),
             PlantMortar::HuntCrossley { k, c, n } => (
                 "hunt_crossley",
-                [None, None, None, None, Some(k), Some(c), Some(n)],
+                [None, None, None, None, Some(k), Some(c), Some(n), None],
+            ),
+            PlantMortar::Papanastasiou { a, b, v_y } => (
+                "papanastasiou",
+                [Some(a), Some(b), None, None, None, None, None, Some(v_y)],
             ),
         };
         let names: Vec<&str> = s.faults.iter().map(|f| f.name()).collect();
@@ -213,6 +228,7 @@ impl PressRow {
             mortar_k: m[4],
             mortar_c: m[5],
             mortar_n: m[6],
+            mortar_v_y_m_s: m[7],
             f_max_n: s.f_max_n,
             position_error_mm: s.position_error_mm,
             duration_s: s.duration_s,

@@ -175,7 +175,7 @@ def campaign(methods: Sequence[Method] = tuple(MAIN_JOB["methods"]), forces: Seq
              runs: int = MAIN_JOB["runs"], progress: Union[bool, Callable[[int, int], None]] = False,
              config: Optional[str] = MAIN_JOB["scenario"], **scenario) -> CampaignResult:
     """A campaign (Table 3): every method and desired force on `runs` bricks drawn from the
-    scenario (defaults: the main job, `MAIN_JOB`, on the realistic scenario; ``config=None``
+    scenario (defaults: the main job, `MAIN_JOB`, on the twin, scenarios/twin.toml; ``config=None``
     for the paper's simulation settings); returns ``cells`` (per method and force: mean and std of the peak force, relative
     error, position error) and ``presses``. Runs in parallel with the GIL released; Ctrl-C or
     an exception from `progress` stops it. ``progress=True`` shows a bar (tqdm if installed)."""

@@ -53,10 +53,10 @@ class PressFault(TypedDict, total=False):
 
 class PlantMortar(TypedDict, total=False):
     """The law a brick's plant mortar follows (``law``) and its parameters, SI: ``a``, ``b`` of
-    the identified and relaxing laws, ``tau``, ``ratio`` of the relaxing one, ``k``, ``c``, ``n``
-    of Hunt-Crossley."""
+    the identified, relaxing and Papanastasiou laws, ``tau``, ``ratio`` of the relaxing one,
+    ``k``, ``c``, ``n`` of Hunt-Crossley, ``v_y`` of Papanastasiou."""
 
-    law: Literal["identified", "hunt_crossley", "relaxing"]
+    law: Literal["identified", "hunt_crossley", "relaxing", "papanastasiou"]
     a: float
     b: float
     tau: float
@@ -64,6 +64,7 @@ class PlantMortar(TypedDict, total=False):
     k: float
     c: float
     n: float
+    v_y: float
 
 
 class PressSummary(TypedDict):
@@ -189,6 +190,7 @@ class PressRow(TypedDict):
     mortar_k: Optional[float]
     mortar_c: Optional[float]
     mortar_n: Optional[float]
+    mortar_v_y_m_s: Optional[float]
     f_max_n: float
     position_error_mm: float
     duration_s: float

@@ -4,7 +4,7 @@
 
 use serde::{Deserialize, Serialize};
 use trowel_mortar::plant::{MortarPlant, Rate, Relaxing};
-use trowel_mortar::{HuntCrossley, Identified, ModelError};
+use trowel_mortar::{HuntCrossley, Identified, ModelError, Papanastasiou};
 
 /// Secant iterations of the compliance solve; the residual is monotonic and nearly linear, so
 /// a handful reach rounding.
@@ -43,9 +43,42 @@ pub enum PlantMortar {
         /// Equilibrium fraction ρ of the elastic stiffness.
         ratio: f64,
     },
+    /// The rate form of F = (a v + b (1 − e^(−v/v_y))) p: a yield part that fades below the
+    /// yield speed v_y.
+    Papanastasiou {
+        /// a, N·s/m².
+        a: f64,
+        /// b, N/m.
+        b: f64,
+        /// Yield speed v_y, m/s.
+        v_y: f64,
+    },
 }
 
 impl PlantMortar {
+    /// The same law with every force scaled by `s` > 0 (a softer or stiffer batch).
+    pub fn scaled(self, s: f64) -> PlantMortar {
+        match self {
+            PlantMortar::Identified { a, b } => PlantMortar::Identified { a: a * s, b: b * s },
+            PlantMortar::HuntCrossley { k, c, n } => PlantMortar::HuntCrossley {
+                k: k * s,
+                c: c * s,
+                n,
+            },
+            PlantMortar::Relaxing { a, b, tau, ratio } => PlantMortar::Relaxing {
+                a: a * s,
+                b: b * s,
+                tau,
+                ratio,
+            },
+            PlantMortar::Papanastasiou { a, b, v_y } => PlantMortar::Papanastasiou {
+                a: a * s,
+                b: b * s,
+                v_y,
+            },
+        }
+    }
+
     /// The plant in its unloaded state.
     pub fn plant(&self) -> Result<MortarState, ModelError> {
         Ok(match *self {
@@ -57,6 +90,9 @@ impl PlantMortar {
             }
             PlantMortar::Relaxing { a, b, tau, ratio } => {
                 MortarState::Relaxing(Relaxing::new(Identified::new(a, b)?, tau, ratio)?)
+            }
+            PlantMortar::Papanastasiou { a, b, v_y } => {
+                MortarState::Papanastasiou(Rate::new(Papanastasiou::new(a, b, v_y)?))
             }
         })
     }
@@ -71,6 +107,8 @@ pub enum MortarState {
     HuntCrossley(Rate<HuntCrossley<f64>, f64>),
     /// See [`PlantMortar::Relaxing`].
     Relaxing(Relaxing<Identified<f64>, f64>),
+    /// See [`PlantMortar::Papanastasiou`].
+    Papanastasiou(Rate<Papanastasiou<f64>, f64>),
 }
 
 impl MortarPlant<f64> for MortarState {
@@ -79,6 +117,7 @@ impl MortarPlant<f64> for MortarState {
             MortarState::Identified(m) => m.step(p, v, dt),
             MortarState::HuntCrossley(m) => m.step(p, v, dt),
             MortarState::Relaxing(m) => m.step(p, v, dt),
+            MortarState::Papanastasiou(m) => m.step(p, v, dt),
         }
     }
     fn force(&self) -> f64 {
@@ -86,6 +125,7 @@ impl MortarPlant<f64> for MortarState {
             MortarState::Identified(m) => m.force(),
             MortarState::HuntCrossley(m) => m.force(),
             MortarState::Relaxing(m) => m.force(),
+            MortarState::Papanastasiou(m) => m.force(),
         }
     }
     fn reset(&mut self) {
@@ -93,6 +133,7 @@ impl MortarPlant<f64> for MortarState {
             MortarState::Identified(m) => m.reset(),
             MortarState::HuntCrossley(m) => m.reset(),
             MortarState::Relaxing(m) => m.reset(),
+            MortarState::Papanastasiou(m) => m.reset(),
         }
     }
 }

@@ -49,11 +49,11 @@ pub struct Scenario {
 }
 
 /// The scenario the main job (campaigns, the mismatch sweep) runs on unless told otherwise.
-pub const MAIN_JOB_SCENARIO: &str = "realistic";
+pub const MAIN_JOB_SCENARIO: &str = "twin";
 
 /// The shipped scenario files, by name (`--config realistic` reads `scenarios/realistic.toml`
 /// as it was built in).
-pub const SHIPPED: [(&str, &str); 5] = [
+pub const SHIPPED: [(&str, &str); 6] = [
     ("paper", include_str!("../../../../scenarios/paper.toml")),
     (
         "paper_experiment",
@@ -63,6 +63,7 @@ pub const SHIPPED: [(&str, &str); 5] = [
         "realistic",
         include_str!("../../../../scenarios/realistic.toml"),
     ),
+    ("twin", include_str!("../../../../scenarios/twin.toml")),
     ("faults", include_str!("../../../../scenarios/faults.toml")),
     (
         "dead_cell",
@@ -78,17 +79,20 @@ fn parse_error(path: &str, reason: impl std::fmt::Display) -> SimError {
 }
 
 impl Scenario {
-    /// A shipped scenario by name (`paper`, `paper_experiment`, `realistic`, `faults`,
+    /// A shipped scenario by name (`paper`, `paper_experiment`, `realistic`, `twin`, `faults`,
     /// `dead_cell`).
     pub fn named(name: &str) -> Result<Scenario, SimError> {
         let (_, text) =
             SHIPPED
                 .iter()
                 .find(|(n, _)| *n == name)
-                .ok_or_else(|| SimError::UnknownName {
-                    what: "scenario",
-                    given: name.to_string(),
-                    known: "paper, paper_experiment, realistic, faults, dead_cell, or a TOML file",
+                .ok_or_else(|| {
+                    SimError::UnknownName {
+                what: "scenario",
+                given: name.to_string(),
+                known:
+                    "paper, paper_experiment, realistic, twin, faults, dead_cell, or a TOML file",
+            }
                 })?;
         Ok(Scenario::parse(text, &format!("scenarios/{name}.toml"))?.0)
     }
@@ -233,6 +237,7 @@ impl Scenario {
                 clearance: thickness.clearance,
                 thickness: thickness.draw,
                 mismatch: mortar.mismatch,
+                softening: mortar.softening,
             },
             press: controller.press,
             constant_speed: controller.constant_speed,

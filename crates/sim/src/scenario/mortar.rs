@@ -1,12 +1,19 @@
 //! `[mortar]`: the controller's identified law and the law the plant's mortar follows.
 
-use super::check::{range, rule, PER_MM, PER_MM2};
+use super::check::{range, rule, MM, PER_MM, PER_MM2};
 use super::thickness::ThicknessSi;
 use crate::config::MortarLaw;
 use crate::plausible::{MISMATCH, MORTAR_A, MORTAR_B};
 use crate::SimError;
 use serde::{Deserialize, Serialize};
-use trowel_mortar::Identified;
+use trowel_mortar::{Identified, Papanastasiou};
+
+/// The least R² over Fig. 7's speeds at which a plant law still reproduces the identification.
+const FIG7_R2: f64 = 0.995;
+
+/// Plausible yield speeds of the Papanastasiou plant, mm/s: below 0.01 mm/s it is the identified
+/// law at every press speed, and well before 1 mm/s it bends Fig. 7's line (checked by R²).
+const YIELD_SPEED_MM_S: (f64, f64) = (0.01, 1.0);
 
 /// Which law the plant's mortar follows (`mortar.plant`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -20,6 +27,10 @@ pub enum PlantMortarKind {
     /// A standard linear solid on the identified law (`relaxation_time_s`,
     /// `relaxation_equilibrium`): the force relaxes while the brick rests.
     Relaxing,
+    /// F = (a v + b (1 − e^(−v/v_y))) p with `yield_speed_mm_s` (a Papanastasiou-regularised
+    /// Bingham flow), matched to the identified law over Fig. 7's 1-5 mm/s: below v_y the
+    /// mortar creeps instead of building its yield force.
+    Papanastasiou,
 }
 
 /// The mortar (defaults: the paper's identified law, Eq. 28, as the plant too).
@@ -41,6 +52,12 @@ pub struct MortarSection {
     pub relaxation_time_s: f64,
     /// Fraction ρ of the elastic stiffness the relaxing plant never loses (default 0.6).
     pub relaxation_equilibrium: f64,
+    /// Yield speed v_y of the Papanastasiou plant, mm/s (default 0.25).
+    pub yield_speed_mm_s: f64,
+    /// A brick's plant law is softer by this fraction per mm of mortar above the thickness
+    /// draw's mean, and stiffer below it: a wetter batch is both. Negative: a stiffer batch
+    /// spreads less and stays thicker (default 0).
+    pub softening_per_mm: f64,
 }
 
 impl Default for MortarSection {
@@ -54,6 +71,8 @@ impl Default for MortarSection {
             hunt_crossley_exponent: 1.5,
             relaxation_time_s: 3.0,
             relaxation_equilibrium: 0.6,
+            yield_speed_mm_s: 0.25,
+            softening_per_mm: 0.0,
         }
     }
 }
@@ -67,6 +86,8 @@ pub struct MortarSi {
     pub law: MortarLaw,
     /// The per-brick mismatch, a fraction.
     pub mismatch: f64,
+    /// Softening per m of thickness above the draw's mean, 1/m.
+    pub softening: f64,
 }
 
 impl MortarSection {
@@ -105,6 +126,14 @@ impl MortarSection {
                     "",
                 )?,
             },
+            PlantMortarKind::Papanastasiou => MortarLaw::Papanastasiou {
+                v_y: range(
+                    "mortar.yield_speed_mm_s",
+                    self.yield_speed_mm_s,
+                    YIELD_SPEED_MM_S,
+                    " mm/s",
+                )? * 1e-3,
+            },
         };
         let a = range(
             "mortar.a_n_s_per_mm2",
@@ -113,10 +142,38 @@ impl MortarSection {
             " N·s/mm²",
         )?;
         let b = range("mortar.b_n_per_mm", self.b_n_per_mm, MORTAR_B, " N/mm")?;
+        let softening = range(
+            "mortar.softening_per_mm",
+            self.softening_per_mm,
+            (-0.5, 0.5),
+            " per mm",
+        )?;
+        // The scale 1 − softening · (h − h̄) stays at or above 0.1 on every brick drawn.
+        let d = &thickness.draw;
+        let far = if softening >= 0.0 { d.max() } else { d.min() };
+        rule(
+            "mortar.softening_per_mm",
+            softening,
+            softening * (far - d.mean()) / MM <= 0.9,
+            "leaves the thickest (or, negative, the thinnest) brick's mortar with under 10 % of its force: bring it nearer 0 or the thickness bounds nearer the mean",
+        )?;
+        let model = Identified::new(a * PER_MM2, b * PER_MM)?;
+        if let MortarLaw::Papanastasiou { v_y } = law {
+            // Sec. 3.3 identified the linear law from presses at 1-5 mm/s: the plant must still
+            // give it there.
+            let r2 = Papanastasiou::matched(&model, v_y)?.r_squared(&model);
+            rule(
+                "mortar.yield_speed_mm_s",
+                self.yield_speed_mm_s,
+                r2 >= FIG7_R2,
+                "bends Fig. 7's line below R² 0.995 over 1-5 mm/s: lower it (at most about 0.29 mm/s on the paper's law)",
+            )?;
+        }
         Ok(MortarSi {
-            model: Identified::new(a * PER_MM2, b * PER_MM)?,
+            model,
             law,
             mismatch,
+            softening: softening / MM,
         })
     }
 }
