@@ -40,9 +40,10 @@ python3 scripts/module-cycles.py crates/mortar/src crates/profile/src crates/fpc
 
 step "cargo clippy (all targets and feature combinations, warnings are errors)"
 cargo clippy --workspace --all-targets --all-features --locked -- -D warnings
-# The code compiled only without the sdp feature (robot and the Python bindings), and the
-# simulator library without its optional logging and plotting.
-cargo clippy -p trowel-robot -p trowel-python --all-targets --locked -- -D warnings
+# The code compiled only without the sdp feature (robot's `MissingFeature` path: no other crate
+# has code under `not(feature = "sdp")`), and the simulator library without its optional logging
+# and plotting.
+cargo clippy -p trowel-robot --all-targets --locked -- -D warnings
 cargo clippy -p trowel-sim --lib --no-default-features --locked -- -D warnings
 # Without the benches in the selection, the core crates build without their `std` feature.
 cargo clippy -p trowel-mortar -p trowel-profile -p trowel-fpc --all-targets --locked -- -D warnings
