@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Every check CI runs, in one command: ./scripts/test.sh
-# fmt, clippy, the whole test suite (Rust and Python), 10^5 hostile-input property cases, the
+# fmt, clippy, the whole test suite (Rust and Python), 10^5 hostile-input property cases (10^4 for
+# the three whole-press ones), the
 # thumbv7em build of the no_std core, the sdp feature, the benchmark compile, and the Python
 # wheel with its tests against Pinocchio, Foxglove's published messages, JSON Schema and stubtest.
 #
@@ -51,11 +52,18 @@ cargo clippy -p trowel-mortar -p trowel-profile -p trowel-fpc --all-targets --lo
 step "cargo test --workspace (ci profile)"
 cargo test --workspace --profile ci --locked
 
-step "property tests: 100000 hostile-input cases per property"
+step "property tests: 100000 hostile-input cases per property (10000 per whole-press property)"
 # hostile: limits; continuity: the command never jumps (first ticks, glitches, faults);
 # load_cell: a dead, saturated, unzeroed or lost load cell ends in its named fault.
+# The three whole-press properties simulate a full press (2000-4000 ticks, several strategies)
+# per case, so they run 10^4 cases (over 2·10^7 ticks each) and take three fifths of the step's
+# time even so; every other property runs 10^5. (PROPTEST_CASES overrides a test's own count.)
+WHOLE_PRESS=(whole_presses_stay_within_the_limits tracking_inside_the_tolerance_changes_nothing
+  healthy_presses_are_unchanged)
 PROPTEST_CASES="${PROPTEST_CASES:-100000}" cargo test --profile ci --locked -p trowel-fpc \
-  --test hostile --test continuity --test load_cell
+  --test hostile --test continuity --test load_cell -- "${WHOLE_PRESS[@]/#/--skip=}"
+PROPTEST_CASES="${PROPTEST_WHOLE_PRESS_CASES:-10000}" cargo test --profile ci --locked -p trowel-fpc \
+  --test hostile --test continuity --test load_cell -- "${WHOLE_PRESS[@]}"
 
 step "robot with the sdp feature (physically consistent identification, clarabel + OpenBLAS)"
 cargo test --profile ci --locked -p trowel-robot --features sdp --test identification
