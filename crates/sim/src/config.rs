@@ -225,10 +225,36 @@ pub struct SensorConfig {
     pub rate_hz: f64,
     /// Transport delay of a reading, s.
     pub delay: f64,
-    /// Cut-off of the anti-aliasing low-pass (second-order Butterworth), Hz (`None`: none).
+    /// Cut-off of the anti-aliasing low-pass, Hz (`None`: none).
     pub filter_hz: Option<f64>,
+    /// The kind of that low-pass.
+    pub filter_kind: crate::anti_alias::FilterKind,
+    /// Each sample's transport delay varies uniformly within ± this, s (never reordering).
+    pub delay_jitter: f64,
     /// Injected faults.
     pub faults: Vec<SensorFault>,
+}
+
+/// What the controller is told about its load cell (`[controller] sensor_*`): its datasheet's
+/// values, which need not be the cell's own (`[sensor]`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SensorBelief {
+    /// Transport delay, s.
+    pub delay: f64,
+    /// Cut-off of a second-order Butterworth anti-aliasing filter, Hz (`None`: none).
+    pub filter_hz: Option<f64>,
+    /// Sample rate, Hz.
+    pub rate_hz: f64,
+    /// Standard deviation of one reading, N.
+    pub noise: f64,
+}
+
+impl SensorBelief {
+    /// How long a reading takes to reach the controller, s, as the controller reckons it: the
+    /// delay, two sample periods and the filter's time constant.
+    pub fn latency(&self) -> f64 {
+        self.delay + 2.0 / self.rate_hz + self.filter_hz.map_or(0.0, |f| 1.0 / f)
+    }
 }
 
 impl SensorConfig {
@@ -282,6 +308,7 @@ pub struct SimConfig {
     pub(crate) adaptive_k_f: f64,
     pub(crate) adaptive_memory: f64,
     pub(crate) sensor: SensorConfig,
+    pub(crate) belief: SensorBelief,
     pub(crate) arm: ArmConfig,
     pub(crate) gripper: GripperConfig,
     pub(crate) max_time: f64,
@@ -347,6 +374,11 @@ impl SimConfig {
     /// The load cell.
     pub fn sensor(&self) -> &SensorConfig {
         &self.sensor
+    }
+
+    /// What the controller is told about the load cell.
+    pub fn belief(&self) -> &SensorBelief {
+        &self.belief
     }
 
     /// The arm plant's settings.

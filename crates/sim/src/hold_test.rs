@@ -92,7 +92,7 @@ pub fn hold_test(cfg: &SimConfig) -> Result<Option<Relaxation>, SimError> {
         }
     }
     let (_, tau, f_inf, c) = best;
-    let noise = cfg.sensor.effective_noise();
+    let noise = cfg.belief.noise;
     if !(c > 3.0 * noise.max(1e-3)) || !(f0 > 0.0) {
         return Ok(None);
     }

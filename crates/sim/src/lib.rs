@@ -10,6 +10,7 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+pub mod anti_alias;
 pub mod bond;
 pub mod calibration;
 pub mod campaign;

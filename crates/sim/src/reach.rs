@@ -8,7 +8,7 @@
 //! a press counts as out of reach is what its controller reported at activation.
 
 use crate::calibration::Calibration;
-use crate::config::{BrickSpec, PlantKind, SensorConfig, SimConfig};
+use crate::config::{BrickSpec, PlantKind, SensorBelief, SensorConfig, SimConfig};
 use crate::press::run_press;
 use crate::strategy::Method;
 use crate::SimError;
@@ -53,7 +53,16 @@ impl ReachProbe {
             rate_hz: 1.0 / cfg.dt(),
             delay: 0.0,
             filter_hz: None,
+            filter_kind: Default::default(),
+            delay_jitter: 0.0,
             faults: Vec::new(),
+        };
+        // The oracle's controllers know its ideal sensor exactly.
+        probe.belief = SensorBelief {
+            delay: 0.0,
+            filter_hz: None,
+            rate_hz: 1.0 / cfg.dt(),
+            noise: 0.0,
         };
         let calibration = Calibration::for_methods(&probe, methods)?;
         Ok(ReachProbe {

@@ -4,9 +4,9 @@
 //! payload gravity calibration from static poses, and inertial compensation F_c = F_e − F_i
 //! (Eq. 14).
 
+use crate::anti_alias::AntiAlias;
 use crate::config::{FaultKind, SensorConfig, SensorFault};
 use std::collections::VecDeque;
-use trowel_fpc::filter::Butterworth2;
 use trowel_rng::{Draw, Rng};
 
 /// The load cell and its driver (watchdog, zero offset).
@@ -18,13 +18,23 @@ pub struct LoadCell {
     period: f64,
     faults: Vec<SensorFault>,
     rng: Rng,
-    /// The analog anti-aliasing filter in front of the ADC, discretised at the plant step;
+    /// The analog anti-aliasing filter in front of the ADC, discretised at the control period;
     /// it is put at rest on the first input, as a cell that carried its payload before it is read.
-    filter: Option<(Butterworth2<f64>, bool)>,
-    /// ADC outputs (value, sample time) on their way to the driver, one per read.
-    in_transit: VecDeque<(f64, f64)>,
+    filter: Option<(AntiAlias, bool)>,
+    /// ADC outputs (value, sample time, the tick it reaches the driver) on their way, one per
+    /// read.
+    in_transit: VecDeque<(f64, f64, u64)>,
     delay_reads: usize,
     delay: f64,
+    /// The jitter of each sample's delay, in whole reads either way and in s, and the current
+    /// sample's.
+    jitter_reads: i64,
+    jitter: f64,
+    sample_jitter: i64,
+    /// Reads so far, and the tick the last delivered reading reached the driver.
+    tick: u64,
+    delivered: (f64, f64),
+    last_delivery: u64,
     held: f64,
     last_sample_t: f64,
     zero: f64,
@@ -46,10 +56,16 @@ impl LoadCell {
             rng,
             filter: sensor
                 .filter_hz
-                .map(|f| (Butterworth2::new(f, 1.0 / dt), false)),
+                .map(|f| (AntiAlias::new(sensor.filter_kind, f, 1.0 / dt), false)),
             in_transit: VecDeque::with_capacity(delay_reads + 1),
             delay_reads,
             delay: delay_reads as f64 * dt,
+            jitter_reads: (sensor.delay_jitter / dt).round() as i64,
+            jitter: (sensor.delay_jitter / dt).round() * dt,
+            sample_jitter: 0,
+            tick: 0,
+            delivered: (f64::NAN, f64::NEG_INFINITY),
+            last_delivery: 0,
             held: f64::NAN,
             last_sample_t: f64::NEG_INFINITY,
             zero: 0.0,
@@ -94,17 +110,29 @@ impl LoadCell {
                 raw
             };
             self.last_sample_t = t;
+            if self.jitter_reads > 0 {
+                let j = self.jitter_reads as f64;
+                self.sample_jitter = self.rng.range(-j - 0.5, j + 0.5).round() as i64;
+            }
         }
-        // The sample the driver sees now left the ADC `delay` ago.
-        self.in_transit.push_back((self.held, self.last_sample_t));
-        let (held, sampled_at) = if self.in_transit.len() > self.delay_reads {
-            self.in_transit
-                .pop_front()
-                .unwrap_or((f64::NAN, f64::NEG_INFINITY))
-        } else {
-            (f64::NAN, f64::NEG_INFINITY)
-        };
-        if t - self.delay - sampled_at > 3.0 * self.period + 1e-12 {
+        // The sample the driver sees now left the ADC `delay` (± its jitter) ago; a reading
+        // never overtakes the one before it.
+        let due =
+            (self.tick as i64 + self.delay_reads as i64 + self.sample_jitter).max(self.tick as i64);
+        let due = (due as u64).max(self.last_delivery);
+        self.last_delivery = due;
+        self.in_transit
+            .push_back((self.held, self.last_sample_t, due));
+        while let Some(&(value, sampled_at, at)) = self.in_transit.front() {
+            if at > self.tick {
+                break;
+            }
+            self.delivered = (value, sampled_at);
+            self.in_transit.pop_front();
+        }
+        self.tick += 1;
+        let (held, sampled_at) = self.delivered;
+        if t - self.delay - self.jitter - sampled_at > 3.0 * self.period + 1e-12 {
             return f64::NAN;
         }
         let mut out = held;
@@ -202,6 +230,36 @@ mod tests {
             "nothing has arrived yet"
         );
         assert_eq!(&reads[2..], &[0.0, 1.0, 2.0], "two ticks late");
+    }
+
+    #[test]
+    fn a_jittered_delay_stays_within_its_bounds_and_never_reorders() {
+        // 3 ms ± 2 ms on a ramp read each tick: every reading is a sample from 1 to 5 ticks
+        // before, the readings never go back (no reordering), and every lag in between occurs.
+        let mut cell = quiet(SensorConfig {
+            delay: 3e-3,
+            delay_jitter: 2e-3,
+            resolution: 0.0,
+            ..paper()
+        });
+        let mut last = f64::NEG_INFINITY;
+        let mut lags = std::collections::BTreeSet::new();
+        for k in 0..2000 {
+            let r = cell.read(k as f64 * 1e-3, k as f64);
+            if r.is_nan() {
+                assert!(k < 5, "tick {k}");
+                continue;
+            }
+            let lag = k as f64 - r;
+            assert!(
+                (0.0..=5.0).contains(&lag) && r >= last,
+                "tick {k}: {r} after {last}"
+            );
+            last = r;
+            lags.insert(lag as u32);
+        }
+        // Every lag the jitter allows occurs, and no other.
+        assert_eq!(lags.into_iter().collect::<Vec<_>>(), vec![1, 2, 3, 4, 5]);
     }
 
     #[test]

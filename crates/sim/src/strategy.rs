@@ -61,10 +61,10 @@ pub fn build_strategy(
 /// `calibration`; activation and abort debounced over one and a half samples, so a single wild
 /// sample neither activates nor aborts.
 pub fn adaptive_config(cfg: &SimConfig, calibration: &Calibration) -> AdaptiveConfig<f64> {
-    let sensor = cfg.sensor();
+    let sensor = cfg.belief();
     let relaxation = calibration.relaxation;
     AdaptiveConfig {
-        noise: sensor.effective_noise().max(0.01),
+        noise: sensor.noise.max(0.01),
         sensor_delay: sensor.delay,
         sensor_filter_hz: sensor.filter_hz.unwrap_or(0.0),
         sensor_rate_hz: sensor.rate_hz,

@@ -3,8 +3,9 @@
 
 use super::check::{range, rule, MM};
 use super::mortar::MortarSi;
-use super::sensor::{SensorSection, SensorSi};
+use super::sensor::SensorSi;
 use super::thickness::ThicknessSi;
+use crate::config::SensorBelief;
 use crate::plausible::{ACCEL_MM_S2, FORCE_N, RATE_HZ, SPEED_MM_S};
 use crate::SimError;
 use serde::{Deserialize, Serialize};
@@ -53,6 +54,16 @@ pub struct ControllerSection {
     pub adaptive_memory_s: f64,
     /// Control rate, Hz (paper 1000).
     pub control_hz: f64,
+    /// The load cell's transport delay the controller is told, ms (default: `sensor.delay_ms`).
+    pub sensor_delay_ms: Option<f64>,
+    /// The anti-aliasing cut-off the controller is told, Hz; it assumes a second-order
+    /// Butterworth (default: `sensor.filter_hz`, 0 for none).
+    pub sensor_filter_hz: Option<f64>,
+    /// The sample rate the controller is told, Hz (default: `sensor.rate_hz`).
+    pub sensor_rate_hz: Option<f64>,
+    /// The reading noise σ the controller is told, N (default: the cell's noise with its
+    /// quantisation, √(noise_n² + resolution_n²/12)).
+    pub sensor_noise_n: Option<f64>,
 }
 
 impl Default for ControllerSection {
@@ -72,6 +83,10 @@ impl Default for ControllerSection {
             tracking_tolerance_mm: p.tracking_tolerance / MM,
             tracking_guard: p.tracking_guard,
             contact_margin_mm: None,
+            sensor_delay_ms: None,
+            sensor_filter_hz: None,
+            sensor_rate_hz: None,
+            sensor_noise_n: None,
             constant_speed_mm_s: p.v0 / MM,
             adaptive_k_f_n: 0.25,
             adaptive_memory_s: 10.0,
@@ -125,7 +140,7 @@ impl ControllerSection {
         &self,
         thickness: &ThicknessSi,
         mortar: &MortarSi,
-        sensor: &SensorSection,
+        belief: &SensorBelief,
         sensor_si: &SensorSi,
     ) -> Result<ControllerSi, SimError> {
         let (mm, n) = (" mm", " N");
@@ -185,7 +200,7 @@ impl ControllerSection {
             x_contact: -(nominal - gap),
             contact_margin: match self.contact_margin_mm {
                 Some(m) => range("controller.contact_margin_mm", m, (1e-3, 20.0), mm)? * MM,
-                None => self.default_contact_margin(thickness, draw.min(), mortar, sensor),
+                None => self.default_contact_margin(thickness, draw.min(), mortar, belief),
             },
             tracking_tolerance: range(
                 "controller.tracking_tolerance_mm",
@@ -241,13 +256,13 @@ impl ControllerSection {
         thickness: &ThicknessSi,
         thinnest: f64,
         mortar: &MortarSi,
-        sensor: &SensorSection,
+        belief: &SensorBelief,
     ) -> f64 {
         let v0 = self.v0_mm_s * MM;
         let m = &mortar.model;
         let p_act = self.activation_n / ((m.a() * v0 + m.b()) * (1.0 - mortar.mismatch));
         let margin =
-            (thickness.nominal - thinnest).max(0.0) + 3.0 * p_act + v0 * sensor.latency() + 0.2e-3;
+            (thickness.nominal - thinnest).max(0.0) + 3.0 * p_act + v0 * belief.latency() + 0.2e-3;
         margin.min(thickness.nominal - thickness.gap)
     }
 }

@@ -6,7 +6,7 @@
 pub const SECTIONS: [&str; 6] = ["mortar", "thickness", "controller", "sensor", "arm", "run"];
 
 /// `(flat key, section, key in the section)` for every key.
-pub const FLAT_KEYS: [(&str, &str, &str); 49] = [
+pub const FLAT_KEYS: [(&str, &str, &str); 55] = [
     ("mortar_a_n_s_per_mm2", "mortar", "a_n_s_per_mm2"),
     ("mortar_b_n_per_mm", "mortar", "b_n_per_mm"),
     ("mortar_mismatch", "mortar", "mismatch"),
@@ -46,12 +46,26 @@ pub const FLAT_KEYS: [(&str, &str, &str); 49] = [
     ("adaptive_k_f_n", "controller", "adaptive_k_f_n"),
     ("adaptive_memory_s", "controller", "adaptive_memory_s"),
     ("control_hz", "controller", "control_hz"),
+    (
+        "controller_sensor_delay_ms",
+        "controller",
+        "sensor_delay_ms",
+    ),
+    (
+        "controller_sensor_filter_hz",
+        "controller",
+        "sensor_filter_hz",
+    ),
+    ("controller_sensor_rate_hz", "controller", "sensor_rate_hz"),
+    ("controller_sensor_noise_n", "controller", "sensor_noise_n"),
     ("sensor_resolution_n", "sensor", "resolution_n"),
     ("sensor_noise_n", "sensor", "noise_n"),
     ("sensor_bias_n", "sensor", "bias_n"),
     ("sensor_rate_hz", "sensor", "rate_hz"),
     ("sensor_delay_ms", "sensor", "delay_ms"),
     ("sensor_filter_hz", "sensor", "filter_hz"),
+    ("sensor_filter_kind", "sensor", "filter_kind"),
+    ("sensor_delay_jitter_ms", "sensor", "delay_jitter_ms"),
     ("sensor_range_n", "sensor", "range_n"),
     ("zero_tolerance_n", "sensor", "zero_tolerance_n"),
     ("sensor_debounce_ms", "sensor", "debounce_ms"),

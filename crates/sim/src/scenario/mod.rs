@@ -7,6 +7,7 @@
 //! of before (`sensor_rate_hz = 100`) are still read, with a deprecation note.
 
 mod arm;
+mod belief;
 pub(crate) mod check;
 mod controller;
 pub mod keys;
@@ -224,9 +225,10 @@ impl Scenario {
         let mortar = self.mortar.to_si(&thickness)?;
         let control_hz = self.controller.control_hz()?;
         let sensor = self.sensor.to_si(control_hz)?;
+        let belief = self.controller.belief(&sensor, control_hz)?;
         let controller = self
             .controller
-            .to_si(&thickness, &mortar, &self.sensor, &sensor)?;
+            .to_si(&thickness, &mortar, &belief, &sensor)?;
         let (arm, gripper) = self.arm.to_si(controller.press.dt)?;
         Ok(SimConfig {
             mortar: MortarConfig {
@@ -244,6 +246,7 @@ impl Scenario {
             adaptive_k_f: controller.adaptive_k_f,
             adaptive_memory: controller.adaptive_memory,
             sensor: sensor.config,
+            belief,
             arm,
             gripper,
             max_time: self.run.max_time()?,

@@ -1,6 +1,7 @@
 //! `[sensor]`: the wrist load cell, its driver, its faults and the controller's checks of it.
 
 use super::check::{range, rule};
+use crate::anti_alias::FilterKind;
 use crate::config::{FaultKind, SensorConfig, SensorFault};
 use crate::plausible::{FORCE_N, RATE_HZ, TIME_S};
 use crate::SimError;
@@ -40,6 +41,12 @@ pub struct SensorSection {
     pub delay_ms: f64,
     /// Cut-off of the anti-aliasing low-pass, Hz (default 0: none).
     pub filter_hz: f64,
+    /// The kind of that low-pass: `butterworth2` (default, what the controller assumes),
+    /// `butterworth4`, `bessel4` or `moving_average`.
+    pub filter_kind: FilterKind,
+    /// Each sample's transport delay varies uniformly within ± this, ms (default 0); readings
+    /// are never reordered.
+    pub delay_jitter_ms: f64,
     /// Range, N; 98 % of it counts as saturated (default 200, assumed).
     pub range_n: f64,
     /// Largest plausible reading before contact, N (default 0.32: four resolutions).
@@ -62,6 +69,8 @@ impl Default for SensorSection {
             rate_hz: 1000.0,
             delay_ms: 0.0,
             filter_hz: 0.0,
+            filter_kind: FilterKind::Butterworth2,
+            delay_jitter_ms: 0.0,
             range_n: p.sensor_range,
             zero_tolerance_n: p.zero_tolerance,
             debounce_ms: p.sensor_debounce * 1e3,
@@ -126,6 +135,13 @@ impl SensorSection {
                 rate_hz,
                 delay,
                 filter_hz: Some(filter_hz).filter(|f| *f > 0.0),
+                filter_kind: self.filter_kind,
+                delay_jitter: range(
+                    "sensor.delay_jitter_ms",
+                    self.delay_jitter_ms,
+                    (0.0, 100.0),
+                    " ms",
+                )? * 1e-3,
                 faults,
             },
             range: range("sensor.range_n", self.range_n, FORCE_N, n)?,
@@ -133,18 +149,5 @@ impl SensorSection {
             debounce: range("sensor.debounce_ms", self.debounce_ms, (0.0, 1e4), " ms")? * 1e-3,
             guard: self.guard,
         })
-    }
-
-    /// How long a reading takes to reach the controller, s: the delay, two sample periods and
-    /// the filter's time constant (what the default contact margin allows for).
-    pub fn latency(&self) -> f64 {
-        let per_s = |hz: f64| {
-            if hz.is_finite() && hz > 0.0 {
-                1.0 / hz
-            } else {
-                0.0
-            }
-        };
-        self.delay_ms.max(0.0) * 1e-3 + 2.0 * per_s(self.rate_hz) + per_s(self.filter_hz)
     }
 }

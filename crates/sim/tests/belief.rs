@@ -1,0 +1,126 @@
+//! What the controller is told about its load cell (`[controller] sensor_*`) apart from what the
+//! cell is (`[sensor]`): a belief reaches only the controller, and the adaptive strategy still
+//! meets issue 19's bounds (bias ≤ 0.5 %, spread ≤ 0.05 N) on the twin at 6 and 7 N, on the
+//! bricks in reach, when the truth is off its belief.
+
+use std::ops::ControlFlow;
+use trowel_sim::anti_alias::FilterKind;
+use trowel_sim::{run_campaign, CampaignSpec, CellStats, Method, PlantKind, Scenario};
+
+fn quiet(_: usize, _: usize) -> ControlFlow<()> {
+    ControlFlow::Continue(())
+}
+
+fn cells(s: &Scenario, methods: &[Method], forces_n: &[f64]) -> Vec<CellStats> {
+    let spec = CampaignSpec {
+        methods: methods.to_vec(),
+        forces_n: forces_n.to_vec(),
+        runs: 24,
+    };
+    run_campaign(&s.to_si().unwrap(), &spec, false, &quiet)
+        .unwrap()
+        .cells
+}
+
+/// The twin's load cell with a 4 ms delay and a 30 Hz filter, on seed 7 (not the README's).
+fn twin() -> Scenario {
+    let mut s = Scenario::named("twin").unwrap();
+    s.run.plant = PlantKind::Axis;
+    s.run.seed = 7;
+    s.sensor.delay_ms = 4.0;
+    s.sensor.filter_hz = 30.0;
+    s
+}
+
+#[test]
+fn unnamed_beliefs_are_the_truth_and_a_named_one_reaches_only_the_controller() {
+    let cfg = twin().to_si().unwrap();
+    let (b, t) = (cfg.belief(), cfg.sensor());
+    assert_eq!(
+        (b.delay, b.filter_hz, b.rate_hz),
+        (t.delay, t.filter_hz, t.rate_hz)
+    );
+    assert_eq!(b.noise, t.effective_noise());
+    // Told 2 ms: the constant-speed presses, which use no reading, are unchanged to the bit;
+    // the adaptive ones, which predict over the delay, are not.
+    let mut told = twin();
+    told.controller.sensor_delay_ms = Some(2.0);
+    assert_eq!(told.to_si().unwrap().belief().delay, 2e-3);
+    let (truth, belief) = (
+        cells(&twin(), &[Method::Constant, Method::Adaptive], &[7.0]),
+        cells(&told, &[Method::Constant, Method::Adaptive], &[7.0]),
+    );
+    assert_eq!(truth[0].f_max_mean_n, belief[0].f_max_mean_n);
+    assert_eq!(truth[0].f_max_std_n, belief[0].f_max_std_n);
+    assert_ne!(truth[1].f_max_mean_n, belief[1].f_max_mean_n);
+    // A belief out of its range is one error naming its key.
+    told.controller.sensor_filter_hz = Some(900.0);
+    let e = told.to_si().unwrap_err().to_string();
+    assert!(e.contains("controller.sensor_filter_hz"), "{e}");
+}
+
+/// Issue 19's bounds for the adaptive strategy at 6 and 7 N, judged on the bricks the oracle
+/// diagnostic (a press on the brick's true mortar) finds in reach: on seed 7 one brick per cell
+/// is too thick to be pressed down to 6 N at all, and every brick counted it alone puts the
+/// spread near 0.08 N, whatever the sensor chain.
+fn holds(s: &Scenario, what: &str) {
+    let spec = CampaignSpec {
+        methods: vec![Method::Adaptive],
+        forces_n: vec![6.0, 7.0],
+        runs: 24,
+    };
+    let result = run_campaign(&s.to_si().unwrap(), &spec, false, &quiet).unwrap();
+    for f_d in [6.0, 7.0] {
+        let f: Vec<f64> = result
+            .presses
+            .iter()
+            .filter(|p| p.summary.f_d_n == f_d)
+            .filter(|p| {
+                p.oracle_reach
+                    .is_some_and(|r| r.low <= f_d && f_d <= r.high)
+            })
+            .map(|p| p.summary.f_max_n)
+            .collect();
+        let n = f.len() as f64;
+        let mean = f.iter().sum::<f64>() / n;
+        let std = (f.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
+        let bias = (mean - f_d).abs() / f_d * 100.0;
+        assert!(
+            n >= 20.0 && bias <= 0.5 && std <= 0.05,
+            "{what}, {f_d} N: {n} bricks in reach, bias {bias} %, spread {std} N"
+        );
+    }
+}
+
+#[test]
+fn adaptive_told_2_ms_when_the_truth_is_4_ms_meets_the_bounds() {
+    let mut s = twin();
+    s.controller.sensor_delay_ms = Some(2.0);
+    holds(&s, "told 2 ms, truth 4 ms");
+}
+
+#[test]
+fn adaptive_meets_the_bounds_behind_another_filter_and_another_noise() {
+    for kind in [
+        FilterKind::Bessel4,
+        FilterKind::Butterworth4,
+        FilterKind::MovingAverage,
+    ] {
+        let mut s = twin();
+        s.sensor.filter_kind = kind;
+        holds(&s, kind.name());
+    }
+    for cut_off in [0.7, 1.3] {
+        let mut s = twin();
+        s.controller.sensor_filter_hz = Some(30.0 * cut_off);
+        holds(&s, &format!("cut-off told x{cut_off}"));
+    }
+    // Told twice the noise it has. (Told half of it, the estimator trusts its readings too much
+    // and lands 1.3 % off at 6 N: the README states that miss.)
+    let mut s = twin();
+    s.controller.sensor_noise_n = Some(2.0 * s.to_si().unwrap().sensor().effective_noise());
+    holds(&s, "noise told x2");
+    let mut s = twin();
+    s.sensor.delay_jitter_ms = 2.0;
+    holds(&s, "delay jitter 2 ms");
+}
