@@ -1,5 +1,7 @@
-//! The hold test an integrator runs once per mortar batch: press the nominal brick at the
-//! baseline speed to the nominal travel, hold it, and watch the load cell. A relaxing mortar's
+//! The hold test an integrator runs once per mortar batch: press a calibration brick, drawn like
+//! any other (its own thickness, its own mortar within the mismatch), at the baseline speed to
+//! the nominal travel past first contact, hold it in the gripper, and watch the load cell
+//! through its real chain (filter, rate, noise, delay). A relaxing mortar's
 //! force decays toward what its equilibrium spring keeps; fitting F(t) = F_∞ + C e^{−t/τ} to the
 //! noisy, quantised readings gives the relaxation time τ and the equilibrium share ρ that the
 //! adaptive strategy assumes. The fit sees only readings, so its τ and ρ carry the sensor's
@@ -27,14 +29,18 @@ pub struct Relaxation {
     pub equilibrium: f64,
 }
 
-/// Runs the hold test on `cfg`'s nominal mortar (the scenario's law on the identified a and b,
-/// no mismatch) with its load cell; `None` when the force does not measurably relax.
+/// The calibration brick's index: its own stream, apart from every campaign's bricks.
+pub const CALIBRATION_BRICK: u64 = u64::MAX;
+
+/// Runs the hold test on `cfg`'s calibration brick ([`CALIBRATION_BRICK`]: the scenario's law,
+/// thickness and mismatch drawn for it) in its gripper, read by its load cell; `None` when the
+/// force does not measurably relax. Its τ and ρ may be off, as a real hold test's are: one
+/// brick's mortar, the cell's errors, and ρ read against the identified b.
 pub fn hold_test(cfg: &SimConfig) -> Result<Option<Relaxation>, SimError> {
-    let mut brick = cfg.with_mismatch(0.0)?.brick(0)?;
-    brick.thickness = cfg.mortar.nominal_thickness;
+    let brick = cfg.brick(CALIBRATION_BRICK)?;
     let travel = cfg.mortar.nominal_thickness - cfg.mortar.gap;
     let law: PlantMortar = brick.mortar;
-    let mut contact = Contact::new(law.plant()?, None);
+    let mut contact = Contact::new(law.plant()?, cfg.gripper.stiffness);
     let dt = cfg.dt();
     let v = cfg.constant_speed;
     let press_ticks = (travel / v / dt).round() as usize;
