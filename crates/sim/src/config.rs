@@ -139,6 +139,10 @@ pub enum MortarLaw {
         tau: f64,
         /// Fraction ρ of the elastic stiffness that never relaxes.
         ratio: f64,
+        /// Each brick's τ is τ (1 + s u) with u uniform in [−1, 1]: s, a fraction.
+        tau_spread: f64,
+        /// Each brick's ρ is ρ (1 + s u), likewise.
+        ratio_spread: f64,
     },
     /// F = (a v + b (1 − e^(−v/v_y))) p, its a and b fitted so that pressing at 1-5 mm/s gives
     /// the identified law's forces (least squares on Fig. 7's speeds).
@@ -542,7 +546,16 @@ impl SimConfig {
                     n,
                 }
             }
-            MortarLaw::Relaxing { tau, ratio } => {
+            MortarLaw::Relaxing {
+                tau,
+                ratio,
+                tau_spread,
+                ratio_spread,
+            } => {
+                // Drawn only when spread, so a scenario without spreads keeps its streams.
+                let mut spread = |s: f64| if s > 0.0 { 1.0 + s * rng.range(-1.0, 1.0) } else { 1.0 };
+                let tau = tau * spread(tau_spread);
+                let ratio = ratio * spread(ratio_spread);
                 let (a, b) = relaxing_fit(
                     &Identified::new(a, b)?,
                     tau,

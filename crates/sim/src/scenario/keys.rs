@@ -6,7 +6,7 @@
 pub const SECTIONS: [&str; 6] = ["mortar", "thickness", "controller", "sensor", "arm", "run"];
 
 /// `(flat key, section, key in the section)` for every key.
-pub const FLAT_KEYS: [(&str, &str, &str); 55] = [
+pub const FLAT_KEYS: [(&str, &str, &str); 57] = [
     ("mortar_a_n_s_per_mm2", "mortar", "a_n_s_per_mm2"),
     ("mortar_b_n_per_mm", "mortar", "b_n_per_mm"),
     ("mortar_mismatch", "mortar", "mismatch"),
@@ -14,6 +14,8 @@ pub const FLAT_KEYS: [(&str, &str, &str); 55] = [
     ("hunt_crossley_exponent", "mortar", "hunt_crossley_exponent"),
     ("relaxation_time_s", "mortar", "relaxation_time_s"),
     ("relaxation_equilibrium", "mortar", "relaxation_equilibrium"),
+    ("relaxation_time_spread", "mortar", "relaxation_time_spread"),
+    ("relaxation_equilibrium_spread", "mortar", "relaxation_equilibrium_spread"),
     ("yield_speed_mm_s", "mortar", "yield_speed_mm_s"),
     ("mortar_softening_per_mm", "mortar", "softening_per_mm"),
     ("thickness_mm", "thickness", "nominal_mm"),

@@ -52,6 +52,11 @@ pub struct MortarSection {
     pub relaxation_time_s: f64,
     /// Fraction ρ of the elastic stiffness the relaxing plant never loses (default 0.6).
     pub relaxation_equilibrium: f64,
+    /// Each brick's relaxation time is τ (1 + s u), u uniform in [−1, 1]: s, a fraction
+    /// (default 0).
+    pub relaxation_time_spread: f64,
+    /// Each brick's equilibrium share is ρ (1 + s u), likewise (default 0).
+    pub relaxation_equilibrium_spread: f64,
     /// Yield speed v_y of the Papanastasiou plant, mm/s (default 0.25).
     pub yield_speed_mm_s: f64,
     /// A brick's plant law is softer by this fraction per mm of mortar above the thickness
@@ -71,6 +76,8 @@ impl Default for MortarSection {
             hunt_crossley_exponent: 1.5,
             relaxation_time_s: 3.0,
             relaxation_equilibrium: 0.6,
+            relaxation_time_spread: 0.0,
+            relaxation_equilibrium_spread: 0.0,
             yield_speed_mm_s: 0.25,
             softening_per_mm: 0.0,
         }
@@ -112,20 +119,46 @@ impl MortarSection {
                 )?,
                 p_ref: thickness.nominal - thickness.gap,
             },
-            PlantMortarKind::Relaxing => MortarLaw::Relaxing {
-                tau: range(
-                    "mortar.relaxation_time_s",
-                    self.relaxation_time_s,
-                    (1e-3, 1e4),
-                    " s",
-                )?,
-                ratio: range(
+            PlantMortarKind::Relaxing => {
+                let ratio = range(
                     "mortar.relaxation_equilibrium",
                     self.relaxation_equilibrium,
                     (0.0, 1.0),
                     "",
-                )?,
-            },
+                )?;
+                let ratio_spread = range(
+                    "mortar.relaxation_equilibrium_spread",
+                    self.relaxation_equilibrium_spread,
+                    (0.0, 0.9),
+                    "",
+                )?;
+                MortarLaw::Relaxing {
+                    tau: range(
+                        "mortar.relaxation_time_s",
+                        self.relaxation_time_s,
+                        (1e-3, 1e4),
+                        " s",
+                    )?,
+                    ratio,
+                    tau_spread: range(
+                        "mortar.relaxation_time_spread",
+                        self.relaxation_time_spread,
+                        (0.0, 0.9),
+                        "",
+                    )?,
+                    // A share above 1 would be clipped at 1: refused instead, so every brick is
+                    // drawn as the keys say.
+                    ratio_spread: {
+                        rule(
+                            "mortar.relaxation_equilibrium_spread",
+                            ratio_spread,
+                            ratio * (1.0 + ratio_spread) <= 1.0,
+                            "takes the largest equilibrium share above 1: lower it or relaxation_equilibrium",
+                        )?;
+                        ratio_spread
+                    },
+                }
+            }
             PlantMortarKind::Papanastasiou => MortarLaw::Papanastasiou {
                 v_y: range(
                     "mortar.yield_speed_mm_s",
