@@ -198,16 +198,24 @@ pub struct CampaignArgs {
 
 #[derive(Args)]
 pub struct SweepArgs {
-    /// Which family: thickness (Fig. 9 a), force (Fig. 9 b) or mismatch (campaigns over the
-    /// mortar mismatch, 0-30 %).
+    /// Which family: thickness (Fig. 9 a), force (Fig. 9 b), mismatch (campaigns over the
+    /// mortar mismatch, 0-30 %) or envelope (campaigns over a grid of keys, `--grid`).
     pub kind: SweepKind,
-    /// Methods (default: feedback for thickness and force; all four for mismatch).
+    /// Methods (default: feedback for thickness and force; all four for mismatch; feedback and
+    /// adaptive for envelope).
     #[arg(long, value_delimiter = ',')]
     pub methods: Option<Vec<Method>>,
     /// Desired peak force of the mismatch sweep, N (default 8).
     #[arg(long)]
     pub force_n: Option<f64>,
-    /// Bricks per method and mismatch level (default 20).
+    /// Desired peak forces of the envelope, N (default 6,7,8,9).
+    #[arg(long, value_delimiter = ',')]
+    pub forces_n: Option<Vec<f64>>,
+    /// An axis of the envelope: a scenario key and its values, `--grid mortar.mismatch=0,0.15,0.3`
+    /// (values as `--set` writes them). Repeat for more axes; the grid is their product.
+    #[arg(long = "grid", value_name = "KEY=V1,V2,...")]
+    pub grid: Vec<String>,
+    /// Bricks per method and mismatch level or grid point (default 20).
     #[arg(long)]
     pub runs: Option<usize>,
     #[command(flatten)]
@@ -287,6 +295,22 @@ pub fn scenario_or(c: &Common, default_name: Option<&str>) -> Result<Scenario, S
     }
     s = s.with_overrides(&overrides)?;
     Ok(s)
+}
+
+/// `KEY=V1,V2,...` of `--grid` as an envelope axis, each value read as `--set` reads one.
+pub fn grid_axis(kv: &str) -> Result<trowel_sim::envelope::EnvelopeAxis, SimError> {
+    let (key, values) = kv.split_once('=').ok_or_else(|| SimError::Parse {
+        path: format!("--grid {kv}"),
+        reason: "write it as KEY=V1,V2,..., e.g. --grid mortar.mismatch=0,0.15,0.3".into(),
+    })?;
+    let values = values
+        .split(',')
+        .map(|v| set_pair(&format!("{key}={v}")).map(|(_, v)| v))
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(trowel_sim::envelope::EnvelopeAxis {
+        key: key.trim().to_string(),
+        values,
+    })
 }
 
 /// `KEY=VALUE` of `--set` as a scenario key and its value: TOML (`100`, `true`, `"arm"`,

@@ -12,8 +12,10 @@ use args::{
 };
 use clap::Parser;
 use std::process::ExitCode;
+use trowel_sim::envelope::Envelope;
 use trowel_sim::report::{
-    CampaignReport, FeedforwardReport, MismatchReport, ReachReport, SweepReport, UrdfReport,
+    CampaignReport, EnvelopeReport, FeedforwardReport, MismatchReport, ReachReport, SweepReport,
+    UrdfReport,
 };
 use trowel_sim::wall::{build_wall, Layout, WallSettings};
 use trowel_sim::{CampaignSpec, Method, MismatchSweep, PlantKind, SimError, SweepKind};
@@ -105,6 +107,9 @@ fn sweep(a: &SweepArgs) -> Result<(), SimError> {
     if a.kind == SweepKind::Mismatch {
         return mismatch_sweep(a);
     }
+    if a.kind == SweepKind::Envelope {
+        return envelope_sweep(a);
+    }
     let cfg = scenario(&a.common)?.to_si()?;
     let outputs = render::Outputs::open(&a.out)?;
     let family = trowel_sim::Sweep::of(a.kind, &cfg).ok_or(SimError::UnknownName {
@@ -163,6 +168,62 @@ fn mismatch_sweep(a: &SweepArgs) -> Result<(), SimError> {
     };
     outputs.mismatch(&report)?;
     render::mismatch(&report, a.common.json);
+    Ok(())
+}
+
+fn envelope_sweep(a: &SweepArgs) -> Result<(), SimError> {
+    let base = scenario_or(&a.common, Some(STUDY_SCENARIO))?;
+    let envelope = Envelope {
+        axes: a
+            .grid
+            .iter()
+            .map(|g| args::grid_axis(g))
+            .collect::<Result<_, _>>()?,
+        campaign: CampaignSpec {
+            methods: a
+                .methods
+                .clone()
+                .unwrap_or(vec![Method::Feedback, Method::Adaptive]),
+            forces_n: a.forces_n.clone().unwrap_or(CampaignSpec::paper().forces_n),
+            runs: a.runs.unwrap_or(CampaignSpec::paper().runs),
+        },
+    };
+    envelope.validate(&base)?;
+    if a.out.plot.is_some() && envelope.axes.len() > 2 {
+        return Err(SimError::Parse {
+            path: "--plot".into(),
+            reason: format!(
+                "the heatmaps show one or two --grid keys, and {} were given: drop --plot or a key",
+                envelope.axes.len()
+            ),
+        });
+    }
+    // An envelope logs no presses: only its plot is written.
+    let outputs = render::Outputs::open(&args::Outputs {
+        mcap: None,
+        live: None,
+        ..a.out.clone()
+    })?;
+    let points = envelope.points().len();
+    let bar = render::progress(
+        (envelope.campaign.presses() * points) as u64,
+        !a.common.json,
+    );
+    let progress = |done: usize, _: usize| {
+        bar.set_position(done as u64);
+        std::ops::ControlFlow::Continue(())
+    };
+    let rows = trowel_sim::envelope::run_envelope(&base, &envelope, &progress)?;
+    bar.finish_and_clear();
+    let report = EnvelopeReport {
+        scenario: scenario_name(&a.common, STUDY_SCENARIO),
+        plant: base.to_si()?.plant(),
+        runs: envelope.campaign.runs,
+        keys: envelope.axes.iter().map(|x| x.key.clone()).collect(),
+        rows,
+    };
+    outputs.envelope(&report)?;
+    render::envelope(&report, a.common.json);
     Ok(())
 }
 

@@ -311,3 +311,70 @@ fn every_shipped_scenario_given_as_flags_alone_presses_as_its_file() {
     );
     fails_with(&["press", "--set", "sensor_rate_hz"], "KEY=VALUE");
 }
+
+#[test]
+fn sweep_envelope_runs_a_grid_and_draws_its_heatmaps() {
+    let dir = std::env::temp_dir().join(format!("trowel-envelope-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let png = dir.join("envelope.png");
+    let v = json(&trowel(&[
+        "sweep",
+        "envelope",
+        "--plant",
+        "axis",
+        "--runs",
+        "3",
+        "--forces-n",
+        "7",
+        "--grid",
+        "mortar.mismatch=0,0.2",
+        "--grid",
+        "controller.sensor_delay_ms=0,2",
+        "--plot",
+        png.to_str().unwrap(),
+        "--json",
+    ]));
+    assert_eq!(v["scenario"], "twin");
+    assert_eq!(
+        v["keys"],
+        serde_json::json!(["mortar.mismatch", "controller.sensor_delay_ms"])
+    );
+    let rows = v["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 4);
+    assert_eq!(rows[1]["point"], serde_json::json!([0, 2]));
+    // Feedback and adaptive by default, every brick counted.
+    for r in rows {
+        let cells = r["cells"].as_array().unwrap();
+        assert_eq!(cells.len(), 2);
+        assert!(cells.iter().all(|c| c["runs"] == 3));
+    }
+    assert!(std::fs::metadata(&png).unwrap().len() > 1000);
+    // Three keys cannot be drawn: one error, before anything runs, and no file.
+    let three = dir.join("three.png");
+    fails_with(
+        &[
+            "sweep",
+            "envelope",
+            "--grid",
+            "mortar.mismatch=0",
+            "--grid",
+            "seed=1,2",
+            "--grid",
+            "controller.k_f_n=1",
+            "--plot",
+            three.to_str().unwrap(),
+        ],
+        "one or two --grid keys",
+    );
+    assert!(!three.exists());
+    fails_with(
+        &["sweep", "envelope", "--grid", "mortar.mismatch"],
+        "KEY=V1,V2",
+    );
+    fails_with(
+        &["sweep", "envelope", "--grid", "mortar.mismatch=0,2"],
+        "mortar.mismatch",
+    );
+    fails_with(&["sweep", "envelope"], "--grid");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

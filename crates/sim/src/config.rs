@@ -553,7 +553,13 @@ impl SimConfig {
                 ratio_spread,
             } => {
                 // Drawn only when spread, so a scenario without spreads keeps its streams.
-                let mut spread = |s: f64| if s > 0.0 { 1.0 + s * rng.range(-1.0, 1.0) } else { 1.0 };
+                let mut spread = |s: f64| {
+                    if s > 0.0 {
+                        1.0 + s * rng.range(-1.0, 1.0)
+                    } else {
+                        1.0
+                    }
+                };
                 let tau = tau * spread(tau_spread);
                 let ratio = ratio * spread(ratio_spread);
                 let (a, b) = relaxing_fit(

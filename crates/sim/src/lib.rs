@@ -15,6 +15,9 @@ pub mod bond;
 pub mod calibration;
 pub mod campaign;
 pub mod config;
+pub mod envelope;
+#[cfg(feature = "plot")]
+pub mod envelope_plot;
 mod error;
 pub mod fault;
 pub mod hold_test;

@@ -13,7 +13,7 @@ use std::sync::Once;
 
 static FONT: Once = Once::new();
 
-fn fonts() {
+pub(crate) fn fonts() {
     FONT.call_once(|| {
         // The font is valid TrueType bundled with the crate; registration cannot fail at run time.
         let _ = plotters::style::register_font(

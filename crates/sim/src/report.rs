@@ -149,6 +149,21 @@ pub struct MismatchReport {
     pub levels: Vec<crate::MismatchRow>,
 }
 
+/// A robustness envelope: the grid's keys and, per point, the campaign's cells.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct EnvelopeReport {
+    /// The scenario's name.
+    pub scenario: String,
+    /// The plant.
+    pub plant: PlantKind,
+    /// Bricks per method, force and point.
+    pub runs: usize,
+    /// The grid's keys, in the order of each row's point.
+    pub keys: Vec<String>,
+    /// One entry per grid point.
+    pub rows: Vec<crate::envelope::EnvelopeRow>,
+}
+
 /// One press of a sweep, for the table and JSON: where, what it gave, and its time series.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SweepRow {

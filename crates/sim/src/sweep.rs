@@ -18,6 +18,8 @@ pub enum SweepKind {
     /// Campaigns over the mortar mismatch, 0 to 30 %: how each method's error and spread grow
     /// as the mortar departs from the model.
     Mismatch,
+    /// Campaigns over a grid of scenario keys (`--grid KEY=v1,v2,...`): the robustness envelope.
+    Envelope,
 }
 
 impl SweepKind {
@@ -27,6 +29,7 @@ impl SweepKind {
             SweepKind::Thickness => "thickness",
             SweepKind::Force => "force",
             SweepKind::Mismatch => "mismatch",
+            SweepKind::Envelope => "envelope",
         }
     }
 }
@@ -38,10 +41,11 @@ impl std::str::FromStr for SweepKind {
             "thickness" => Ok(SweepKind::Thickness),
             "force" => Ok(SweepKind::Force),
             "mismatch" => Ok(SweepKind::Mismatch),
+            "envelope" => Ok(SweepKind::Envelope),
             _ => Err(SimError::UnknownName {
                 what: "sweep",
                 given: s.to_string(),
-                known: "thickness, force, mismatch",
+                known: "thickness, force, mismatch, envelope",
             }),
         }
     }
@@ -108,7 +112,7 @@ impl Sweep {
         match kind {
             SweepKind::Thickness => Some(Sweep::fig9a()),
             SweepKind::Force => Some(Sweep::fig9b(cfg.mortar().nominal_thickness)),
-            SweepKind::Mismatch => None,
+            SweepKind::Mismatch | SweepKind::Envelope => None,
         }
     }
 }

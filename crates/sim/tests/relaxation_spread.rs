@@ -40,15 +40,22 @@ fn each_brick_draws_its_own_relaxation_within_the_spreads() {
         (bricks.iter().map(|b| b.0).collect::<Vec<_>>(), 2.0, 0.5),
         (bricks.iter().map(|b| b.1).collect::<Vec<_>>(), 0.6, 0.3),
     ] {
-        assert!(values.iter().all(|v| (centre * (1.0 - s)..=centre * (1.0 + s)).contains(v)));
+        assert!(values
+            .iter()
+            .all(|v| (centre * (1.0 - s)..=centre * (1.0 + s)).contains(v)));
         let (m, sd) = stats(values);
         // Uniform on centre (1 ± s): σ = centre s / √3; the mean within 4 standard errors.
         let sigma = centre * s / 3f64.sqrt();
-        assert!((m - centre).abs() < 4.0 * sigma / (n as f64).sqrt(), "mean {m}");
+        assert!(
+            (m - centre).abs() < 4.0 * sigma / (n as f64).sqrt(),
+            "mean {m}"
+        );
         assert!((sd - sigma).abs() < 0.05 * sigma, "sd {sd} vs {sigma}");
     }
     // No spread: every brick has the scenario's τ and ρ.
-    assert!(drawn(&relaxing(0.0, 0.0), 50).iter().all(|&b| b == (2.0, 0.6)));
+    assert!(drawn(&relaxing(0.0, 0.0), 50)
+        .iter()
+        .all(|&b| b == (2.0, 0.6)));
 }
 
 #[test]

@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 use trowel_sim::log::{LiveOptions, LogRate, McapLog};
 use trowel_sim::plot::{plot_campaign, plot_mismatch, plot_presses, plot_wall_forces, Series};
-use trowel_sim::report::MismatchReport;
+use trowel_sim::report::{EnvelopeReport, MismatchReport};
 use trowel_sim::row::PressRow;
 use trowel_sim::sweep::{Sweep, SweepRun};
 use trowel_sim::table::PressTable;
@@ -161,6 +161,14 @@ impl Outputs {
     pub fn mismatch(self, report: &MismatchReport) -> Result<(), SimError> {
         if let Some(p) = &self.plot {
             plot_mismatch(p, report)?;
+        }
+        Ok(())
+    }
+
+    /// A robustness envelope: heatmaps of each method's worst bias and spread.
+    pub fn envelope(self, report: &EnvelopeReport) -> Result<(), SimError> {
+        if let Some(p) = &self.plot {
+            trowel_sim::envelope_plot::plot_envelope(p, report)?;
         }
         Ok(())
     }

@@ -2,8 +2,8 @@
 
 use serde::Serialize;
 use trowel_sim::report::{
-    CampaignReport, FeedforwardReport, MismatchReport, ReachReport, SweepReport, UrdfReport,
-    WallReport,
+    CampaignReport, EnvelopeReport, FeedforwardReport, MismatchReport, ReachReport, SweepReport,
+    UrdfReport, WallReport,
 };
 use trowel_sim::wall::{Layout, WallBuild};
 use trowel_sim::{Method, PressSummary, SimError};
@@ -217,6 +217,61 @@ fn bond_note(m: &trowel_sim::bond::BondModel) {
 }
 
 /// `trowel sweep mismatch`: error and spread against the mortar mismatch.
+/// A robustness envelope: one row per grid point and F_d, bias, spread and the controller's
+/// unreach count per method.
+pub fn envelope(r: &EnvelopeReport, as_json: bool) {
+    if as_json {
+        return json(r);
+    }
+    println!(
+        "scenario {}, {} plant, {} bricks per cell, every brick counted; bias = |mean - F_d| / F_d",
+        r.scenario,
+        r.plant.name(),
+        r.runs
+    );
+    let methods: Vec<Method> = r.rows.first().map_or(Vec::new(), |row| row.methods());
+    let mut header: Vec<String> = r.keys.iter().map(|k| format!("{k:>16}")).collect();
+    header.push(format!("{:>6}", "F_d_N"));
+    for m in &methods {
+        let n = m.name();
+        header.push(format!(
+            "{:>16} {:>14} {:>9}",
+            format!("{n}_bias_%"),
+            format!("{n}_std_N"),
+            "unreach"
+        ));
+    }
+    println!("{}", header.join(" "));
+    for row in &r.rows {
+        let mut forces: Vec<f64> = Vec::new();
+        row.cells.iter().for_each(|c| {
+            if !forces.contains(&c.f_d_n) {
+                forces.push(c.f_d_n)
+            }
+        });
+        for f in forces {
+            let mut line: Vec<String> = row
+                .point
+                .iter()
+                .map(|v| match v {
+                    serde_json::Value::String(s) => format!("{s:>16}"),
+                    other => format!("{:>16}", other.to_string()),
+                })
+                .collect();
+            line.push(format!("{f:>6.2}"));
+            for m in &methods {
+                if let Some(c) = row.cells.iter().find(|c| c.method == *m && c.f_d_n == f) {
+                    line.push(format!(
+                        "{:>16.3} {:>14.4} {:>9}",
+                        c.bias_pct, c.f_max_std_n, c.unreach
+                    ));
+                }
+            }
+            println!("{}", line.join(" "));
+        }
+    }
+}
+
 pub fn mismatch(r: &MismatchReport, as_json: bool) {
     if as_json {
         return json(r);

@@ -15,7 +15,11 @@ pub const FLAT_KEYS: [(&str, &str, &str); 57] = [
     ("relaxation_time_s", "mortar", "relaxation_time_s"),
     ("relaxation_equilibrium", "mortar", "relaxation_equilibrium"),
     ("relaxation_time_spread", "mortar", "relaxation_time_spread"),
-    ("relaxation_equilibrium_spread", "mortar", "relaxation_equilibrium_spread"),
+    (
+        "relaxation_equilibrium_spread",
+        "mortar",
+        "relaxation_equilibrium_spread",
+    ),
     ("yield_speed_mm_s", "mortar", "yield_speed_mm_s"),
     ("mortar_softening_per_mm", "mortar", "softening_per_mm"),
     ("thickness_mm", "thickness", "nominal_mm"),
