@@ -191,8 +191,8 @@ pub struct CampaignArgs {
     /// Stop after this many seconds with the statistics of the bricks done, marked partial.
     #[arg(long = "max-seconds")]
     pub max_seconds: Option<f64>,
-    /// Worker threads (default: all cores); results do not depend on it.
-    #[arg(long)]
+    /// Worker threads, 1 or more (default: all cores); results do not depend on it.
+    #[arg(long, value_parser = threads)]
     pub threads: Option<usize>,
 }
 
@@ -295,6 +295,16 @@ pub fn scenario_or(c: &Common, default_name: Option<&str>) -> Result<Scenario, S
     }
     s = s.with_overrides(&overrides)?;
     Ok(s)
+}
+
+/// `--threads N`: a count of 1 or more, so 0 is refused rather than read as one thread or all.
+fn threads(s: &str) -> Result<usize, String> {
+    match s.parse::<usize>() {
+        Ok(n) if n >= 1 => Ok(n),
+        _ => Err(format!(
+            "`{s}` is not a thread count: give 1 or more, or leave --threads out for all cores"
+        )),
+    }
 }
 
 /// `KEY=V1,V2,...` of `--grid` as an envelope axis, each value read as `--set` reads one.

@@ -79,7 +79,7 @@ fn campaign(a: &CampaignArgs) -> Result<(), SimError> {
         || trowel_sim::stream_campaign(&cfg, &spec, &options, &progress, &mut |p| outputs.press(p));
     let outcome = match a.threads {
         Some(n) => rayon::ThreadPoolBuilder::new()
-            .num_threads(n.max(1))
+            .num_threads(n)
             .build()
             .map_err(|e| SimError::Output {
                 path: "threads".into(),

@@ -378,3 +378,30 @@ fn sweep_envelope_runs_a_grid_and_draws_its_heatmaps() {
     fails_with(&["sweep", "envelope"], "--grid");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn threads_zero_is_refused_with_the_valid_range() {
+    fails_with(
+        &["campaign", "--threads", "0", "--runs", "1"],
+        "give 1 or more",
+    );
+    fails_with(
+        &["campaign", "--threads", "many", "--runs", "1"],
+        "give 1 or more",
+    );
+    let v = json(&trowel(&[
+        "campaign",
+        "--threads",
+        "1",
+        "--runs",
+        "1",
+        "--plant",
+        "axis",
+        "--methods",
+        "constant",
+        "--forces-n",
+        "8",
+        "--json",
+    ]));
+    assert_eq!(v["cells"][0]["runs"], 1);
+}
