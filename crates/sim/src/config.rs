@@ -144,6 +144,19 @@ pub enum MortarLaw {
         /// Each brick's ρ is ρ (1 + s u), likewise.
         ratio_spread: f64,
     },
+    /// A generalised Maxwell solid with two arms on F = (a v + b) p: the relaxing part is shared
+    /// between τ (weight 1 − `weight2`) and `tau2` (weight `weight2`); a and b fitted as for
+    /// [`MortarLaw::Relaxing`].
+    Relaxing2 {
+        /// Relaxation time of the first arm, s.
+        tau: f64,
+        /// Relaxation time of the second arm, s.
+        tau2: f64,
+        /// Share of the relaxing part the second arm carries.
+        weight2: f64,
+        /// Fraction ρ of the elastic stiffness that never relaxes.
+        ratio: f64,
+    },
     /// F = (a v + b (1 − e^(−v/v_y))) p, its a and b fitted so that pressing at 1-5 mm/s gives
     /// the identified law's forces (least squares on Fig. 7's speeds).
     Papanastasiou {
@@ -570,6 +583,24 @@ impl SimConfig {
                 );
                 PlantMortar::Relaxing { a, b, tau, ratio }
             }
+            MortarLaw::Relaxing2 {
+                tau,
+                tau2,
+                weight2,
+                ratio,
+            } => {
+                let arms = [(tau, 1.0 - weight2), (tau2, weight2)];
+                let travel = self.nominal_travel()?.distance;
+                let (a, b) = relaxing_fit_arms(&Identified::new(a, b)?, &arms, ratio, travel);
+                PlantMortar::Relaxing2 {
+                    a,
+                    b,
+                    tau,
+                    tau2,
+                    weight2,
+                    ratio,
+                }
+            }
             MortarLaw::Papanastasiou { v_y } => {
                 let law = Papanastasiou::matched(&Identified::new(a, b)?, v_y)?;
                 PlantMortar::Papanastasiou {
@@ -595,12 +626,28 @@ const IDENTIFICATION_SAMPLES: usize = 40;
 /// constant speed v the solid gives F = b φ_b + a φ_a with (τ' = v τ)
 /// φ_b = ρ p + (1 − ρ) τ' (1 − e^{−p/τ'}) and φ_a = v τ' (1 − e^{−p/τ'}), linear in (a, b).
 pub fn relaxing_fit(model: &Identified<f64>, tau: f64, ratio: f64, travel: f64) -> (f64, f64) {
+    relaxing_fit_arms(model, &[(tau, 1.0)], ratio, travel)
+}
+
+/// [`relaxing_fit`] for Maxwell arms `(τ_i, w_i)` that share the relaxing part by weights
+/// w_i (summing to 1): φ_b = ρ p + (1 − ρ) Σ w_i τ'_i (1 − e^{−p/τ'_i}), φ_a = v Σ w_i τ'_i (…).
+pub fn relaxing_fit_arms(
+    model: &Identified<f64>,
+    arms: &[(f64, f64)],
+    ratio: f64,
+    travel: f64,
+) -> (f64, f64) {
     let (mut aa, mut ab, mut bb, mut ya, mut yb) = (0.0, 0.0, 0.0, 0.0, 0.0);
     for &v in &IDENTIFICATION_SPEEDS {
-        let tv = v * tau;
         for j in 1..=IDENTIFICATION_SAMPLES {
             let p = travel * j as f64 / IDENTIFICATION_SAMPLES as f64;
-            let relaxed = tv * -(-p / tv).exp_m1();
+            let relaxed: f64 = arms
+                .iter()
+                .map(|&(tau, w)| {
+                    let tv = v * tau;
+                    w * tv * -(-p / tv).exp_m1()
+                })
+                .sum();
             let (phi_b, phi_a) = (ratio * p + (1.0 - ratio) * relaxed, v * relaxed);
             let y = (model.a() * v + model.b()) * p;
             aa += phi_a * phi_a;

@@ -131,15 +131,15 @@ press_row! {
     f_d_n: f64,
     /// Mortar thickness, mm.
     thickness_mm: f64,
-    /// The plant mortar's law (`identified`, `relaxing`, `hunt_crossley`, `papanastasiou`).
+    /// The plant mortar's law (`identified`, `relaxing`, `relaxing2`, `hunt_crossley`, `papanastasiou`).
     mortar_law: String,
     /// a of the identified, relaxing and Papanastasiou laws, N·s/m².
     mortar_a_n_s_per_m2: Option<f64>,
     /// b of the identified, relaxing and Papanastasiou laws, N/m.
     mortar_b_n_per_m: Option<f64>,
-    /// τ of the relaxing law, s.
+    /// τ of the relaxing laws (the first arm of `relaxing2`), s.
     mortar_tau_s: Option<f64>,
-    /// ρ of the relaxing law.
+    /// ρ of the relaxing laws.
     mortar_ratio: Option<f64>,
     /// k of the Hunt-Crossley law, N/mⁿ.
     mortar_k: Option<f64>,
@@ -149,6 +149,10 @@ press_row! {
     mortar_n: Option<f64>,
     /// Yield speed v_y of the Papanastasiou law, m/s.
     mortar_v_y_m_s: Option<f64>,
+    /// τ of the second arm of the two-arm relaxing law, s.
+    mortar_tau2_s: Option<f64>,
+    /// Share of the relaxing part in that arm.
+    mortar_weight2: Option<f64>,
     /// Peak true contact force, N.
     f_max_n: f64,
     /// Final brick position minus target, mm.
@@ -185,32 +189,44 @@ impl PressRow {
     /// The row of a press outside a campaign (a single press, a sweep point, a wall brick),
     /// without the oracle's diagnostic reach.
     pub fn of_press(brick: u64, seed: u64, s: &PressSummary) -> PressRow {
-        let (law, m) = match s.mortar {
-            PlantMortar::Identified { a, b } => (
-                "identified",
-                [Some(a), Some(b), None, None, None, None, None, None],
-            ),
-            PlantMortar::Relaxing { a, b, tau, ratio } => (
-                "relaxing",
-                [
-                    Some(a),
-                    Some(b),
-                    Some(tau),
-                    Some(ratio),
-                    None,
-                    None,
-                    None,
-                    None,
-                ],
-            ),
-            PlantMortar::HuntCrossley { k, c, n } => (
-                "hunt_crossley",
-                [None, None, None, None, Some(k), Some(c), Some(n), None],
-            ),
-            PlantMortar::Papanastasiou { a, b, v_y } => (
-                "papanastasiou",
-                [Some(a), Some(b), None, None, None, None, None, Some(v_y)],
-            ),
+        // The law's parameters in the columns' order: a, b, τ, ρ, k, c, n, v_y, τ2, w2.
+        let mut m = [None; 10];
+        let mut set = |values: &[(usize, f64)]| values.iter().for_each(|&(i, v)| m[i] = Some(v));
+        let law = match s.mortar {
+            PlantMortar::Identified { a, b } => {
+                set(&[(0, a), (1, b)]);
+                "identified"
+            }
+            PlantMortar::Relaxing { a, b, tau, ratio } => {
+                set(&[(0, a), (1, b), (2, tau), (3, ratio)]);
+                "relaxing"
+            }
+            PlantMortar::HuntCrossley { k, c, n } => {
+                set(&[(4, k), (5, c), (6, n)]);
+                "hunt_crossley"
+            }
+            PlantMortar::Relaxing2 {
+                a,
+                b,
+                tau,
+                tau2,
+                weight2,
+                ratio,
+            } => {
+                set(&[
+                    (0, a),
+                    (1, b),
+                    (2, tau),
+                    (3, ratio),
+                    (8, tau2),
+                    (9, weight2),
+                ]);
+                "relaxing2"
+            }
+            PlantMortar::Papanastasiou { a, b, v_y } => {
+                set(&[(0, a), (1, b), (7, v_y)]);
+                "papanastasiou"
+            }
         };
         let names: Vec<&str> = s.faults.iter().map(|f| f.name()).collect();
         let words: Vec<String> = s.faults.iter().map(ToString::to_string).collect();
@@ -229,6 +245,8 @@ impl PressRow {
             mortar_c: m[5],
             mortar_n: m[6],
             mortar_v_y_m_s: m[7],
+            mortar_tau2_s: m[8],
+            mortar_weight2: m[9],
             f_max_n: s.f_max_n,
             position_error_mm: s.position_error_mm,
             duration_s: s.duration_s,

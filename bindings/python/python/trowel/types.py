@@ -53,10 +53,11 @@ class PressFault(TypedDict, total=False):
 
 class PlantMortar(TypedDict, total=False):
     """The law a brick's plant mortar follows (``law``) and its parameters, SI: ``a``, ``b`` of
-    the identified, relaxing and Papanastasiou laws, ``tau``, ``ratio`` of the relaxing one,
-    ``k``, ``c``, ``n`` of Hunt-Crossley, ``v_y`` of Papanastasiou."""
+    the identified, relaxing and Papanastasiou laws, ``tau``, ``ratio`` of the relaxing ones,
+    ``tau2``, ``weight2`` of the two-arm one, ``k``, ``c``, ``n`` of Hunt-Crossley, ``v_y`` of
+    Papanastasiou."""
 
-    law: Literal["identified", "hunt_crossley", "relaxing", "papanastasiou"]
+    law: Literal["identified", "hunt_crossley", "relaxing", "relaxing2", "papanastasiou"]
     a: float
     b: float
     tau: float
@@ -65,6 +66,8 @@ class PlantMortar(TypedDict, total=False):
     c: float
     n: float
     v_y: float
+    tau2: float
+    weight2: float
 
 
 class PressSummary(TypedDict):
@@ -191,6 +194,8 @@ class PressRow(TypedDict):
     mortar_c: Optional[float]
     mortar_n: Optional[float]
     mortar_v_y_m_s: Optional[float]
+    mortar_tau2_s: Optional[float]
+    mortar_weight2: Optional[float]
     f_max_n: float
     position_error_mm: float
     duration_s: float

@@ -43,6 +43,23 @@ pub enum PlantMortar {
         /// Equilibrium fraction ρ of the elastic stiffness.
         ratio: f64,
     },
+    /// Two standard linear solids in parallel on F = (a v + b) p, one Maxwell arm each: the
+    /// relaxing part is shared between `tau` (weight 1 − `weight2`) and `tau2`; the fraction
+    /// `ratio` of the elastic stiffness never relaxes.
+    Relaxing2 {
+        /// a, N·s/m².
+        a: f64,
+        /// b, N/m.
+        b: f64,
+        /// Relaxation time of the first arm, s.
+        tau: f64,
+        /// Relaxation time of the second arm, s.
+        tau2: f64,
+        /// Share of the relaxing part in the second arm.
+        weight2: f64,
+        /// Equilibrium fraction ρ of the elastic stiffness.
+        ratio: f64,
+    },
     /// The rate form of F = (a v + b (1 − e^(−v/v_y))) p: a yield part that fades below the
     /// yield speed v_y.
     Papanastasiou {
@@ -71,6 +88,21 @@ impl PlantMortar {
                 tau,
                 ratio,
             },
+            PlantMortar::Relaxing2 {
+                a,
+                b,
+                tau,
+                tau2,
+                weight2,
+                ratio,
+            } => PlantMortar::Relaxing2 {
+                a: a * s,
+                b: b * s,
+                tau,
+                tau2,
+                weight2,
+                ratio,
+            },
             PlantMortar::Papanastasiou { a, b, v_y } => PlantMortar::Papanastasiou {
                 a: a * s,
                 b: b * s,
@@ -91,6 +123,19 @@ impl PlantMortar {
             PlantMortar::Relaxing { a, b, tau, ratio } => {
                 MortarState::Relaxing(Relaxing::new(Identified::new(a, b)?, tau, ratio)?)
             }
+            PlantMortar::Relaxing2 {
+                a,
+                b,
+                tau,
+                tau2,
+                weight2,
+                ratio,
+            } => {
+                // Each arm's solid carries its weight of the law; both keep the share ρ, so
+                // together they keep ρ of it and relax the rest with two times.
+                let arm = |w: f64, t: f64| Relaxing::new(Identified::new(w * a, w * b)?, t, ratio);
+                MortarState::Relaxing2(arm(1.0 - weight2, tau)?, arm(weight2, tau2)?)
+            }
             PlantMortar::Papanastasiou { a, b, v_y } => {
                 MortarState::Papanastasiou(Rate::new(Papanastasiou::new(a, b, v_y)?))
             }
@@ -107,6 +152,11 @@ pub enum MortarState {
     HuntCrossley(Rate<HuntCrossley<f64>, f64>),
     /// See [`PlantMortar::Relaxing`].
     Relaxing(Relaxing<Identified<f64>, f64>),
+    /// See [`PlantMortar::Relaxing2`].
+    Relaxing2(
+        Relaxing<Identified<f64>, f64>,
+        Relaxing<Identified<f64>, f64>,
+    ),
     /// See [`PlantMortar::Papanastasiou`].
     Papanastasiou(Rate<Papanastasiou<f64>, f64>),
 }
@@ -117,6 +167,7 @@ impl MortarPlant<f64> for MortarState {
             MortarState::Identified(m) => m.step(p, v, dt),
             MortarState::HuntCrossley(m) => m.step(p, v, dt),
             MortarState::Relaxing(m) => m.step(p, v, dt),
+            MortarState::Relaxing2(m, n) => m.step(p, v, dt) + n.step(p, v, dt),
             MortarState::Papanastasiou(m) => m.step(p, v, dt),
         }
     }
@@ -125,6 +176,7 @@ impl MortarPlant<f64> for MortarState {
             MortarState::Identified(m) => m.force(),
             MortarState::HuntCrossley(m) => m.force(),
             MortarState::Relaxing(m) => m.force(),
+            MortarState::Relaxing2(m, n) => m.force() + n.force(),
             MortarState::Papanastasiou(m) => m.force(),
         }
     }
@@ -133,6 +185,10 @@ impl MortarPlant<f64> for MortarState {
             MortarState::Identified(m) => m.reset(),
             MortarState::HuntCrossley(m) => m.reset(),
             MortarState::Relaxing(m) => m.reset(),
+            MortarState::Relaxing2(m, n) => {
+                m.reset();
+                n.reset();
+            }
             MortarState::Papanastasiou(m) => m.reset(),
         }
     }

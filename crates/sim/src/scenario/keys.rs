@@ -6,7 +6,7 @@
 pub const SECTIONS: [&str; 6] = ["mortar", "thickness", "controller", "sensor", "arm", "run"];
 
 /// `(flat key, section, key in the section)` for every key.
-pub const FLAT_KEYS: [(&str, &str, &str); 57] = [
+pub const FLAT_KEYS: [(&str, &str, &str); 59] = [
     ("mortar_a_n_s_per_mm2", "mortar", "a_n_s_per_mm2"),
     ("mortar_b_n_per_mm", "mortar", "b_n_per_mm"),
     ("mortar_mismatch", "mortar", "mismatch"),
@@ -14,6 +14,8 @@ pub const FLAT_KEYS: [(&str, &str, &str); 57] = [
     ("hunt_crossley_exponent", "mortar", "hunt_crossley_exponent"),
     ("relaxation_time_s", "mortar", "relaxation_time_s"),
     ("relaxation_equilibrium", "mortar", "relaxation_equilibrium"),
+    ("relaxation_time2_s", "mortar", "relaxation_time2_s"),
+    ("relaxation_weight2", "mortar", "relaxation_weight2"),
     ("relaxation_time_spread", "mortar", "relaxation_time_spread"),
     (
         "relaxation_equilibrium_spread",

@@ -27,6 +27,9 @@ pub enum PlantMortarKind {
     /// A standard linear solid on the identified law (`relaxation_time_s`,
     /// `relaxation_equilibrium`): the force relaxes while the brick rests.
     Relaxing,
+    /// The relaxing plant with two Maxwell arms (`relaxation_time_s` and
+    /// `relaxation_time2_s`, the second carrying `relaxation_weight2` of the relaxing part).
+    Relaxing2,
     /// F = (a v + b (1 − e^(−v/v_y))) p with `yield_speed_mm_s` (a Papanastasiou-regularised
     /// Bingham flow), matched to the identified law over Fig. 7's 1-5 mm/s: below v_y the
     /// mortar creeps instead of building its yield force.
@@ -52,6 +55,10 @@ pub struct MortarSection {
     pub relaxation_time_s: f64,
     /// Fraction ρ of the elastic stiffness the relaxing plant never loses (default 0.6).
     pub relaxation_equilibrium: f64,
+    /// Relaxation time of the second arm of the two-arm plant, s (default 0.3).
+    pub relaxation_time2_s: f64,
+    /// Share of the relaxing part the second arm carries, in (0, 1) (default 0.5).
+    pub relaxation_weight2: f64,
     /// Each brick's relaxation time is τ (1 + s u), u uniform in [−1, 1]: s, a fraction
     /// (default 0).
     pub relaxation_time_spread: f64,
@@ -76,6 +83,8 @@ impl Default for MortarSection {
             hunt_crossley_exponent: 1.5,
             relaxation_time_s: 3.0,
             relaxation_equilibrium: 0.6,
+            relaxation_time2_s: 0.3,
+            relaxation_weight2: 0.5,
             relaxation_time_spread: 0.0,
             relaxation_equilibrium_spread: 0.0,
             yield_speed_mm_s: 0.25,
@@ -159,6 +168,41 @@ impl MortarSection {
                     },
                 }
             }
+            PlantMortarKind::Relaxing2 => MortarLaw::Relaxing2 {
+                tau: range(
+                    "mortar.relaxation_time_s",
+                    self.relaxation_time_s,
+                    (1e-3, 1e4),
+                    " s",
+                )?,
+                tau2: range(
+                    "mortar.relaxation_time2_s",
+                    self.relaxation_time2_s,
+                    (1e-3, 1e4),
+                    " s",
+                )?,
+                weight2: {
+                    let w = range(
+                        "mortar.relaxation_weight2",
+                        self.relaxation_weight2,
+                        (0.0, 1.0),
+                        "",
+                    )?;
+                    rule(
+                        "mortar.relaxation_weight2",
+                        w,
+                        w > 0.0 && w < 1.0,
+                        "must lie strictly between 0 and 1 (0 or 1 is the one-arm plant, `relaxing`)",
+                    )?;
+                    w
+                },
+                ratio: range(
+                    "mortar.relaxation_equilibrium",
+                    self.relaxation_equilibrium,
+                    (0.0, 1.0),
+                    "",
+                )?,
+            },
             PlantMortarKind::Papanastasiou => MortarLaw::Papanastasiou {
                 v_y: range(
                     "mortar.yield_speed_mm_s",
