@@ -16,7 +16,7 @@ const ZERO_CALIBRATION_S: f64 = 0.1;
 
 /// The plant a press runs on.
 enum Plant {
-    Axis(AxisPlant),
+    Axis(Box<AxisPlant>),
     Arm(Box<ArmPlant>),
 }
 
@@ -133,12 +133,12 @@ pub fn run_press_at(
     let dt = cfg.dt();
     let mortar = &cfg.mortar;
     let mut plant = match cfg.plant {
-        PlantKind::Axis => Plant::Axis(AxisPlant::new(
+        PlantKind::Axis => Plant::Axis(Box::new(AxisPlant::new(
             Contact::new(brick.mortar.plant()?, cfg.gripper.stiffness),
             brick.thickness,
             mortar.gap,
             mortar.clearance,
-        )),
+        ))),
         PlantKind::Arm => Plant::Arm(Box::new(ArmPlant::new(cfg, brick, target)?)),
     };
     // Mass below the cell: gripper + brick; on the arm, as its static-pose calibration found it.
