@@ -61,7 +61,7 @@ pub enum Command {
 pub struct Common {
     /// Scenario: a shipped one by name (paper, paper_experiment, realistic, twin, faults, dead_cell) or a TOML
     /// file (keys in scenarios/README.md); flags override it. Default: the paper's simulation
-    /// settings; for `campaign` and `sweep mismatch`, twin.
+    /// settings; for `campaign`, `sweep mismatch` and `sweep envelope`, twin.
     #[arg(long)]
     pub config: Option<String>,
     /// Nominal mortar thickness the plan uses, mm (paper 2.3).
@@ -212,7 +212,8 @@ pub struct SweepArgs {
     #[arg(long, value_delimiter = ',')]
     pub forces_n: Option<Vec<f64>>,
     /// An axis of the envelope: a scenario key and its values, `--grid mortar.mismatch=0,0.15,0.3`
-    /// (values as `--set` writes them). Repeat for more axes; the grid is their product.
+    /// (scalar values as `--set` writes them; the commas separate them). Repeat for more axes;
+    /// the grid is their product.
     #[arg(long = "grid", value_name = "KEY=V1,V2,...")]
     pub grid: Vec<String>,
     /// Bricks per method and mismatch level or grid point (default 20).

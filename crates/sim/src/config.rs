@@ -246,7 +246,8 @@ pub struct SensorConfig {
     pub filter_hz: Option<f64>,
     /// The kind of that low-pass.
     pub filter_kind: crate::anti_alias::FilterKind,
-    /// Each sample's transport delay varies uniformly within ± this, s (never reordering).
+    /// Each sample's transport delay is the delay plus a uniform draw within ± this, s, in whole
+    /// ticks; a reading never overtakes the one before it (so close samples lean late).
     pub delay_jitter: f64,
     /// Injected faults.
     pub faults: Vec<SensorFault>,

@@ -86,6 +86,15 @@ impl Envelope {
                 reason: "give at least one --grid KEY=v1,v2,... with at least one value".into(),
             });
         }
+        // The report names one plant; a grid over it would mislabel every row.
+        if let Some(axis) = self.axes.iter().find(|a| {
+            crate::scenario::keys::locate(&a.key).is_some_and(|(s, k)| s == "run" && k == "plant")
+        }) {
+            return Err(SimError::Parse {
+                path: format!("--grid {}", axis.key),
+                reason: "the plant is not a grid key: run one envelope per --plant".into(),
+            });
+        }
         for point in self.points() {
             self.scenario_at(base, &point)?.to_si()?;
         }

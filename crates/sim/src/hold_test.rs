@@ -1,6 +1,6 @@
 //! The hold test an integrator runs once per mortar batch: press a calibration brick, drawn like
-//! any other (its own thickness, its own mortar within the mismatch), at the baseline speed to
-//! the nominal travel past first contact, hold it in the gripper, and watch the load cell
+//! any other (its own mortar within the mismatch, softened for its drawn thickness), at the
+//! baseline speed to the nominal travel past first contact, as the integrator commands it, hold it in the gripper, and watch the load cell
 //! through its real chain (filter, rate, noise, delay). A relaxing mortar's
 //! force decays toward what its equilibrium spring keeps; fitting F(t) = F_∞ + C e^{−t/τ} to the
 //! noisy, quantised readings gives the relaxation time τ and the equilibrium share ρ that the

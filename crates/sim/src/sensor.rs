@@ -21,16 +21,14 @@ pub struct LoadCell {
     /// The analog anti-aliasing filter in front of the ADC, discretised at the control period;
     /// it is put at rest on the first input, as a cell that carried its payload before it is read.
     filter: Option<(AntiAlias, bool)>,
-    /// ADC outputs (value, sample time, the tick it reaches the driver) on their way, one per
-    /// read.
+    /// ADC samples (value, sample time, the tick it reaches the driver) on their way, one per
+    /// sample.
     in_transit: VecDeque<(f64, f64, u64)>,
     delay_reads: usize,
     delay: f64,
-    /// The jitter of each sample's delay, in whole reads either way and in s, and the current
-    /// sample's.
+    /// The jitter of each sample's delay, in whole reads either way, and in s.
     jitter_reads: i64,
     jitter: f64,
-    sample_jitter: i64,
     /// Reads so far, and the tick the last delivered reading reached the driver.
     tick: u64,
     delivered: (f64, f64),
@@ -62,7 +60,6 @@ impl LoadCell {
             delay: delay_reads as f64 * dt,
             jitter_reads: (sensor.delay_jitter / dt).round() as i64,
             jitter: (sensor.delay_jitter / dt).round() * dt,
-            sample_jitter: 0,
             tick: 0,
             delivered: (f64::NAN, f64::NEG_INFINITY),
             last_delivery: 0,
@@ -110,19 +107,21 @@ impl LoadCell {
                 raw
             };
             self.last_sample_t = t;
-            if self.jitter_reads > 0 {
+            // Drawn only with a jitter, so a cell without one keeps its noise stream.
+            let jitter = if self.jitter_reads > 0 {
                 let j = self.jitter_reads as f64;
-                self.sample_jitter = self.rng.range(-j - 0.5, j + 0.5).round() as i64;
-            }
+                self.rng.range(-j - 0.5, j + 0.5).round() as i64
+            } else {
+                0
+            };
+            // The sample sets off to the driver, arriving `delay` (± its jitter) from now, never
+            // before the sample ahead of it; until it arrives the driver holds the last one.
+            let due = (self.tick as i64 + self.delay_reads as i64 + jitter).max(self.tick as i64);
+            let due = (due as u64).max(self.last_delivery);
+            self.last_delivery = due;
+            self.in_transit
+                .push_back((self.held, self.last_sample_t, due));
         }
-        // The sample the driver sees now left the ADC `delay` (± its jitter) ago; a reading
-        // never overtakes the one before it.
-        let due =
-            (self.tick as i64 + self.delay_reads as i64 + self.sample_jitter).max(self.tick as i64);
-        let due = (due as u64).max(self.last_delivery);
-        self.last_delivery = due;
-        self.in_transit
-            .push_back((self.held, self.last_sample_t, due));
         while let Some(&(value, sampled_at, at)) = self.in_transit.front() {
             if at > self.tick {
                 break;
@@ -260,6 +259,32 @@ mod tests {
         }
         // Every lag the jitter allows occurs, and no other.
         assert_eq!(lags.into_iter().collect::<Vec<_>>(), vec![1, 2, 3, 4, 5]);
+        // A 100 Hz cell's samples are 10 ticks apart, so none holds another back: the delay
+        // each one arrives with is uniform on 1-5 ticks, 1/5 each (within 4 σ of 2000 draws).
+        let mut cell = quiet(SensorConfig {
+            rate_hz: 100.0,
+            delay: 3e-3,
+            delay_jitter: 2e-3,
+            resolution: 0.0,
+            ..paper()
+        });
+        let (mut counts, mut last) = ([0usize; 6], f64::NAN);
+        let samples = 2000;
+        for k in 0..samples * 10 {
+            let r = cell.read(k as f64 * 1e-3, k as f64);
+            if r.is_finite() && r != last {
+                counts[k - r as usize] += 1;
+                last = r;
+            }
+        }
+        let sigma = (samples as f64 * 0.2 * 0.8).sqrt();
+        for lag in 1..=5 {
+            let expected = samples as f64 / 5.0;
+            assert!(
+                (counts[lag] as f64 - expected).abs() < 4.0 * sigma,
+                "{counts:?}"
+            );
+        }
     }
 
     #[test]

@@ -53,6 +53,11 @@ fn unnamed_beliefs_are_the_truth_and_a_named_one_reaches_only_the_controller() {
     assert_eq!(truth[0].f_max_mean_n, belief[0].f_max_mean_n);
     assert_eq!(truth[0].f_max_std_n, belief[0].f_max_std_n);
     assert_ne!(truth[1].f_max_mean_n, belief[1].f_max_mean_n);
+    // A jitter longer than the delay would deliver readings before they are taken: refused.
+    let mut early = twin();
+    early.sensor.delay_jitter_ms = 5.0;
+    let e = early.to_si().unwrap_err().to_string();
+    assert!(e.contains("sensor.delay_jitter_ms"), "{e}");
     // A belief out of its range is one error naming its key.
     told.controller.sensor_filter_hz = Some(900.0);
     let e = told.to_si().unwrap_err().to_string();

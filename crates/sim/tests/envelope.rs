@@ -88,4 +88,10 @@ fn a_bad_point_is_refused_before_anything_runs() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("--grid"), "{e}");
+    // The report names one plant: a grid over it is refused.
+    let plants = envelope(vec![("plant", vec![json!("axis"), json!("arm")])]);
+    let e = run_envelope(&base(), &plants, &quiet)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("--plant"), "{e}");
 }

@@ -133,4 +133,12 @@ fn the_two_arm_plant_follows_the_generalised_maxwell_closed_form() {
     s.mortar.relaxation_weight2 = 1.0;
     let e = s.to_si().unwrap_err().to_string();
     assert!(e.contains("mortar.relaxation_weight2"), "{e}");
+    // The per-brick spreads draw a one-arm solid's τ and ρ: refused on any other plant.
+    let mut s = relaxing(0.2, 0.0);
+    s.mortar.plant = PlantMortarKind::Relaxing2;
+    let e = s.to_si().unwrap_err().to_string();
+    assert!(
+        e.contains("mortar.relaxation_time_spread") && e.contains("relaxing"),
+        "{e}"
+    );
 }

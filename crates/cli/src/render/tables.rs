@@ -216,8 +216,7 @@ fn bond_note(m: &trowel_sim::bond::BondModel) {
     );
 }
 
-/// `trowel sweep mismatch`: error and spread against the mortar mismatch.
-/// A robustness envelope: one row per grid point and F_d, bias, spread and the controller's
+/// `trowel sweep envelope`: one row per grid point and F_d, bias, spread and the controller's
 /// unreach count per method.
 pub fn envelope(r: &EnvelopeReport, as_json: bool) {
     if as_json {
@@ -272,6 +271,7 @@ pub fn envelope(r: &EnvelopeReport, as_json: bool) {
     }
 }
 
+/// `trowel sweep mismatch`: error and spread against the mortar mismatch.
 pub fn mismatch(r: &MismatchReport, as_json: bool) {
     if as_json {
         return json(r);

@@ -212,6 +212,24 @@ impl MortarSection {
                 )? * 1e-3,
             },
         };
+        // The spreads draw a one-arm solid's τ and ρ per brick; on any other law they would do
+        // nothing, so they are refused there.
+        if !matches!(law, MortarLaw::Relaxing { .. }) {
+            for (key, spread) in [
+                ("mortar.relaxation_time_spread", self.relaxation_time_spread),
+                (
+                    "mortar.relaxation_equilibrium_spread",
+                    self.relaxation_equilibrium_spread,
+                ),
+            ] {
+                rule(
+                    key,
+                    spread,
+                    spread == 0.0,
+                    "applies only to mortar.plant = \"relaxing\": set it to 0 or change the plant",
+                )?;
+            }
+        }
         let a = range(
             "mortar.a_n_s_per_mm2",
             self.a_n_s_per_mm2,

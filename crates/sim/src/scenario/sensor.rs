@@ -44,8 +44,9 @@ pub struct SensorSection {
     /// The kind of that low-pass: `butterworth2` (default, what the controller assumes),
     /// `butterworth4`, `bessel4` or `moving_average`.
     pub filter_kind: FilterKind,
-    /// Each sample's transport delay varies uniformly within ± this, ms (default 0); readings
-    /// are never reordered.
+    /// Each sample's transport delay is the delay plus a uniform draw within ± this, ms, in whole
+    /// control ticks (default 0; at most `delay_ms`). A reading never overtakes the one before
+    /// it, so when samples are closer than the jitter the delivered delays lean late.
     pub delay_jitter_ms: f64,
     /// Range, N; 98 % of it counts as saturated (default 200, assumed).
     pub range_n: f64,
@@ -136,12 +137,21 @@ impl SensorSection {
                 delay,
                 filter_hz: Some(filter_hz).filter(|f| *f > 0.0),
                 filter_kind: self.filter_kind,
-                delay_jitter: range(
-                    "sensor.delay_jitter_ms",
-                    self.delay_jitter_ms,
-                    (0.0, 100.0),
-                    " ms",
-                )? * 1e-3,
+                delay_jitter: {
+                    let j = range(
+                        "sensor.delay_jitter_ms",
+                        self.delay_jitter_ms,
+                        (0.0, 100.0),
+                        " ms",
+                    )?;
+                    rule(
+                        "sensor.delay_jitter_ms",
+                        j,
+                        j <= self.delay_ms,
+                        "must not exceed sensor.delay_ms: a reading cannot arrive before it is taken",
+                    )?;
+                    j * 1e-3
+                },
                 faults,
             },
             range: range("sensor.range_n", self.range_n, FORCE_N, n)?,
