@@ -39,17 +39,32 @@ step "no module circles (each crate's modules depend one way)"
 python3 scripts/module-cycles.py crates/mortar/src crates/profile/src crates/fpc/src crates/robot/src \
   crates/sim/src crates/cli/src bindings/c/src bindings/python/src embedded/src
 
-step "cargo clippy (all targets and feature combinations, warnings are errors)"
-cargo clippy --workspace --all-targets --all-features --locked -- -D warnings
+step "cargo clippy for the configurations no build below makes (warnings are errors)"
 # The code compiled only without the sdp feature (robot's `MissingFeature` path: no other crate
-# has code under `not(feature = "sdp")`), and the simulator library without its optional logging
-# and plotting.
+# has code under `not(feature = "sdp")`), the simulator library without its optional logging
+# and plotting, and the core crates without their `std` feature (no benches in the selection).
 cargo clippy -p trowel-robot --all-targets --locked -- -D warnings
 cargo clippy -p trowel-sim --lib --no-default-features --locked -- -D warnings
-# Without the benches in the selection, the core crates build without their `std` feature.
 cargo clippy -p trowel-mortar -p trowel-profile -p trowel-fpc --all-targets --locked -- -D warnings
 
-step "cargo test --workspace (ci profile)"
+# Every other configuration is linted while it builds: clippy-driver compiles the workspace's
+# crates (not their dependencies) for the test, property, sdp, benchmark, smoke and wheel builds
+# below, with warnings as errors. That is what `cargo clippy` does in check mode, without
+# checking all 286 dependencies a second time: it saved about 8 minutes of CI's 2 cores. The
+# builds together cover all targets and all features (sdp in the robot step and the wheel);
+# `no-panic` (the C ABI) adds only an attribute check.
+CLIPPY_DRIVER="$(rustc --print sysroot)/bin/clippy-driver"
+if [ -x "$CLIPPY_DRIVER" ]; then
+  export RUSTC_WORKSPACE_WRAPPER="$CLIPPY_DRIVER"
+  export CLIPPY_ARGS="-D__CLIPPY_HACKERY__warnings__CLIPPY_HACKERY__"
+else
+  echo "clippy-driver not found next to rustc: linting in check mode instead"
+  cargo clippy --workspace --all-targets --all-features --locked -- -D warnings
+fi
+# The firmware and the thumbv7em build are linted by their own clippy runs, without the wrapper.
+unwrapped() { env -u RUSTC_WORKSPACE_WRAPPER -u CLIPPY_ARGS "$@"; }
+
+step "cargo test --workspace (ci profile, linted by clippy as it builds)"
 cargo test --workspace --profile ci --locked
 
 step "property tests: 100000 hostile-input cases per property (10000 per whole-press property)"
@@ -69,10 +84,10 @@ step "robot with the sdp feature (physically consistent identification, clarabel
 cargo test --profile ci --locked -p trowel-robot --features sdp --test identification
 
 step "no_std core for thumbv7em-none-eabihf"
-cargo build --release --locked --target thumbv7em-none-eabihf -p trowel-mortar -p trowel-profile -p trowel-fpc
+unwrapped cargo build --release --locked --target thumbv7em-none-eabihf -p trowel-mortar -p trowel-profile -p trowel-fpc
 # >>> issue 11: the core as Cortex-M4F firmware under QEMU (run, counted, bit-compared with the
 # host) and the C ABI with its C example. Replaces the link-only build of embedded/.
-./scripts/test-firmware.sh
+unwrapped ./scripts/test-firmware.sh
 # <<< issue 11
 
 step "benchmarks compile (they are run by hand: see docs/BENCHMARKS.md)"
