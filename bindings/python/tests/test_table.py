@@ -38,3 +38,29 @@ def test_the_pandas_frame_has_the_same_rows():
     assert list(frame.columns) == [c for c, _ in COLUMNS]
     assert list(frame["brick"]) == [0, 1, 2]
     assert frame["oracle_reach_low_n"].isna().all() and not frame["unreach"].any()
+
+
+def test_pyarrow_reads_a_killed_campaigns_dataset(trowel_cli, tmp_path):
+    """`--out DIR/` closes a part file every 1024 presses or 2 s; SIGKILL loses only the open one."""
+    import signal
+    import time
+
+    import pyarrow.dataset as ds
+
+    out = tmp_path / "presses"
+    proc = subprocess.Popen([trowel_cli, "campaign", "--plant", "axis", "--methods", "constant", "--forces-n", "8",
+                             "--runs", "1000000", "--threads", "1", "--json", "--out", f"{out}/"],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        deadline = time.monotonic() + 300
+        while len(list(out.glob("part-*.parquet"))) < 2:
+            assert time.monotonic() < deadline, "no two parts closed in 300 s"
+            time.sleep(0.02)
+    finally:
+        proc.send_signal(signal.SIGKILL)
+        proc.wait()
+    table = ds.dataset(out, format="parquet").to_table()
+    assert table.column_names == [c for c, _ in COLUMNS]
+    bricks = table.column("brick").to_pylist()
+    assert len(bricks) >= 2 and bricks == list(range(len(bricks)))
+    assert not (out / "_SUCCESS").exists()

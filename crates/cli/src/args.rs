@@ -184,8 +184,10 @@ pub struct CampaignArgs {
     /// Ctrl-C end the campaign with the statistics so far.
     #[arg(long)]
     pub runs: Option<usize>,
-    /// Write the per-press table as Parquet (one typed row per press, in row groups as the
-    /// campaign streams; columns in README.md).
+    /// Write the per-press table as Parquet, one typed row per press (columns in README.md):
+    /// FILE.parquet is one file, complete when the campaign ends; DIR/ (a trailing slash or a
+    /// directory) is a dataset of part files closed every 1024 presses or 2 s, so a killed run
+    /// keeps every finished press (`pyarrow.dataset.dataset(DIR)` reads it).
     #[arg(long = "out")]
     pub out_table: Option<std::path::PathBuf>,
     /// Stop after this many seconds with the statistics of the bricks done, marked partial.

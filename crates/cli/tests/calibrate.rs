@@ -57,8 +57,14 @@ fn recovers_a_thickness_from_a_parquet_table_and_from_an_mcap_log() {
     let (t, l) = (table.display().to_string(), log.display().to_string());
     args.extend(["--out", &t, "--mcap", &l]);
     trowel(&args);
-    for file in ["measured.parquet", "measured.mcap"] {
-        let targets = dir.join(format!("{file}.toml"));
+    // The same campaign again as a dataset directory (`--out DIR/`): the fit reads its parts.
+    let dataset = format!("{}/", dir.join("measured").display());
+    let n = args.len();
+    args.truncate(n - 4);
+    args.extend(["--out", &dataset]);
+    trowel(&args);
+    for file in ["measured.parquet", "measured.mcap", "measured/"] {
+        let targets = dir.join(format!("{}.toml", file.trim_end_matches('/')));
         std::fs::write(&targets, format!("[[presses]]\npath = \"{file}\"\n")).unwrap();
         let tp = targets.display().to_string();
         let mut fit = vec!["calibrate", "--targets", &tp, "--fit", "thickness.mean_mm"];

@@ -7,7 +7,7 @@ use trowel_sim::plot::{plot_campaign, plot_mismatch, plot_presses, plot_wall_for
 use trowel_sim::report::{EnvelopeReport, MismatchReport};
 use trowel_sim::row::PressRow;
 use trowel_sim::sweep::{Sweep, SweepRun};
-use trowel_sim::table::PressTable;
+use trowel_sim::table::PressOutput;
 use trowel_sim::wall::{Layout, WallBuild};
 use trowel_sim::{
     BrickSpec, CampaignPress, CampaignSpec, PlantKind, PressRun, SimConfig, SimError,
@@ -105,7 +105,7 @@ impl Outputs {
     }
 
     /// The outputs of a streamed campaign: each press is logged as it arrives, and with
-    /// `table` its row goes into a Parquet file.
+    /// `table` its row goes into a Parquet file, or a dataset directory when `table` ends in `/`.
     pub fn into_campaign(
         self,
         cfg: &SimConfig,
@@ -116,7 +116,7 @@ impl Outputs {
             None => None,
         };
         Ok(CampaignOutputs {
-            table: table.as_deref().map(PressTable::create).transpose()?,
+            table: table.as_deref().map(PressOutput::create).transpose()?,
             mcap: self.mcap,
             model,
             plot: self.plot,
@@ -204,7 +204,7 @@ impl Outputs {
 /// chunk, so a killed run leaves a readable `.partial`), and for a plot the presses' summaries
 /// (without their time series).
 pub struct CampaignOutputs {
-    table: Option<PressTable>,
+    table: Option<PressOutput>,
     mcap: Option<McapLog>,
     model: Option<trowel_robot::Model>,
     plot: Option<PathBuf>,

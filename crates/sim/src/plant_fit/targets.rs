@@ -13,6 +13,9 @@
 //! [[presses]]         # every press of a trowel table, grouped by (method, F_d)
 //! path = "presses.parquet"
 //!
+//! [[presses]]         # or of a dataset directory (`trowel campaign --out DIR/`)
+//! path = "presses/"
+//!
 //! [[presses]]         # a CSV of presses: press,t_s,position_mm,force_n (one row per sample)
 //! path = "constant.csv"
 //! method = "constant"
@@ -47,7 +50,8 @@ pub struct TargetCell {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PressFile {
-    /// The file: `.parquet` (a trowel table), `.mcap` (a trowel log) or `.csv`.
+    /// The file: `.parquet` (a trowel table), a directory of them (a trowel dataset), `.mcap`
+    /// (a trowel log) or `.csv`.
     pub path: PathBuf,
     /// The method of a CSV's presses (Parquet and MCAP rows name their own).
     pub method: Option<Method>,
@@ -177,6 +181,9 @@ pub fn cells_of(peaks: &[RecordedPeak]) -> Vec<TargetCell> {
 
 /// The peak forces of a press file.
 pub fn peaks_of(path: &Path, file: &PressFile) -> Result<Vec<RecordedPeak>, SimError> {
+    if path.is_dir() {
+        return dataset_peaks(path);
+    }
     match path.extension().and_then(|e| e.to_str()) {
         Some("csv") => {
             let (Some(method), Some(f_d_n)) = (file.method, file.f_d_n) else {
@@ -191,7 +198,7 @@ pub fn peaks_of(path: &Path, file: &PressFile) -> Result<Vec<RecordedPeak>, SimE
         Some("mcap") => mcap_peaks(path),
         _ => Err(bad(
             path,
-            "recorded presses are a .parquet table, an .mcap log or a .csv",
+            "recorded presses are a .parquet table, a directory of them, an .mcap log or a .csv",
         )),
     }
 }
@@ -265,6 +272,32 @@ fn parquet_peaks(path: &Path) -> Result<Vec<RecordedPeak>, SimError> {
             f_d_n: row.get_double(ifd).map_err(|e| bad(path, e))?,
             f_max_n: row.get_double(ifm).map_err(|e| bad(path, e))?,
         });
+    }
+    Ok(out)
+}
+
+/// The part files of a dataset directory in name order, which is the campaign's order; the
+/// open part of a killed run (a hidden `.partial`) is skipped, as Parquet readers skip it.
+fn dataset_peaks(dir: &Path) -> Result<Vec<RecordedPeak>, SimError> {
+    let mut parts: Vec<PathBuf> = std::fs::read_dir(dir)
+        .map_err(|e| SimError::read(dir, e))?
+        .flatten()
+        .map(|e| e.path())
+        .filter(|p| {
+            let name = p.file_name().map(|n| n.to_string_lossy().into_owned());
+            name.is_some_and(|n| !n.starts_with(['.', '_']) && n.ends_with(".parquet"))
+        })
+        .collect();
+    if parts.is_empty() {
+        return Err(bad(
+            dir,
+            "a directory of presses holds no .parquet part files",
+        ));
+    }
+    parts.sort();
+    let mut out = Vec::new();
+    for part in parts {
+        out.extend(parquet_peaks(&part)?);
     }
     Ok(out)
 }

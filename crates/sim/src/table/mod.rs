@@ -1,10 +1,18 @@
-//! The per-press table of a campaign as Parquet (feature `parquet`): one typed row per press,
-//! written incrementally in row groups so it streams like the campaign, to `NAME.partial`
-//! until finished. The columns are [`PressRow::COLUMNS`], which Python's `trowel.table` reads too.
+//! The per-press table of a campaign as Parquet (feature `parquet`): one typed row per press.
+//! The columns are [`PressRow::COLUMNS`], which Python's `trowel.table` reads too. Two shapes:
+//! one file written atomically at the end ([`PressTable`], `--out FILE.parquet`), or a dataset
+//! directory of files closed as the campaign runs, so a killed run keeps its finished presses
+//! ([`PressDataset`], `--out DIR/`). [`PressOutput`] picks by the path.
 //!
 //! The `parquet` crate's column writers are used without its Arrow layer: the table is flat
 //! and the rows arrive one at a time, so buffering columns and writing them per row group is
 //! all that is needed, and the Arrow crates would double the build.
+
+mod dataset;
+mod file;
+
+pub use dataset::PressDataset;
+pub use file::PressTable;
 
 use crate::campaign::CampaignPress;
 use crate::row::{Cell, ColumnKind, PressRow};
@@ -17,9 +25,6 @@ use parquet::schema::parser::parse_message_type;
 use std::fs::File;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
-
-/// Rows per row group: a few MB of columns in memory at most.
-const ROW_GROUP_ROWS: usize = 65_536;
 
 /// The Parquet schema of [`PressRow::COLUMNS`], in their order.
 fn schema() -> String {
@@ -95,13 +100,13 @@ impl Buffer {
 }
 
 /// The current row group, column by column.
-struct Columns {
+pub(crate) struct Columns {
     buffers: Vec<Buffer>,
     rows: usize,
 }
 
 impl Columns {
-    fn new() -> Columns {
+    pub(crate) fn new() -> Columns {
         Columns {
             buffers: PressRow::COLUMNS
                 .iter()
@@ -111,14 +116,20 @@ impl Columns {
         }
     }
 
-    fn push(&mut self, row: &PressRow) {
+    pub(crate) fn push(&mut self, row: &PressRow) {
         for (b, cell) in self.buffers.iter_mut().zip(row.cells()) {
             b.push(cell);
         }
         self.rows += 1;
     }
 
-    fn write(&self, w: &mut SerializedFileWriter<File>) -> Result<(), ParquetError> {
+    /// Rows buffered.
+    pub(crate) fn rows(&self) -> usize {
+        self.rows
+    }
+
+    /// Writes the buffered rows as one row group.
+    pub(crate) fn write(&self, w: &mut SerializedFileWriter<File>) -> Result<(), ParquetError> {
         let mut rg = w.next_row_group()?;
         let mut buffers = self.buffers.iter();
         while let Some(mut col) = rg.next_column()? {
@@ -132,58 +143,51 @@ impl Columns {
     }
 }
 
-/// A per-press table being written.
-pub struct PressTable {
-    writer: SerializedFileWriter<File>,
-    rows: Columns,
-    partial: PathBuf,
-    path: PathBuf,
+/// A Parquet writer of the press schema on `file`; errors name `path`, the file's final name.
+pub(crate) fn writer(file: File, path: &Path) -> Result<SerializedFileWriter<File>, SimError> {
+    let schema = Arc::new(parse_message_type(&schema()).map_err(|e| SimError::output(path, e))?);
+    let props = Arc::new(WriterProperties::builder().build());
+    SerializedFileWriter::new(file, schema, props).map_err(|e| SimError::output(path, e))
 }
 
-impl PressTable {
-    /// Creates `path.partial` (so an unwritable path fails before anything runs).
-    pub fn create(path: &Path) -> Result<PressTable, SimError> {
-        let partial = SimError::partial_path(path);
-        let file = File::create(&partial).map_err(|e| SimError::output(path, e))?;
-        let schema =
-            Arc::new(parse_message_type(&schema()).map_err(|e| SimError::output(path, e))?);
-        let props = Arc::new(WriterProperties::builder().build());
-        let writer = SerializedFileWriter::new(file, schema, props)
-            .map_err(|e| SimError::output(path, e))?;
-        Ok(PressTable {
-            writer,
-            rows: Columns::new(),
-            partial,
-            path: path.to_path_buf(),
-        })
+/// Where a campaign's per-press rows go: one file, or a dataset directory.
+pub enum PressOutput {
+    /// `--out FILE.parquet`: one file, renamed into place when the campaign ends.
+    File(PressTable),
+    /// `--out DIR/`: a directory of part files, each closed as it fills.
+    Dataset(PressDataset),
+}
+
+impl PressOutput {
+    /// A dataset when `path` ends in a separator or is an existing directory, else one file.
+    pub fn create(path: &Path) -> Result<PressOutput, SimError> {
+        if Self::is_dataset(path) {
+            PressDataset::create(path).map(PressOutput::Dataset)
+        } else {
+            PressTable::create(path).map(PressOutput::File)
+        }
     }
 
-    /// Adds one press; a full row group is written out.
+    /// Whether `path` names a dataset directory: it ends in `/` (or the platform's separator)
+    /// or it is a directory already.
+    pub fn is_dataset(path: &Path) -> bool {
+        let text = path.as_os_str().to_string_lossy();
+        text.ends_with('/') || text.ends_with(std::path::MAIN_SEPARATOR) || path.is_dir()
+    }
+
+    /// Adds one press, in brick order.
     pub fn push(&mut self, p: &CampaignPress) -> Result<(), SimError> {
-        self.rows.push(&PressRow::of(p));
-        if self.rows.rows >= ROW_GROUP_ROWS {
-            self.flush()?;
+        match self {
+            PressOutput::File(t) => t.push(p),
+            PressOutput::Dataset(d) => d.push(p),
         }
-        Ok(())
     }
 
-    fn flush(&mut self) -> Result<(), SimError> {
-        if self.rows.rows > 0 {
-            self.rows
-                .write(&mut self.writer)
-                .map_err(|e| SimError::output(&self.path, e))?;
-            self.rows = Columns::new();
+    /// Closes what is open and returns the file or directory written.
+    pub fn finish(self) -> Result<PathBuf, SimError> {
+        match self {
+            PressOutput::File(t) => t.finish(),
+            PressOutput::Dataset(d) => d.finish(),
         }
-        Ok(())
-    }
-
-    /// Writes the last row group and the footer, and gives the file its final name.
-    pub fn finish(mut self) -> Result<PathBuf, SimError> {
-        self.flush()?;
-        self.writer
-            .close()
-            .map_err(|e| SimError::output(&self.path, e))?;
-        std::fs::rename(&self.partial, &self.path).map_err(|e| SimError::output(&self.path, e))?;
-        Ok(self.path)
     }
 }
