@@ -89,9 +89,12 @@ fn presses(c: &mut Criterion) {
     };
     g.bench_function("arm_campaign_1000_bricks", |b| {
         b.iter(|| {
-            run_campaign(black_box(&arm), &spec, false, &|_, _| {
-                ControlFlow::Continue(())
-            })
+            run_campaign(
+                black_box(&arm),
+                &spec,
+                &trowel_sim::RunOptions::SUMMARIES,
+                &|_, _| ControlFlow::Continue(()),
+            )
             .map(|r| r.cells.len())
         })
     });

@@ -16,9 +16,11 @@ const POLL: Duration = Duration::from_millis(20);
 
 /// A campaign (Table 3): every method and force on `runs` bricks. Returns ``cells`` and
 /// ``presses`` (and the ``scenario`` it ran on). `progress(done, total)` is called from the calling thread as presses finish;
-/// an exception it raises, or Ctrl-C, stops the campaign and propagates.
+/// an exception it raises, or Ctrl-C, stops the campaign and propagates. `oracle_reach` also
+/// measures each brick's reach on its true mortar (a diagnostic).
 #[pyfunction]
-#[pyo3(signature = (methods, forces, runs, progress=None, config=None, **scenario))]
+#[pyo3(signature = (methods, forces, runs, progress=None, config=None, oracle_reach=false, **scenario))]
+#[allow(clippy::too_many_arguments)]
 pub fn campaign<'py>(
     py: Python<'py>,
     methods: Vec<String>,
@@ -26,8 +28,13 @@ pub fn campaign<'py>(
     runs: usize,
     progress: Option<Py<PyAny>>,
     config: Option<&str>,
+    oracle_reach: bool,
     scenario: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let options = trowel_sim::RunOptions {
+        oracle_reach,
+        ..trowel_sim::RunOptions::SUMMARIES
+    };
     let cfg = convert::config(config, scenario)?;
     let spec = spec_of(&methods, forces, runs)?;
     let total = spec.presses();
@@ -43,7 +50,7 @@ pub fn campaign<'py>(
     };
     let mut raised: Option<PyErr> = None;
     let result = std::thread::scope(|scope| {
-        let worker = scope.spawn(|| trowel_sim::run_campaign(&cfg, &spec, false, &on_press));
+        let worker = scope.spawn(|| trowel_sim::run_campaign(&cfg, &spec, &options, &on_press));
         let mut reported = 0;
         while !worker.is_finished() {
             py.detach(|| std::thread::sleep(POLL));
@@ -97,7 +104,8 @@ fn spec_of(methods: &[String], forces: Vec<f64>, runs: usize) -> PyResult<Campai
 /// with the GIL released; returns its presses in (brick, method, force) order, the order
 /// `campaign_result` folds. `count = 0` only validates the request. For trowel.distributed.
 #[pyfunction]
-#[pyo3(signature = (methods, forces, first, count, config=None, **scenario))]
+#[pyo3(signature = (methods, forces, first, count, config=None, oracle_reach=false, **scenario))]
+#[allow(clippy::too_many_arguments)]
 pub fn campaign_chunk<'py>(
     py: Python<'py>,
     methods: Vec<String>,
@@ -105,8 +113,13 @@ pub fn campaign_chunk<'py>(
     first: u64,
     count: u64,
     config: Option<&str>,
+    oracle_reach: bool,
     scenario: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyAny>> {
+    let options = trowel_sim::RunOptions {
+        oracle_reach,
+        ..trowel_sim::RunOptions::SUMMARIES
+    };
     let cfg = convert::config(config, scenario)?;
     let spec = spec_of(&methods, forces, 1)?;
     let bricks = first..first.saturating_add(count);
@@ -117,7 +130,7 @@ pub fn campaign_chunk<'py>(
                 &cfg,
                 &spec,
                 bricks,
-                &trowel_sim::RunOptions::default(),
+                &options,
                 &|_, _| ControlFlow::Continue(()),
                 &mut |p| {
                     presses.push(p);

@@ -7,13 +7,14 @@ import pyarrow.parquet as pq
 import trowel
 from trowel.table import COLUMNS, presses_table
 
-ARGS = dict(methods=["feedback", "constant"], forces=[6.0, 8.0], runs=4, config="realistic", plant="axis")
+ARGS = dict(methods=["feedback", "constant"], forces=[6.0, 8.0], runs=4, config="realistic", plant="axis",
+            oracle_reach=True)
 
 
 def test_the_cli_parquet_and_the_python_table_agree(trowel_cli, tmp_path):
     path = tmp_path / "presses.parquet"
     subprocess.run([trowel_cli, "campaign", "--config", "realistic", "--plant", "axis", "--methods", "feedback,constant",
-                    "--forces-n", "6,8", "--runs", "4", "--out", str(path)], check=True, capture_output=True)
+                    "--forces-n", "6,8", "--runs", "4", "--oracle-reach", "--out", str(path)], check=True, capture_output=True)
     assert not (tmp_path / "presses.parquet.partial").exists()
     from_cli = pq.read_table(path)
     assert from_cli.column_names == [c for c, _ in COLUMNS]
@@ -64,3 +65,14 @@ def test_pyarrow_reads_a_killed_campaigns_dataset(trowel_cli, tmp_path):
     bricks = table.column("brick").to_pylist()
     assert len(bricks) >= 2 and bricks == list(range(len(bricks)))
     assert not (out / "_SUCCESS").exists()
+
+
+def test_the_oracle_runs_only_when_asked_for():
+    args = dict(methods=["feedback"], forces=[9.0], runs=3, config="paper_experiment", plant="axis")
+    plain, probed = trowel.campaign(**args), trowel.campaign(**args, oracle_reach=True)
+    assert plain["cells"][0]["oracle_unreach"] is None
+    assert all(p["oracle_reach"] is None for p in plain["presses"])
+    assert probed["cells"][0]["oracle_unreach"] is not None
+    assert all(p["oracle_reach"] is not None for p in probed["presses"])
+    # A diagnostic: the presses themselves are the same either way.
+    assert [p["summary"]["f_max_n"] for p in plain["presses"]] == [p["summary"]["f_max_n"] for p in probed["presses"]]

@@ -193,6 +193,11 @@ pub struct CampaignArgs {
     /// Stop after this many seconds with the statistics of the bricks done, marked partial.
     #[arg(long = "max-seconds")]
     pub max_seconds: Option<f64>,
+    /// Also measure each brick's reach by pressing its true mortar on an ideal sensor, an
+    /// oracle no work cell has (`oracle_unreach`, `oracle_reach_*`): a diagnostic that filters
+    /// nothing and costs two presses per brick and closed-loop method.
+    #[arg(long = "oracle-reach")]
+    pub oracle_reach: bool,
     /// Worker threads, 1 or more (default: all cores); results do not depend on it.
     #[arg(long, value_parser = threads)]
     pub threads: Option<usize>,

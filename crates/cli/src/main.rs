@@ -56,6 +56,7 @@ fn campaign(a: &CampaignArgs) -> Result<(), SimError> {
     let options = trowel_sim::RunOptions {
         keep_traces: outputs.traces_wanted(),
         max_seconds: a.max_seconds,
+        oracle_reach: a.oracle_reach,
     };
     // Ctrl-C ends the campaign cleanly with the statistics so far; a second one is the
     // default action again, should the first not be seen.

@@ -79,9 +79,10 @@ pub struct CellStats {
     /// Presses whose controller reported F_d outside its reach at activation, by its own
     /// runtime check (Eq. 7, 10 on its model); they are pressed as close as the limits allow.
     pub unreach: usize,
-    /// Diagnostic only: presses whose F_d lies outside the reach measured by pressing the
-    /// brick's true mortar on an ideal sensor, which no work cell knows. It filters nothing.
-    pub oracle_unreach: usize,
+    /// Diagnostic only, when asked for (`RunOptions::oracle_reach`): presses whose F_d lies
+    /// outside the reach measured by pressing the brick's true mortar on an ideal sensor, which
+    /// no work cell knows. It filters nothing. None when not measured, and for open-loop methods.
+    pub oracle_unreach: Option<usize>,
     /// Presses that ended in a fault (counted with the peak force they reached).
     pub faults: usize,
     /// Mean peak force, N.
@@ -240,6 +241,7 @@ pub struct CellAccumulator {
     runs: usize,
     unreach: usize,
     oracle_unreach: usize,
+    oracle_measured: usize,
     faults: usize,
     f_max: crate::stats::Welford,
     f_max_sum: f64,
@@ -258,6 +260,7 @@ impl CellAccumulator {
             runs: 0,
             unreach: 0,
             oracle_unreach: 0,
+            oracle_measured: 0,
             faults: 0,
             f_max: Default::default(),
             f_max_sum: 0.0,
@@ -275,6 +278,7 @@ impl CellAccumulator {
         self.runs += 1;
         self.unreach += usize::from(s.unreachable.is_some());
         self.oracle_unreach += usize::from(p.oracle_reach.is_some_and(|r| !r.contains(self.f_d)));
+        self.oracle_measured += usize::from(p.oracle_reach.is_some());
         self.faults += usize::from(!s.faults.is_empty());
         self.f_max.push(s.f_max_n);
         self.f_max_sum += s.f_max_n;
@@ -295,7 +299,7 @@ impl CellAccumulator {
             f_d_n: self.f_d,
             runs: self.runs,
             unreach: self.unreach,
-            oracle_unreach: self.oracle_unreach,
+            oracle_unreach: (self.oracle_measured > 0).then_some(self.oracle_unreach),
             faults: self.faults,
             f_max_mean_n: f_max_mean,
             f_max_std_n: self.f_max.std(),

@@ -119,9 +119,12 @@ pub fn run_envelope(
         .map(|(k, point)| {
             let cfg = envelope.scenario_at(base, &point)?.to_si()?;
             let offset = k * per_point;
-            let result = crate::run_campaign(&cfg, &envelope.campaign, false, &|n, _| {
-                progress(offset + n, total)
-            })?;
+            let result = crate::run_campaign(
+                &cfg,
+                &envelope.campaign,
+                &crate::RunOptions::SUMMARIES,
+                &|n, _| progress(offset + n, total),
+            )?;
             Ok(EnvelopeRow {
                 point,
                 cells: result.cells,

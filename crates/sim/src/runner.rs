@@ -32,6 +32,18 @@ pub struct RunOptions {
     pub keep_traces: bool,
     /// Wall-clock budget; the campaign ends cleanly after it with the bricks done so far.
     pub max_seconds: Option<f64>,
+    /// Measure each brick's oracle reach, a diagnostic (`oracle_unreach`): two more presses of
+    /// every closed-loop (brick, method) on its true mortar, and one more hold test.
+    pub oracle_reach: bool,
+}
+
+impl RunOptions {
+    /// Summaries only, no time limit, no oracle: what a campaign needs for its statistics.
+    pub const SUMMARIES: RunOptions = RunOptions {
+        keep_traces: false,
+        max_seconds: None,
+        oracle_reach: false,
+    };
 }
 
 /// What a streamed campaign produced.
@@ -47,21 +59,18 @@ pub struct CampaignOutcome {
 
 /// Runs every (brick, method, force) press in parallel and keeps every press.
 /// `progress(done, total)` is called as presses finish (from worker threads) and may stop the
-/// campaign with `ControlFlow::Break`, which returns [`SimError::Cancelled`]; `keep_traces`
-/// keeps the time series for logging. Memory grows with the runs: for large campaigns use
-/// [`crate::stream_campaign`], which this wraps.
+/// campaign with `ControlFlow::Break`, which returns [`SimError::Cancelled`]; `options` say
+/// whether to keep the time series (for logging) and to measure the oracle reach (a time limit
+/// in them ends the campaign as cancelled). Memory grows with the runs: for large campaigns
+/// use [`crate::stream_campaign`], which this wraps.
 pub fn run_campaign(
     cfg: &SimConfig,
     spec: &CampaignSpec,
-    keep_traces: bool,
+    options: &RunOptions,
     progress: &(dyn Fn(usize, usize) -> ControlFlow<()> + Sync),
 ) -> Result<CampaignResult, SimError> {
     let mut presses = Vec::new();
-    let options = RunOptions {
-        keep_traces,
-        max_seconds: None,
-    };
-    let outcome = stream_campaign(cfg, spec, &options, progress, &mut |p| {
+    let outcome = stream_campaign(cfg, spec, options, progress, &mut |p| {
         presses.push(p);
         Ok(())
     })?;
@@ -125,7 +134,10 @@ pub fn stream_campaign_bricks(
     } else {
         WAVE_BRICKS
     };
-    let probe = ReachProbe::new(cfg, methods)?;
+    let probe = match options.oracle_reach {
+        true => Some(ReachProbe::new(cfg, methods)?),
+        false => None,
+    };
     // The cell's calibration experiments, once per campaign, for the methods that use them.
     let calibration = Calibration::for_methods(cfg, methods)?;
     let (first, runs) = (bricks.start, bricks.end);
@@ -136,7 +148,7 @@ pub fn stream_campaign_bricks(
             .map(|i| cfg.brick(i))
             .collect::<Result<Vec<_>, _>>()?;
         let nb = bricks.len();
-        // One job per (brick, method): its oracle reach (a diagnostic) is measured once, then
+        // One job per (brick, method): its oracle reach (a diagnostic), when asked for, is measured once, then
         // every force is pressed. Workers take jobs in index order from a shared counter, so when a stop
         // comes only the jobs in flight are unfinished and the done bricks form a prefix. A
         // job cut short by a stop gives None and its brick is not counted.
@@ -147,9 +159,10 @@ pub fn stream_campaign_bricks(
             if stopped() {
                 return None;
             }
-            let reach = match probe.reach(method, brick) {
-                Ok(r) => r,
-                Err(e) => return Some(Err(e)),
+            let reach = match probe.as_ref().map(|p| p.reach(method, brick)) {
+                Some(Ok(r)) => r,
+                Some(Err(e)) => return Some(Err(e)),
+                None => None,
             };
             let mut out = Vec::with_capacity(forces.len());
             for &f_d in forces {

@@ -201,9 +201,12 @@ pub fn run_mismatch_sweep(
         .map(|(k, &m)| {
             let level = cfg.with_mismatch(m)?;
             let offset = k * per_level;
-            let result = crate::run_campaign(&level, &sweep.campaign, false, &|n, _| {
-                progress(offset + n, total)
-            })?;
+            let result = crate::run_campaign(
+                &level,
+                &sweep.campaign,
+                &crate::RunOptions::SUMMARIES,
+                &|n, _| progress(offset + n, total),
+            )?;
             Ok(MismatchRow {
                 mismatch_pct: m * 100.0,
                 cells: result.cells,

@@ -17,9 +17,17 @@ fn cells(s: &Scenario, methods: &[Method], forces_n: &[f64]) -> Vec<CellStats> {
         forces_n: forces_n.to_vec(),
         runs: 24,
     };
-    run_campaign(&s.to_si().unwrap(), &spec, false, &quiet)
-        .unwrap()
-        .cells
+    run_campaign(
+        &s.to_si().unwrap(),
+        &spec,
+        &trowel_sim::RunOptions {
+            oracle_reach: true,
+            ..trowel_sim::RunOptions::SUMMARIES
+        },
+        &quiet,
+    )
+    .unwrap()
+    .cells
 }
 
 /// The twin's load cell with a 4 ms delay and a 30 Hz filter, on seed 7 (not the README's).
@@ -74,7 +82,16 @@ fn holds(s: &Scenario, what: &str) {
         forces_n: vec![6.0, 7.0],
         runs: 24,
     };
-    let result = run_campaign(&s.to_si().unwrap(), &spec, false, &quiet).unwrap();
+    let result = run_campaign(
+        &s.to_si().unwrap(),
+        &spec,
+        &trowel_sim::RunOptions {
+            oracle_reach: true,
+            ..trowel_sim::RunOptions::SUMMARIES
+        },
+        &quiet,
+    )
+    .unwrap();
     for f_d in [6.0, 7.0] {
         let f: Vec<f64> = result
             .presses

@@ -56,7 +56,13 @@ fn each_point_is_the_campaign_with_its_keys_set() {
     let mut s = base();
     s.mortar.mismatch = 0.2;
     s.controller.sensor_delay_ms = Some(4.0);
-    let alone = run_campaign(&s.to_si().unwrap(), &env.campaign, false, &quiet).unwrap();
+    let alone = run_campaign(
+        &s.to_si().unwrap(),
+        &env.campaign,
+        &trowel_sim::RunOptions::SUMMARIES,
+        &quiet,
+    )
+    .unwrap();
     assert_eq!(rows[5].point, vec![json!(0.2), json!(4.0)]);
     assert_eq!(rows[5].cells, alone.cells);
     assert!(rows

@@ -23,9 +23,17 @@ fn a_campaign_log_reads_back_complete() {
         forces_n: vec![8.0],
         runs: 2,
     };
-    let presses = run_campaign(&cfg, &spec, true, &|_, _| ControlFlow::Continue(()))
-        .unwrap()
-        .presses;
+    let presses = run_campaign(
+        &cfg,
+        &spec,
+        &trowel_sim::RunOptions {
+            keep_traces: true,
+            ..trowel_sim::RunOptions::SUMMARIES
+        },
+        &|_, _| ControlFlow::Continue(()),
+    )
+    .unwrap()
+    .presses;
     let path = tmp("campaign.mcap");
     let mut log = McapLog::create(&path).unwrap();
     let model = trowel_robot::arm::model_with_brick().unwrap().0;

@@ -32,7 +32,16 @@ fn measured(n: usize) -> trowel_sim::CampaignResult {
         forces_n: vec![6.0, 8.0],
         runs: n,
     };
-    run_campaign(&truth, &spec, true, &|_, _| ControlFlow::Continue(())).unwrap()
+    run_campaign(
+        &truth,
+        &spec,
+        &trowel_sim::RunOptions {
+            keep_traces: true,
+            ..trowel_sim::RunOptions::SUMMARIES
+        },
+        &|_, _| ControlFlow::Continue(()),
+    )
+    .unwrap()
 }
 
 fn settings() -> FitSettings {

@@ -18,7 +18,7 @@ fn cell(s: Scenario, method: Method) -> CellStats {
         runs: 20,
     };
     let cfg = s.to_si().unwrap();
-    run_campaign(&cfg, &spec, false, &quiet)
+    run_campaign(&cfg, &spec, &trowel_sim::RunOptions::SUMMARIES, &quiet)
         .unwrap()
         .cells
         .remove(0)

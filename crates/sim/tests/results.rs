@@ -64,7 +64,17 @@ fn arm_campaign_reproduces_table_3() {
         forces_n: vec![7.5, 9.0],
         runs: 8,
     };
-    let cells = run_campaign(&s, &spec, false, &quiet).unwrap().cells;
+    let cells = run_campaign(
+        &s,
+        &spec,
+        &trowel_sim::RunOptions {
+            oracle_reach: true,
+            ..trowel_sim::RunOptions::SUMMARIES
+        },
+        &quiet,
+    )
+    .unwrap()
+    .cells;
     let get = |m: Method, f: f64| {
         cells
             .iter()
@@ -73,7 +83,8 @@ fn arm_campaign_reproduces_table_3() {
     };
     for f in [7.5, 9.0] {
         let fb = get(Method::Feedback, f);
-        assert_eq!(fb.unreach + fb.oracle_unreach + fb.faults, 0);
+        assert_eq!(fb.oracle_unreach, Some(0));
+        assert_eq!(fb.unreach + fb.faults, 0);
         assert!(fb.bias_pct < 1.0, "feedback {f} N: {} %", fb.bias_pct);
         assert!(
             fb.f_max_std_n < 0.1,
@@ -110,20 +121,29 @@ fn a_brick_outside_its_own_reach_is_counted_and_averaged() {
         forces_n: vec![7.0, 8.0],
         runs: 3,
     };
-    let r = run_campaign(&s, &spec, false, &quiet).unwrap();
+    let r = run_campaign(
+        &s,
+        &spec,
+        &trowel_sim::RunOptions {
+            oracle_reach: true,
+            ..trowel_sim::RunOptions::SUMMARIES
+        },
+        &quiet,
+    )
+    .unwrap();
     let (cells, presses) = (r.cells, r.presses);
     // The controller's own check and the oracle agree here, and every brick is in the mean,
     // pressed as softly as the limits allow: above F_d, so the bias is what it costs.
     assert_eq!(
         (cells[0].runs, cells[0].unreach, cells[0].oracle_unreach),
-        (3, 3, 3)
+        (3, 3, Some(3))
     );
     assert!(cells[0].f_max_mean_n > 7.0, "{:?}", cells[0]);
     let bias = (cells[0].f_max_mean_n - 7.0) / 7.0 * 100.0;
     assert!(
         (cells[0].bias_pct - bias).abs() < 1e-12 && cells[0].mae_pct >= cells[0].bias_pct - 1e-9
     );
-    assert_eq!((cells[1].unreach, cells[1].oracle_unreach), (0, 0));
+    assert_eq!((cells[1].unreach, cells[1].oracle_unreach), (0, Some(0)));
     assert!(presses
         .iter()
         .filter(|p| p.summary.f_d_n == 7.0)
@@ -146,7 +166,17 @@ fn campaigns_are_bit_identical_whatever_the_thread_count() {
             .build()
             .unwrap();
         let cells = pool
-            .install(|| run_campaign(&s.to_si().unwrap(), &spec, false, &quiet))
+            .install(|| {
+                run_campaign(
+                    &s.to_si().unwrap(),
+                    &spec,
+                    &trowel_sim::RunOptions {
+                        oracle_reach: true,
+                        ..trowel_sim::RunOptions::SUMMARIES
+                    },
+                    &quiet,
+                )
+            })
             .unwrap()
             .cells;
         serde_json::to_string(&cells).unwrap()
@@ -154,9 +184,17 @@ fn campaigns_are_bit_identical_whatever_the_thread_count() {
     assert_eq!(run(1), run(2));
     let mut other_seed = s.clone();
     other_seed.run.seed = 2;
-    let cells = run_campaign(&other_seed.to_si().unwrap(), &spec, false, &quiet)
-        .unwrap()
-        .cells;
+    let cells = run_campaign(
+        &other_seed.to_si().unwrap(),
+        &spec,
+        &trowel_sim::RunOptions {
+            oracle_reach: true,
+            ..trowel_sim::RunOptions::SUMMARIES
+        },
+        &quiet,
+    )
+    .unwrap()
+    .cells;
     assert_ne!(
         serde_json::to_string(&cells).unwrap(),
         run(1),
@@ -269,7 +307,18 @@ fn a_faulty_load_cell_ends_in_its_named_fault_and_the_campaign_counts_it() {
         forces_n: vec![8.0],
         runs: 3,
     };
-    for cell in run_campaign(&dead, &spec, false, &quiet).unwrap().cells {
+    for cell in run_campaign(
+        &dead,
+        &spec,
+        &trowel_sim::RunOptions {
+            oracle_reach: true,
+            ..trowel_sim::RunOptions::SUMMARIES
+        },
+        &quiet,
+    )
+    .unwrap()
+    .cells
+    {
         assert_eq!(cell.faults, cell.runs, "{:?}", cell.method);
     }
 }

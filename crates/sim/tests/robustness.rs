@@ -16,9 +16,17 @@ fn cells(s: &Scenario, methods: &[Method], forces_n: &[f64], runs: usize) -> Vec
         forces_n: forces_n.to_vec(),
         runs,
     };
-    run_campaign(&s.to_si().unwrap(), &spec, false, &quiet)
-        .unwrap()
-        .cells
+    run_campaign(
+        &s.to_si().unwrap(),
+        &spec,
+        &trowel_sim::RunOptions {
+            oracle_reach: true,
+            ..trowel_sim::RunOptions::SUMMARIES
+        },
+        &quiet,
+    )
+    .unwrap()
+    .cells
 }
 
 fn cell(cells: &[CellStats], m: Method, f_d: f64) -> &CellStats {
@@ -65,7 +73,16 @@ fn on_realistic_mortar_every_brick_counted_adaptive_beats_feedback() {
         forces_n: forces.to_vec(),
         runs: 20,
     };
-    let r = run_campaign(&s.to_si().unwrap(), &spec, false, &quiet).unwrap();
+    let r = run_campaign(
+        &s.to_si().unwrap(),
+        &spec,
+        &trowel_sim::RunOptions {
+            oracle_reach: true,
+            ..trowel_sim::RunOptions::SUMMARIES
+        },
+        &quiet,
+    )
+    .unwrap();
     for f in forces {
         let (fb, ad) = (
             cell(&r.cells, Method::Feedback, f),
@@ -95,6 +112,7 @@ fn with_no_mismatch_and_no_delay_adaptive_is_no_worse_than_feedback() {
     let c = cells(&s, &[Method::Feedback, Method::Adaptive], &forces, 16);
     for f in forces {
         let (fb, ad) = (cell(&c, Method::Feedback, f), cell(&c, Method::Adaptive, f));
+        assert!(ad.oracle_unreach.is_some());
         assert_eq!(
             ad.oracle_unreach, fb.oracle_unreach,
             "{f} N: same bricks in reach"
@@ -126,7 +144,16 @@ fn a_force_out_of_some_bricks_reach_is_counted_and_the_rest_run() {
         forces_n: vec![9.0],
         runs: 12,
     };
-    let r = run_campaign(&s.to_si().unwrap(), &spec, false, &quiet).unwrap();
+    let r = run_campaign(
+        &s.to_si().unwrap(),
+        &spec,
+        &trowel_sim::RunOptions {
+            oracle_reach: true,
+            ..trowel_sim::RunOptions::SUMMARIES
+        },
+        &quiet,
+    )
+    .unwrap();
     for c in &r.cells {
         assert_eq!(c.runs, 12);
         let presses: Vec<_> = r
@@ -139,7 +166,7 @@ fn a_force_out_of_some_bricks_reach_is_counted_and_the_rest_run() {
         // `unreach` exactly the presses whose controller said so at activation...
         let outside = |p: &&&trowel_sim::CampaignPress| !p.oracle_reach.unwrap().contains(9.0);
         let out = presses.iter().filter(outside).count();
-        assert_eq!(c.oracle_unreach, out, "{:?}", c.method);
+        assert_eq!(c.oracle_unreach, Some(out), "{:?}", c.method);
         let said = presses
             .iter()
             .filter(|p| p.summary.unreachable.is_some())

@@ -52,7 +52,7 @@ fn a_time_limited_campaign_is_the_campaign_of_the_bricks_it_finished() {
         runs: outcome.bricks as usize,
         ..spec.clone()
     };
-    let whole = run_campaign(&cfg, &prefix, false, &quiet).unwrap();
+    let whole = run_campaign(&cfg, &prefix, &trowel_sim::RunOptions::SUMMARIES, &quiet).unwrap();
     assert_eq!(
         serde_json::to_string(&outcome.cells).unwrap(),
         serde_json::to_string(&whole.cells).unwrap()
@@ -98,7 +98,7 @@ fn the_quantiles_agree_with_the_exact_order_statistics() {
         forces_n: vec![8.0],
         runs: 300,
     };
-    let r = run_campaign(&cfg, &spec, false, &quiet).unwrap();
+    let r = run_campaign(&cfg, &spec, &trowel_sim::RunOptions::SUMMARIES, &quiet).unwrap();
     let mut f: Vec<f64> = r.presses.iter().map(|p| p.summary.f_max_n).collect();
     f.sort_by(f64::total_cmp);
     let exact = |q: f64| f[(q * (f.len() - 1) as f64).floor() as usize];

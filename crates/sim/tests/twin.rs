@@ -150,7 +150,16 @@ fn adaptive_on_the_twin_meets_its_goals_on_the_bricks_in_reach() {
             forces_n: vec![6.0, 7.0, 8.0, 9.0],
             runs: 30,
         };
-        let result = run_campaign(&s.to_si().unwrap(), &spec, false, &quiet).unwrap();
+        let result = run_campaign(
+            &s.to_si().unwrap(),
+            &spec,
+            &trowel_sim::RunOptions {
+                oracle_reach: true,
+                ..trowel_sim::RunOptions::SUMMARIES
+            },
+            &quiet,
+        )
+        .unwrap();
         for c in &result.cells {
             let at = format!("seed {seed}, {} N: {c:?}", c.f_d_n);
             assert_eq!(c.runs, 30, "every brick counts");

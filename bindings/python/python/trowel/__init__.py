@@ -173,11 +173,15 @@ def _notebook_progress() -> Callable[[int, int], None]:
 
 def campaign(methods: Sequence[Method] = tuple(MAIN_JOB["methods"]), forces: Sequence[float] = tuple(MAIN_JOB["forces_n"]),
              runs: int = MAIN_JOB["runs"], progress: Union[bool, Callable[[int, int], None]] = False,
-             config: Optional[str] = MAIN_JOB["scenario"], **scenario) -> CampaignResult:
+             config: Optional[str] = MAIN_JOB["scenario"], oracle_reach: bool = False,
+             **scenario) -> CampaignResult:
     """A campaign (Table 3): every method and desired force on `runs` bricks drawn from the
     scenario (defaults: the main job, `MAIN_JOB`, on the twin, scenarios/twin.toml; ``config=None``
     for the paper's simulation settings); returns ``cells`` (per method and force: mean and std of the peak force, relative
     error, position error) and ``presses``. Runs in parallel with the GIL released; Ctrl-C or
-    an exception from `progress` stops it. ``progress=True`` shows a bar (tqdm if installed)."""
+    an exception from `progress` stops it. ``progress=True`` shows a bar (tqdm if installed).
+    ``oracle_reach=True`` also measures each brick's reach on its true mortar, a diagnostic
+    (``oracle_unreach``, ``oracle_reach``) that costs two presses per brick and closed-loop method."""
     callback = _notebook_progress() if progress is True else (progress or None)
-    return _trowel.campaign(list(methods), [float(f) for f in forces], int(runs), callback, config, **scenario)
+    return _trowel.campaign(list(methods), [float(f) for f in forces], int(runs), callback, config,
+                            bool(oracle_reach), **scenario)

@@ -78,11 +78,13 @@ def _assemble(methods: List[str], forces: List[float], chunks: List[List[dict]],
 def campaign(methods: Sequence[Method] = tuple(MAIN_JOB["methods"]),
              forces: Sequence[float] = tuple(MAIN_JOB["forces_n"]), runs: int = MAIN_JOB["runs"],
              client=None, chunk_bricks: Optional[int] = None,
-             config: Optional[str] = MAIN_JOB["scenario"], **scenario) -> CampaignResult:
+             config: Optional[str] = MAIN_JOB["scenario"], oracle_reach: bool = False,
+             **scenario) -> CampaignResult:
     """:func:`trowel.campaign` on a Dask cluster: the same arguments (plus ``client`` and
     ``chunk_bricks``, by default about four chunks per worker thread) and the same result, bit
     for bit, for any number of workers and chunks."""
     methods_, forces_ = list(methods), [float(f) for f in forces]
+    scenario = {**scenario, "oracle_reach": bool(oracle_reach)}
     _trowel.campaign_chunk(methods_, forces_, 0, 0, config, **scenario)  # validates here, not on a worker
     with _client(client) as c:
         futures = _submit(c, methods_, forces_, int(runs), chunk_bricks, config, scenario)

@@ -131,14 +131,15 @@ class StepOutput(TypedDict):
 class CellStats(TypedDict):
     """One (method, force) row of a campaign: the Table 3 statistics over every brick pressed.
     ``unreach`` counts the presses whose controller reported F_d out of its reach at activation;
-    ``oracle_unreach`` is a diagnostic from the bricks' true mortar that filters nothing.
+    ``oracle_unreach`` is a diagnostic from the bricks' true mortar that filters nothing, None
+    unless the campaign ran with ``oracle_reach=True`` (and for open-loop methods).
     ``bias_pct`` is |mean - F_d| / F_d (Table 3's metric), ``mae_pct`` mean |F - F_d| / F_d."""
 
     method: Method
     f_d_n: float
     runs: int
     unreach: int
-    oracle_unreach: int
+    oracle_unreach: Optional[int]
     faults: int
     f_max_mean_n: float
     f_max_std_n: float

@@ -167,7 +167,7 @@ fn predict_on(
             forces_n: forces,
             runs,
         };
-        let result = run_campaign(cfg, &spec, false, &quiet)?;
+        let result = run_campaign(cfg, &spec, &crate::RunOptions::SUMMARIES, &quiet)?;
         for (i, c) in cells.iter().enumerate().filter(|(_, c)| c.method == m) {
             if let Some(cell) = result
                 .cells
