@@ -1,5 +1,6 @@
 //! Simulator throughput: one press on the axis plant, one arm control tick (10 ABA substeps with
-//! contact, IK, joint control), one arm press, and a 1000-brick arm campaign on all cores.
+//! contact, IK, joint control), one arm press and its set-up, and a 1000-brick arm campaign on
+//! all cores.
 //! Run: `cargo bench -p trowel-benches --bench sim`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -46,6 +47,14 @@ fn presses(c: &mut Criterion) {
             )
             .map(|r| r.summary.f_max_n)
         })
+    });
+    // What a press builds before its first tick: the arm model, its perturbed twin, the press
+    // line, joint gains and the static-pose tool calibration.
+    g.bench_function("arm_plant_setup", |b| {
+        b.iter(|| ArmPlant::new(black_box(&arm), &brick, target_pose()).map(|p| p.state().x))
+    });
+    g.bench_function("arm_model_with_brick", |b| {
+        b.iter(|| trowel_robot::arm::model_with_brick().map(|(m, _)| m.nv()))
     });
     // One control tick in mid-press: 10 substeps of ABA + contact + sensor, plus IK and control.
     let mut plant = ArmPlant::new(&arm, &brick, target_pose()).expect("arm builds");

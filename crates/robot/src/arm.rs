@@ -65,8 +65,19 @@ impl Brick {
 }
 
 /// The arm with its tool frames: `load_cell`, `gripper_tip` (from the URDF) and `brick_centre`
-/// (half a brick below the tip, along the tool z axis that is also the press axis).
+/// (half a brick below the tip, along the tool z axis that is also the press axis). The URDF is
+/// parsed once per process and the model cloned after that: parsing took 0.37 ms, 2 % of an arm
+/// press, which builds its plant from this model (docs/BENCHMARKS.md).
 pub fn model() -> Result<Model, RobotError> {
+    static PARSED: std::sync::OnceLock<Model> = std::sync::OnceLock::new();
+    if let Some(m) = PARSED.get() {
+        return Ok(m.clone());
+    }
+    let m = parse()?;
+    Ok(PARSED.get_or_init(|| m).clone())
+}
+
+fn parse() -> Result<Model, RobotError> {
     let mut m = Model::from_urdf_str(URDF)?;
     let tip = m.frame_id("gripper_tip")?;
     let half = Brick::paper().size.z / 2.0;
