@@ -126,8 +126,11 @@ pub fn campaign_chunk<'py>(
     let presses = py
         .detach(|| {
             let mut presses: Vec<CampaignPress> = Vec::new();
-            trowel_sim::stream_campaign_bricks(
+            // A worker runs many chunks of one campaign: its hold test once per process.
+            let setup = trowel_sim::CampaignSetup::shared(&cfg, &spec.methods, oracle_reach)?;
+            trowel_sim::stream_campaign_bricks_with(
                 &cfg,
+                &setup,
                 &spec,
                 bricks,
                 &options,

@@ -38,6 +38,7 @@ pub mod scenario;
 #[cfg(feature = "schema")]
 pub mod schema;
 pub mod sensor;
+pub mod setup;
 pub mod stats;
 pub mod strategy;
 pub mod sweep;
@@ -52,8 +53,10 @@ pub use error::SimError;
 pub use fault::PressFault;
 pub use press::{run_press, run_press_at, PressRun, PressSummary, TraceRow};
 pub use runner::{
-    run_campaign, stream_campaign, stream_campaign_bricks, CampaignOutcome, RunOptions,
+    run_campaign, stream_campaign, stream_campaign_bricks, stream_campaign_bricks_with,
+    CampaignOutcome, RunOptions,
 };
 pub use scenario::Scenario;
+pub use setup::CampaignSetup;
 pub use strategy::{Method, Strategy};
 pub use sweep::{run_mismatch_sweep, run_sweep, MismatchRow, MismatchSweep, Sweep, SweepKind};

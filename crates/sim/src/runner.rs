@@ -5,11 +5,10 @@
 //! log, a per-press table). A time limit or a stop from `progress` ends the campaign after the
 //! last brick whose presses are all done, with the statistics so far marked partial.
 
-use crate::calibration::Calibration;
 use crate::campaign::{CampaignPress, CampaignResult, CampaignSpec, CellStats, Cells};
 use crate::config::SimConfig;
 use crate::press::run_press;
-use crate::reach::ReachProbe;
+use crate::setup::CampaignSetup;
 use crate::SimError;
 use rayon::prelude::*;
 use serde::Serialize;
@@ -108,6 +107,23 @@ pub fn stream_campaign_bricks(
     sink: &mut (dyn FnMut(CampaignPress) -> Result<(), SimError> + Send),
 ) -> Result<CampaignOutcome, SimError> {
     spec.validate()?;
+    let setup = CampaignSetup::new(cfg, &spec.methods, options.oracle_reach)?;
+    stream_campaign_bricks_with(cfg, &setup, spec, bricks, options, progress, sink)
+}
+
+/// [`stream_campaign_bricks`] with its experiments already run (`setup`, built for `cfg` and
+/// `spec.methods`, for example by [`CampaignSetup::shared`]); the oracle reach is measured
+/// when the setup has a probe, whatever `options.oracle_reach` says.
+pub fn stream_campaign_bricks_with(
+    cfg: &SimConfig,
+    setup: &CampaignSetup,
+    spec: &CampaignSpec,
+    bricks: std::ops::Range<u64>,
+    options: &RunOptions,
+    progress: &(dyn Fn(usize, usize) -> ControlFlow<()> + Sync),
+    sink: &mut (dyn FnMut(CampaignPress) -> Result<(), SimError> + Send),
+) -> Result<CampaignOutcome, SimError> {
+    spec.validate()?;
     let keep_traces = options.keep_traces;
     let deadline = match options.max_seconds {
         Some(s) if !(s > 0.0 && s.is_finite()) => {
@@ -134,12 +150,7 @@ pub fn stream_campaign_bricks(
     } else {
         WAVE_BRICKS
     };
-    let probe = match options.oracle_reach {
-        true => Some(ReachProbe::new(cfg, methods)?),
-        false => None,
-    };
-    // The cell's calibration experiments, once per campaign, for the methods that use them.
-    let calibration = Calibration::for_methods(cfg, methods)?;
+    let (probe, calibration) = (&setup.probe, &setup.calibration);
     let (first, runs) = (bricks.start, bricks.end);
     let mut next = first;
     while next < runs && !stopped() {
@@ -169,7 +180,7 @@ pub fn stream_campaign_bricks(
                 if stopped() {
                     return None;
                 }
-                let run = match run_press(cfg, &calibration, method, f_d, brick, keep_traces) {
+                let run = match run_press(cfg, calibration, method, f_d, brick, keep_traces) {
                     Ok(r) => r,
                     Err(e) => return Some(Err(e)),
                 };

@@ -115,3 +115,52 @@ fn the_quantiles_agree_with_the_exact_order_statistics() {
         );
     }
 }
+
+#[test]
+fn a_shared_setup_is_built_once_per_configuration_and_presses_the_same() {
+    use trowel_sim::{stream_campaign_bricks, stream_campaign_bricks_with, CampaignSetup};
+    let cfg = scenario();
+    let methods = [Method::Adaptive, Method::Feedback];
+    let spec = CampaignSpec {
+        methods: methods.to_vec(),
+        forces_n: vec![8.0],
+        runs: 1, // a chunk presses its own range of bricks
+    };
+    let first = CampaignSetup::shared(&cfg, &methods, false).unwrap();
+    // Equal content (another value built the same way) finds it; any changed key does not.
+    let again = CampaignSetup::shared(&scenario(), &methods, false).unwrap();
+    assert!(std::sync::Arc::ptr_eq(&first, &again));
+    let mut other = Scenario::default();
+    other.run.plant = PlantKind::Axis;
+    other.mortar.mismatch = 0.1 + 1e-12;
+    let other = CampaignSetup::shared(&other.to_si().unwrap(), &methods, false).unwrap();
+    assert!(!std::sync::Arc::ptr_eq(&first, &other));
+    assert!(first.probe.is_none());
+    let probed = CampaignSetup::shared(&cfg, &methods, true).unwrap();
+    assert!(probed.probe.is_some() && !std::sync::Arc::ptr_eq(&first, &probed));
+    // A chunk on the shared setup gives the presses a fresh one gives, bit for bit.
+    let chunk = |with: Option<&CampaignSetup>| {
+        let mut rows = Vec::new();
+        let mut sink = |p: trowel_sim::CampaignPress| {
+            rows.push(serde_json::to_string(&p.summary).unwrap());
+            Ok(())
+        };
+        match with {
+            Some(s) => stream_campaign_bricks_with(
+                &cfg,
+                s,
+                &spec,
+                5..9,
+                &RunOptions::SUMMARIES,
+                &quiet,
+                &mut sink,
+            ),
+            None => {
+                stream_campaign_bricks(&cfg, &spec, 5..9, &RunOptions::SUMMARIES, &quiet, &mut sink)
+            }
+        }
+        .unwrap();
+        rows
+    };
+    assert_eq!(chunk(Some(&first)), chunk(None));
+}
