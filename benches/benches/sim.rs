@@ -48,6 +48,24 @@ fn presses(c: &mut Criterion) {
             .map(|r| r.summary.f_max_n)
         })
     });
+    // The same press with the friction-implicit integrator at 1 ms substeps (issue 20).
+    let mut implicit = Scenario::default();
+    implicit.arm.integrator = trowel_sim::config::ArmIntegrator::Implicit;
+    implicit.arm.substep_ms = 1.0;
+    let implicit = implicit.to_si().expect("implicit arm");
+    g.bench_function("arm_press_feedback_implicit_1ms", |b| {
+        b.iter(|| {
+            run_press(
+                black_box(&implicit),
+                &Calibration::none(),
+                Method::Feedback,
+                8.0,
+                &brick,
+                false,
+            )
+            .map(|r| r.summary.f_max_n)
+        })
+    });
     // What a press builds before its first tick: the arm model, its perturbed twin, the press
     // line, joint gains and the static-pose tool calibration.
     g.bench_function("arm_plant_setup", |b| {

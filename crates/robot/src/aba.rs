@@ -98,6 +98,35 @@ pub fn aba_from_kinematics<'a>(
 ) -> Result<&'a DVector<f64>, RobotError> {
     check::dofs(model, data, "v", v)?;
     check::dofs(model, data, "tau", tau)?;
+    articulated(model, data, v, tau, None)
+}
+
+/// [`aba_from_kinematics`] with a joint-space inertia `armature` (length nv, kg·m² or kg)
+/// added to each joint: q̈ = (M + diag(armature))⁻¹ (τ − C q̇ − g), as a rotor's reflected
+/// inertia adds it (Featherstone's D_i = Sᵀ Iᴬ S + armature_i). An integrator that is implicit
+/// in a joint damping D uses it with armature = h D: (M + h D) q̈ = τ − … is its step.
+pub fn aba_with_armature<'a>(
+    model: &Model,
+    data: &'a mut Data,
+    v: &[f64],
+    tau: &[f64],
+    armature: &[f64],
+) -> Result<&'a DVector<f64>, RobotError> {
+    check::dofs(model, data, "v", v)?;
+    check::dofs(model, data, "tau", tau)?;
+    check::dofs(model, data, "armature", armature)?;
+    articulated(model, data, v, tau, Some(armature))
+}
+
+/// The three passes of ABA on validated inputs.
+#[inline(always)]
+fn articulated<'a>(
+    model: &Model,
+    data: &'a mut Data,
+    v: &[f64],
+    tau: &[f64],
+    armature: Option<&[f64]>,
+) -> Result<&'a DVector<f64>, RobotError> {
     let n = model.nv();
     let kin = &data.kinematics;
     let dynamics = &mut data.dynamics;
@@ -134,6 +163,10 @@ pub fn aba_from_kinematics<'a>(
                 let u_vec = w.ia[i] * s;
                 (u_vec, s.dot(&u_vec), tau[i] - s.dot(&w.pa[i]))
             }
+        };
+        let d = match armature {
+            Some(extra) => d + extra[i],
+            None => d,
         };
         w.u_vec[i] = u_vec;
         w.d[i] = d;

@@ -36,7 +36,7 @@ mod rnea;
 pub mod spatial;
 mod urdf;
 
-pub use aba::{aba, aba_from_kinematics};
+pub use aba::{aba, aba_from_kinematics, aba_with_armature};
 pub use crba::crba;
 pub use data::{AbaData, Data, DynamicsData, KinematicsData, RegressorData};
 pub use error::{IoError, RobotError};

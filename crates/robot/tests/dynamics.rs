@@ -31,6 +31,45 @@ fn aba_inverts_rnea() {
 }
 
 #[test]
+fn aba_with_armature_solves_the_inertia_plus_the_armature() {
+    // An independent route: (M + diag(armature)) q̈ = τ − RNEA(q, q̇, 0), M from CRBA, solved
+    // by Cholesky; RNEA(q, q̇, q̈) + armature q̈ must then give τ back.
+    for (name, model) in models() {
+        let n = model.nv();
+        let mut data = Data::new(&model);
+        let mut rng = Rng::new(13);
+        for _ in 0..30 {
+            let (q, v, tau) = (rng.vec(n, 2.0), rng.vec(n, 2.0), rng.vec(n, 20.0));
+            let armature: Vec<f64> = rng.vec(n, 1.0).iter().map(|x| x.abs()).collect();
+            forward_kinematics(&model, &mut data, &q).unwrap();
+            let ddq = aba_with_armature(&model, &mut data, &v, &tau, &armature)
+                .unwrap()
+                .clone();
+            let m = crba(&model, &mut data, &q).unwrap().clone()
+                + nalgebra::DMatrix::from_diagonal(&DVector::from_column_slice(&armature));
+            let bias = rnea(&model, &mut data, &q, &v, &vec![0.0; n])
+                .unwrap()
+                .clone();
+            let expected = m
+                .cholesky()
+                .unwrap()
+                .solve(&(DVector::from_column_slice(&tau) - bias));
+            let err = (&ddq - expected).amax();
+            assert!(err < 1e-8, "{name}: (M + armature) solve differs by {err}");
+        }
+        // No armature is plain ABA, bit for bit.
+        let (q, v, tau) = (rng.vec(n, 2.0), rng.vec(n, 2.0), rng.vec(n, 20.0));
+        forward_kinematics(&model, &mut data, &q).unwrap();
+        let plain = aba_from_kinematics(&model, &mut data, &v, &tau)
+            .unwrap()
+            .clone();
+        let zero = aba_with_armature(&model, &mut data, &v, &tau, &vec![0.0; n]).unwrap();
+        assert_eq!(&plain, zero, "{name}");
+        assert!(aba_with_armature(&model, &mut data, &v, &tau, &[0.0]).is_err());
+    }
+}
+
+#[test]
 fn crba_is_spd_and_matches_rnea_columns() {
     for (name, model) in models() {
         let n = model.nv();

@@ -285,12 +285,27 @@ impl SensorConfig {
 /// The arm plant's integration and model error.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ArmConfig {
+    /// How the joint dynamics are integrated over a substep.
+    pub integrator: ArmIntegrator,
     /// Integration substep, s.
     pub substep: f64,
     /// Relative error of every body and friction coefficient of the feedforward model.
     pub model_error: f64,
     /// Time the arm holds the target after a press before the final position is read, s.
     pub settle: f64,
+}
+
+/// How the arm plant integrates its joint dynamics (`arm.integrator`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ArmIntegrator {
+    /// Semi-implicit Euler on ABA's accelerations: the reference, at 0.1 ms substeps.
+    #[default]
+    Explicit,
+    /// Linearly implicit in the joint friction: each substep solves (M + h D) q̈ = τ − …, with
+    /// D = ∂τ_friction/∂q̇ (the smoothed Coulomb term's slope, which is stiff at rest, and the
+    /// viscous term), by ABA with h D as joint armature; stable at 1 ms substeps.
+    Implicit,
 }
 
 /// The gripper between the tool and the brick.

@@ -13,8 +13,9 @@ use trowel_robot::control::{JointController, JointReference, PpiGains};
 use trowel_robot::ik::PressLine;
 use trowel_robot::spatial::{Force, Se3};
 use trowel_robot::{
-    aba_from_kinematics, arm, forward_kinematics, frame_jacobian_from_kinematics, frame_placement,
-    friction, model_parameters, with_parameters, Data, FrameId, JacobianFrame, Model,
+    aba_from_kinematics, aba_with_armature, arm, forward_kinematics,
+    frame_jacobian_from_kinematics, frame_placement, friction, model_parameters, with_parameters,
+    Data, FrameId, JacobianFrame, Model,
 };
 
 /// Coulomb friction is smoothed as tanh(q̇/ε) in the plant, ε in rad/s: small enough to act at
@@ -54,6 +55,9 @@ pub struct ArmPlant {
     p_target: Vector3<f64>,
     substeps: usize,
     h: f64,
+    implicit: bool,
+    /// h ∂τ_friction/∂q̇ per joint, the armature of the implicit step.
+    armature: Vec<f64>,
     q: Vec<f64>,
     v: Vec<f64>,
     refs: [Vec<f64>; 3],
@@ -121,6 +125,8 @@ impl ArmPlant {
             p_target: target.translation,
             substeps,
             h: dt / substeps as f64,
+            implicit: cfg.arm.integrator == crate::config::ArmIntegrator::Implicit,
+            armature: vec![0.0; n],
             q: q0,
             v: vec![0.0; n],
             refs: [vec![0.0; n], vec![0.0; n], vec![0.0; n]],
@@ -218,7 +224,25 @@ impl ArmPlant {
             for i in 0..n {
                 self.applied[i] -= fr[i];
             }
-            let acc = aba_from_kinematics(&self.truth, &mut self.data, &self.v, &self.applied)?;
+            let acc = if self.implicit {
+                // Linearly implicit in the friction: τ_f(q̇ + h q̈) ≈ τ_f(q̇) + D h q̈, so
+                // (M + h D) q̈ = τ − τ_f(q̇) − …, D = Fc sech²(q̇/ε)/ε + Fv ≥ 0 per joint.
+                for (i, joint) in self.truth.joints.iter().enumerate() {
+                    let t = (self.v[i] / FRICTION_SMOOTHING).tanh();
+                    let slope = joint.friction.coulomb * (1.0 - t * t) / FRICTION_SMOOTHING
+                        + joint.friction.viscous;
+                    self.armature[i] = h * slope;
+                }
+                aba_with_armature(
+                    &self.truth,
+                    &mut self.data,
+                    &self.v,
+                    &self.applied,
+                    &self.armature,
+                )?
+            } else {
+                aba_from_kinematics(&self.truth, &mut self.data, &self.v, &self.applied)?
+            };
             // Press-axis acceleration J q̈ (the J̇ q̇ term is negligible at press speeds).
             let a_x: f64 = (0..n).map(|i| row[i] * acc[i]).sum();
             for i in 0..n {

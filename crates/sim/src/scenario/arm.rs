@@ -1,7 +1,7 @@
 //! `[arm]`: the arm plant's integration, its model error, the settle time and the gripper.
 
 use super::check::{range, rule, PER_MM};
-use crate::config::{ArmConfig, GripperConfig};
+use crate::config::{ArmConfig, ArmIntegrator, GripperConfig};
 use crate::SimError;
 use serde::{Deserialize, Serialize};
 
@@ -9,6 +9,8 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct ArmSection {
+    /// How the joint dynamics are integrated: `explicit` (default) or `implicit`.
+    pub integrator: ArmIntegrator,
     /// Integration substep, ms (default 0.1).
     pub substep_ms: f64,
     /// Relative error of the arm model used for feedforward (default 0.05).
@@ -23,6 +25,7 @@ pub struct ArmSection {
 impl Default for ArmSection {
     fn default() -> Self {
         Self {
+            integrator: ArmIntegrator::Explicit,
             substep_ms: 0.1,
             model_error: 0.05,
             settle_s: 0.3,
@@ -49,6 +52,7 @@ impl ArmSection {
         )?;
         Ok((
             ArmConfig {
+                integrator: self.integrator,
                 substep,
                 model_error: range("arm.model_error", self.model_error, (0.0, 0.49), "")?,
                 settle: range("arm.settle_s", self.settle_s, (0.0, 60.0), " s")?,

@@ -6,7 +6,7 @@
 pub const SECTIONS: [&str; 6] = ["mortar", "thickness", "controller", "sensor", "arm", "run"];
 
 /// `(flat key, section, key in the section)` for every key.
-pub const FLAT_KEYS: [(&str, &str, &str); 59] = [
+pub const FLAT_KEYS: [(&str, &str, &str); 60] = [
     ("mortar_a_n_s_per_mm2", "mortar", "a_n_s_per_mm2"),
     ("mortar_b_n_per_mm", "mortar", "b_n_per_mm"),
     ("mortar_mismatch", "mortar", "mismatch"),
@@ -80,6 +80,7 @@ pub const FLAT_KEYS: [(&str, &str, &str); 59] = [
     ("sensor_guard", "sensor", "guard"),
     ("faults", "sensor", "faults"),
     ("substep_ms", "arm", "substep_ms"),
+    ("arm_integrator", "arm", "integrator"),
     ("model_error", "arm", "model_error"),
     ("settle_s", "arm", "settle_s"),
 ];

@@ -1,0 +1,90 @@
+//! The arm plant's implicit integrator (issue 20, item 1) against the explicit 0.1 ms
+//! reference: the same presses as the step shrinks, and at 1 ms substeps, where the explicit
+//! step is no longer accurate, presses and campaign cells close to the reference.
+
+use trowel_sim::config::ArmIntegrator;
+use trowel_sim::{
+    run_campaign, run_press, Calibration, CampaignSpec, Method, PlantKind, RunOptions, Scenario,
+    SimConfig,
+};
+
+fn twin(integrator: ArmIntegrator, substep_ms: f64) -> SimConfig {
+    let mut s = Scenario::named("twin").unwrap();
+    s.run.plant = PlantKind::Arm;
+    s.arm.integrator = integrator;
+    s.arm.substep_ms = substep_ms;
+    s.to_si().unwrap()
+}
+
+/// (F_max N, final position error mm) of the open-loop presses of bricks `bricks`.
+fn open_loop(cfg: &SimConfig, bricks: std::ops::Range<u64>) -> Vec<(f64, f64)> {
+    let mut out = Vec::new();
+    for i in bricks {
+        let brick = cfg.brick(i).unwrap();
+        for method in [Method::Constant, Method::Feedforward] {
+            let r = run_press(cfg, &Calibration::none(), method, 8.0, &brick, false).unwrap();
+            out.push((r.summary.f_max_n, r.summary.position_error_mm));
+        }
+    }
+    out
+}
+
+fn worst(a: &[(f64, f64)], b: &[(f64, f64)]) -> (f64, f64) {
+    a.iter().zip(b).fold((0.0f64, 0.0f64), |(f, x), (p, q)| {
+        (f.max((p.0 - q.0).abs()), x.max((p.1 - q.1).abs()))
+    })
+}
+
+#[test]
+fn the_implicit_step_agrees_with_the_explicit_one_as_the_step_shrinks() {
+    // At 0.1 ms the friction's linearisation error, O(h² D Δq̈), is far below the reference's
+    // own: the two integrators give the same presses.
+    let reference = open_loop(&twin(ArmIntegrator::Explicit, 0.1), 0..4);
+    let implicit = open_loop(&twin(ArmIntegrator::Implicit, 0.1), 0..4);
+    let (df, dx) = worst(&reference, &implicit);
+    assert!(df < 1e-3 && dx < 1e-4, "{df} N, {dx} mm");
+}
+
+#[test]
+fn at_one_millisecond_the_implicit_step_stays_near_the_reference() {
+    let reference = open_loop(&twin(ArmIntegrator::Explicit, 0.1), 4..9);
+    let implicit = open_loop(&twin(ArmIntegrator::Implicit, 1.0), 4..9);
+    // Measured on bricks 0-2 of the main job: 0.052 N and 2.9 µm at worst over the open-loop
+    // presses (the first-order error of the rest of the step, not the friction's).
+    let (df, dx) = worst(&reference, &implicit);
+    assert!(df < 0.1 && dx < 5e-3, "{df} N, {dx} mm");
+}
+
+#[test]
+fn campaign_cells_at_one_millisecond_match_the_reference() {
+    let spec = CampaignSpec {
+        methods: vec![Method::Feedback, Method::Adaptive],
+        forces_n: vec![7.0, 8.0],
+        runs: 8,
+    };
+    let quiet = |_: usize, _: usize| std::ops::ControlFlow::Continue(());
+    let cells = |cfg: &SimConfig| {
+        run_campaign(cfg, &spec, &RunOptions::SUMMARIES, &quiet)
+            .unwrap()
+            .cells
+    };
+    let reference = cells(&twin(ArmIntegrator::Explicit, 0.1));
+    let implicit = cells(&twin(ArmIntegrator::Implicit, 1.0));
+    // The test can tell: the explicit step at 1 ms lands the force-controlled presses far off
+    // (the main job's feedback cell at 6 N moved from 5.86 to 8.20 N).
+    let explicit = cells(&twin(ArmIntegrator::Explicit, 1.0));
+    let off = reference
+        .iter()
+        .zip(&explicit)
+        .map(|(r, e)| (r.f_max_mean_n - e.f_max_mean_n).abs())
+        .fold(0.0, f64::max);
+    assert!(off > 0.3, "explicit at 1 ms is only {off} N off");
+    for (r, i) in reference.iter().zip(&implicit) {
+        // The main job's 16 cells moved by 0.007-0.023 N in the mean at 1 ms.
+        assert!(
+            (r.f_max_mean_n - i.f_max_mean_n).abs() < 0.03
+                && (r.f_max_std_n - i.f_max_std_n).abs() < 0.02,
+            "{r:?}\n{i:?}"
+        );
+    }
+}
