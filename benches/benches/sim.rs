@@ -1,5 +1,5 @@
-//! Simulator throughput: one press on the axis plant, one arm control tick (10 ABA substeps with
-//! contact, IK, joint control), one arm press and its set-up, and a 1000-brick arm campaign on
+//! Simulator throughput: one press on the axis plant, one arm control tick (one friction-implicit
+//! 1 ms substep with contact, IK, joint control), one arm press and its set-up, and a 1000-brick arm campaign on
 //! all cores.
 //! Run: `cargo bench -p trowel-benches --bench sim`.
 
@@ -48,15 +48,16 @@ fn presses(c: &mut Criterion) {
             .map(|r| r.summary.f_max_n)
         })
     });
-    // The same press with the friction-implicit integrator at 1 ms substeps (issue 20).
-    let mut implicit = Scenario::default();
-    implicit.arm.integrator = trowel_sim::config::ArmIntegrator::Implicit;
-    implicit.arm.substep_ms = 1.0;
-    let implicit = implicit.to_si().expect("implicit arm");
-    g.bench_function("arm_press_feedback_implicit_1ms", |b| {
+    // The same press on the explicit 0.1 ms reference integrator (the default is implicit at
+    // 1 ms since issue 20).
+    let mut explicit = Scenario::default();
+    explicit.arm.integrator = trowel_sim::config::ArmIntegrator::Explicit;
+    explicit.arm.substep_ms = 0.1;
+    let explicit = explicit.to_si().expect("explicit arm");
+    g.bench_function("arm_press_feedback_explicit_0_1ms", |b| {
         b.iter(|| {
             run_press(
-                black_box(&implicit),
+                black_box(&explicit),
                 &Calibration::none(),
                 Method::Feedback,
                 8.0,
@@ -74,7 +75,8 @@ fn presses(c: &mut Criterion) {
     g.bench_function("arm_model_with_brick", |b| {
         b.iter(|| trowel_robot::arm::model_with_brick().map(|(m, _)| m.nv()))
     });
-    // One control tick in mid-press: 10 substeps of ABA + contact + sensor, plus IK and control.
+    // One control tick in mid-press: the default implicit substep (ABA with armature, contact,
+    // kinematics at both ends), plus IK and control.
     let mut plant = ArmPlant::new(&arm, &brick, target_pose()).expect("arm builds");
     let fb = Feedback::new(arm.press_params(8.0).expect("valid"), arm.mortar().model);
     let mut state = fb.initial_state();
@@ -91,7 +93,7 @@ fn presses(c: &mut Criterion) {
         plant.tick(&out.command, ps.f_contact, 1e-3).expect("tick");
     }
     g.sample_size(100);
-    g.bench_function("arm_control_tick_10_substeps", |b| {
+    g.bench_function("arm_control_tick", |b| {
         b.iter(|| {
             let mut p = plant.clone();
             let mut s = state;

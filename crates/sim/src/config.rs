@@ -299,12 +299,14 @@ pub struct ArmConfig {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ArmIntegrator {
-    /// Semi-implicit Euler on ABA's accelerations: the reference, at 0.1 ms substeps.
-    #[default]
+    /// Semi-implicit Euler on ABA's accelerations, the state read at each substep's start: the
+    /// reference, at 0.1 ms substeps.
     Explicit,
     /// Linearly implicit in the joint friction: each substep solves (M + h D) q̈ = τ − …, with
     /// D = ∂τ_friction/∂q̇ (the smoothed Coulomb term's slope, which is stiff at rest, and the
-    /// viscous term), by ABA with h D as joint armature; stable at 1 ms substeps.
+    /// viscous term), by ABA with h D as joint armature, and reports the state at its end; the
+    /// default, at one 1 ms substep per tick.
+    #[default]
     Implicit,
 }
 

@@ -1,6 +1,6 @@
-//! The arm plant's implicit integrator (issue 20, item 1) against the explicit 0.1 ms
-//! reference: the same presses as the step shrinks, and at 1 ms substeps, where the explicit
-//! step is no longer accurate, presses and campaign cells close to the reference.
+//! The arm plant's implicit integrator (issue 20, item 1, the default) against the explicit
+//! 0.1 ms reference: the two converge as the step shrinks, and at 1 ms substeps, where the
+//! explicit step is far off, presses and campaign cells stay close to the reference.
 
 use trowel_sim::config::ArmIntegrator;
 use trowel_sim::{
@@ -36,23 +36,32 @@ fn worst(a: &[(f64, f64)], b: &[(f64, f64)]) -> (f64, f64) {
 }
 
 #[test]
-fn the_implicit_step_agrees_with_the_explicit_one_as_the_step_shrinks() {
-    // At 0.1 ms the friction's linearisation error, O(h² D Δq̈), is far below the reference's
-    // own: the two integrators give the same presses.
-    let reference = open_loop(&twin(ArmIntegrator::Explicit, 0.1), 0..4);
-    let implicit = open_loop(&twin(ArmIntegrator::Implicit, 0.1), 0..4);
-    let (df, dx) = worst(&reference, &implicit);
-    assert!(df < 1e-3 && dx < 1e-4, "{df} N, {dx} mm");
+fn the_implicit_step_converges_to_the_explicit_one_as_the_step_shrinks() {
+    // Both are first order and differ by what they hold over a substep (the implicit step reads
+    // the state at its end, the explicit one at its start): the gap closes with h (measured:
+    // 0.0066, 0.0048 and 0.0015 N at 0.1, 0.05 and 0.025 ms).
+    let gap = |h: f64| {
+        let explicit = open_loop(&twin(ArmIntegrator::Explicit, h), 0..3);
+        let implicit = open_loop(&twin(ArmIntegrator::Implicit, h), 0..3);
+        worst(&explicit, &implicit).0
+    };
+    let (coarse, fine) = (gap(0.1), gap(0.025));
+    assert!(
+        fine < 0.5 * coarse && fine < 0.003,
+        "{coarse} N at 0.1 ms, {fine} N at 0.025 ms"
+    );
 }
 
 #[test]
 fn at_one_millisecond_the_implicit_step_stays_near_the_reference() {
     let reference = open_loop(&twin(ArmIntegrator::Explicit, 0.1), 4..9);
     let implicit = open_loop(&twin(ArmIntegrator::Implicit, 1.0), 4..9);
-    // Measured on bricks 0-2 of the main job: 0.052 N and 2.9 µm at worst over the open-loop
-    // presses (the first-order error of the rest of the step, not the friction's).
+    // The reference's own error, explicit at 0.05 against 0.1 ms on bricks 0-2 of the main
+    // job: 0.004 N and 0.6 µm at worst over the open-loop presses; implicit at 1 ms was 0.0066 N
+    // and 0.9 µm off on the same presses. Held here, on other bricks, to under four times the
+    // reference's own error.
     let (df, dx) = worst(&reference, &implicit);
-    assert!(df < 0.1 && dx < 5e-3, "{df} N, {dx} mm");
+    assert!(df < 0.015 && dx < 2e-3, "{df} N, {dx} mm");
 }
 
 #[test]
@@ -80,10 +89,11 @@ fn campaign_cells_at_one_millisecond_match_the_reference() {
         .fold(0.0, f64::max);
     assert!(off > 0.3, "explicit at 1 ms is only {off} N off");
     for (r, i) in reference.iter().zip(&implicit) {
-        // The main job's 16 cells moved by 0.007-0.023 N in the mean at 1 ms.
+        // The main job's feedback and adaptive cells moved by at most 0.003 N in the mean and
+        // the spread at 1 ms.
         assert!(
-            (r.f_max_mean_n - i.f_max_mean_n).abs() < 0.03
-                && (r.f_max_std_n - i.f_max_std_n).abs() < 0.02,
+            (r.f_max_mean_n - i.f_max_mean_n).abs() < 0.01
+                && (r.f_max_std_n - i.f_max_std_n).abs() < 0.01,
             "{r:?}\n{i:?}"
         );
     }

@@ -61,6 +61,7 @@ pub struct ArmPlant {
     q: Vec<f64>,
     v: Vec<f64>,
     refs: [Vec<f64>; 3],
+    tau: Vec<f64>,
     applied: Vec<f64>,
     axis_row: Vec<f64>,
     f_ext: Vec<Force>,
@@ -130,6 +131,7 @@ impl ArmPlant {
             q: q0,
             v: vec![0.0; n],
             refs: [vec![0.0; n], vec![0.0; n], vec![0.0; n]],
+            tau: vec![0.0; n],
             applied: vec![0.0; n],
             axis_row: vec![0.0; n],
             f_ext: vec![Force::zero(); truth.nbodies()],
@@ -167,7 +169,6 @@ impl ArmPlant {
     /// One control tick: press reference -> IK -> P-PI with τ_ff = τ_r + Jᵀ F_e (Eq. 27, F_e
     /// the measured contact force `f_measured`) -> ABA substeps with contact as Jᵀ F.
     pub fn tick(&mut self, cmd: &Command<f64>, f_measured: f64, dt: f64) -> Result<(), SimError> {
-        let n = self.q.len();
         let [q_r, v_r, a_r] = &mut self.refs;
         // x̃ (Eq. 22) is where the tool must be at the end of this tick; over the tick the
         // reference runs from the previous set-point at v_r. Tracking x̃ itself from the tick's
@@ -193,70 +194,117 @@ impl ArmPlant {
         let tau = self
             .controller
             .step(&self.q, &self.v, &reference, Some(&self.f_ext), dt)?;
-        let h = self.h;
+        // Held over the tick's substeps, as a drive holds its torque command.
+        self.tau.copy_from_slice(&tau[..]);
         for _ in 0..self.substeps {
-            // One kinematics pass serves the Jacobian, the contact and ABA.
-            forward_kinematics(&self.truth, &mut self.data, &self.q)?;
-            // The press-axis row of the brick Jacobian: x-velocity per joint velocity.
-            {
-                let j = frame_jacobian_from_kinematics(
-                    &self.truth,
-                    &mut self.data,
-                    self.brick,
-                    JacobianFrame::World,
-                )?;
-                for (i, r) in self.axis_row.iter_mut().enumerate() {
-                    *r =
-                        self.axis.x * j[(0, i)] + self.axis.y * j[(1, i)] + self.axis.z * j[(2, i)];
-                }
-            }
-            let row = &self.axis_row;
-            let xdot: f64 = (0..n).map(|i| row[i] * self.v[i]).sum();
-            let p = frame_placement(&self.truth, &self.data, self.brick)?.translation;
-            let x = self.axis.dot(&(p - self.p_target));
-            let f = self.contact.step(x - self.x_contact, h);
-            let x_brick = self.contact.brick_position(x, self.x_contact);
-            // Contact pushes the brick back along −axis: Jᵀ F with F = −f axis at the brick.
-            for i in 0..n {
-                self.applied[i] = tau[i] - row[i] * f;
-            }
-            let fr = friction(&self.truth, &mut self.data, &self.v, FRICTION_SMOOTHING)?;
-            for i in 0..n {
-                self.applied[i] -= fr[i];
-            }
-            let acc = if self.implicit {
-                // Linearly implicit in the friction: τ_f(q̇ + h q̈) ≈ τ_f(q̇) + D h q̈, so
-                // (M + h D) q̈ = τ − τ_f(q̇) − …, D = Fc sech²(q̇/ε)/ε + Fv ≥ 0 per joint.
-                for (i, joint) in self.truth.joints.iter().enumerate() {
-                    let t = (self.v[i] / FRICTION_SMOOTHING).tanh();
-                    let slope = joint.friction.coulomb * (1.0 - t * t) / FRICTION_SMOOTHING
-                        + joint.friction.viscous;
-                    self.armature[i] = h * slope;
-                }
-                aba_with_armature(
-                    &self.truth,
-                    &mut self.data,
-                    &self.v,
-                    &self.applied,
-                    &self.armature,
-                )?
+            if self.implicit {
+                self.implicit_substep()?;
             } else {
-                aba_from_kinematics(&self.truth, &mut self.data, &self.v, &self.applied)?
-            };
-            // Press-axis acceleration J q̈ (the J̇ q̇ term is negligible at press speeds).
-            let a_x: f64 = (0..n).map(|i| row[i] * acc[i]).sum();
-            for i in 0..n {
-                self.v[i] += acc[i] * h;
-                self.q[i] += self.v[i] * h;
+                self.explicit_substep()?;
             }
-            self.state = PlantState {
-                x,
-                x_brick,
-                v: xdot,
-                a: a_x,
-                f_contact: f,
-            };
         }
+        Ok(())
+    }
+
+    /// Forward kinematics at q, the press-axis row of the brick Jacobian into `axis_row`, and
+    /// the brick's press-axis position and velocity (m, m/s).
+    fn axis_kinematics(&mut self) -> Result<(f64, f64), SimError> {
+        // One kinematics pass serves the Jacobian, the contact and ABA.
+        forward_kinematics(&self.truth, &mut self.data, &self.q)?;
+        let j = frame_jacobian_from_kinematics(
+            &self.truth,
+            &mut self.data,
+            self.brick,
+            JacobianFrame::World,
+        )?;
+        for (i, r) in self.axis_row.iter_mut().enumerate() {
+            *r = self.axis.x * j[(0, i)] + self.axis.y * j[(1, i)] + self.axis.z * j[(2, i)];
+        }
+        let xdot: f64 = self.axis_row.iter().zip(&self.v).map(|(r, v)| r * v).sum();
+        let p = frame_placement(&self.truth, &self.data, self.brick)?.translation;
+        Ok((self.axis.dot(&(p - self.p_target)), xdot))
+    }
+
+    /// The held τ minus the contact force f (Jᵀ F, F = −f along the axis at the brick) minus the
+    /// friction at q̇, into `applied`.
+    fn applied_torque(&mut self, f: f64) -> Result<(), SimError> {
+        let fr = friction(&self.truth, &mut self.data, &self.v, FRICTION_SMOOTHING)?;
+        for i in 0..self.q.len() {
+            self.applied[i] = self.tau[i] - self.axis_row[i] * f - fr[i];
+        }
+        Ok(())
+    }
+
+    /// Semi-implicit Euler on ABA's accelerations; the state reported is the substep's start.
+    fn explicit_substep(&mut self) -> Result<(), SimError> {
+        let h = self.h;
+        let (x, xdot) = self.axis_kinematics()?;
+        let f = self.contact.step(x - self.x_contact, h);
+        let x_brick = self.contact.brick_position(x, self.x_contact);
+        self.applied_torque(f)?;
+        let acc = aba_from_kinematics(&self.truth, &mut self.data, &self.v, &self.applied)?;
+        // Press-axis acceleration J q̈ (the J̇ q̇ term is negligible at press speeds).
+        let a_x: f64 = self
+            .axis_row
+            .iter()
+            .zip(acc.iter())
+            .map(|(r, a)| r * a)
+            .sum();
+        for i in 0..self.q.len() {
+            self.v[i] += acc[i] * h;
+            self.q[i] += self.v[i] * h;
+        }
+        self.state = PlantState {
+            x,
+            x_brick,
+            v: xdot,
+            a: a_x,
+            f_contact: f,
+        };
+        Ok(())
+    }
+
+    /// Linearly implicit in the friction: τ_f(q̇ + h q̈) ≈ τ_f(q̇) + D h q̈, so each substep
+    /// solves (M + h D) q̈ = τ − τ_f(q̇) − …, D = Fc sech²(q̇/ε)/ε + Fv ≥ 0 per joint, by ABA
+    /// with h D as armature. The contact force is held from the substep's start, and the state
+    /// reported, the contact committed, at its end: at one substep per tick a state read at the
+    /// start would be a whole tick old.
+    fn implicit_substep(&mut self) -> Result<(), SimError> {
+        let h = self.h;
+        self.axis_kinematics()?;
+        self.applied_torque(self.state.f_contact)?;
+        for (i, joint) in self.truth.joints.iter().enumerate() {
+            let t = (self.v[i] / FRICTION_SMOOTHING).tanh();
+            let slope = joint.friction.coulomb * (1.0 - t * t) / FRICTION_SMOOTHING
+                + joint.friction.viscous;
+            self.armature[i] = h * slope;
+        }
+        let acc = aba_with_armature(
+            &self.truth,
+            &mut self.data,
+            &self.v,
+            &self.applied,
+            &self.armature,
+        )?;
+        let a_x: f64 = self
+            .axis_row
+            .iter()
+            .zip(acc.iter())
+            .map(|(r, a)| r * a)
+            .sum();
+        for i in 0..self.q.len() {
+            self.v[i] += acc[i] * h;
+            self.q[i] += self.v[i] * h;
+        }
+        let (x, xdot) = self.axis_kinematics()?;
+        let f = self.contact.step(x - self.x_contact, h);
+        self.state = PlantState {
+            x,
+            x_brick: self.contact.brick_position(x, self.x_contact),
+            v: xdot,
+            a: a_x,
+            f_contact: f,
+        };
         Ok(())
     }
 }

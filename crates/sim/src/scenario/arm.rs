@@ -5,13 +5,14 @@ use crate::config::{ArmConfig, ArmIntegrator, GripperConfig};
 use crate::SimError;
 use serde::{Deserialize, Serialize};
 
-/// The arm plant (defaults: 0.1 ms substeps, a 5 % feedforward model error, a rigid gripper).
+/// The arm plant (defaults: one friction-implicit 1 ms substep per tick, a 5 % feedforward
+/// model error, a rigid gripper).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct ArmSection {
-    /// How the joint dynamics are integrated: `explicit` (default) or `implicit`.
+    /// How the joint dynamics are integrated: `implicit` (default) or `explicit`.
     pub integrator: ArmIntegrator,
-    /// Integration substep, ms (default 0.1).
+    /// Integration substep, ms (default 1; the explicit reference needs 0.1).
     pub substep_ms: f64,
     /// Relative error of the arm model used for feedforward (default 0.05).
     pub model_error: f64,
@@ -25,8 +26,8 @@ pub struct ArmSection {
 impl Default for ArmSection {
     fn default() -> Self {
         Self {
-            integrator: ArmIntegrator::Explicit,
-            substep_ms: 0.1,
+            integrator: ArmIntegrator::Implicit,
+            substep_ms: 1.0,
             model_error: 0.05,
             settle_s: 0.3,
             gripper_stiffness_n_per_mm: 0.0,
