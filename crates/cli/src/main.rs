@@ -76,8 +76,14 @@ fn campaign(a: &CampaignArgs) -> Result<(), SimError> {
             std::ops::ControlFlow::Continue(())
         }
     };
-    let mut run =
-        || trowel_sim::stream_campaign(&cfg, &spec, &options, &progress, &mut |p| outputs.press(p));
+    let mut simulated_s = 0.0;
+    let started = std::time::Instant::now();
+    let mut run = || {
+        trowel_sim::stream_campaign(&cfg, &spec, &options, &progress, &mut |p| {
+            simulated_s += p.summary.duration_s;
+            outputs.press(p)
+        })
+    };
     let outcome = match a.threads {
         Some(n) => rayon::ThreadPoolBuilder::new()
             .num_threads(n)
@@ -89,6 +95,7 @@ fn campaign(a: &CampaignArgs) -> Result<(), SimError> {
             .install(run)?,
         None => run()?,
     };
+    let wall_s = started.elapsed().as_secs_f64();
     bar.finish_and_clear();
     outputs.finish(&spec)?;
     render::campaign(
@@ -98,7 +105,8 @@ fn campaign(a: &CampaignArgs) -> Result<(), SimError> {
             cfg.seed(),
             outcome,
             spec.runs,
-        )?,
+        )?
+        .timed(simulated_s, wall_s),
         a.common.json,
     );
     Ok(())

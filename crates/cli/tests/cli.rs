@@ -405,3 +405,49 @@ fn threads_zero_is_refused_with_the_valid_range() {
     ]));
     assert_eq!(v["cells"][0]["runs"], 1);
 }
+
+#[test]
+fn a_campaign_reports_its_simulated_time_and_realtime_factor() {
+    use parquet::file::reader::{FileReader, SerializedFileReader};
+    use parquet::record::RowAccessor;
+    let dir = std::env::temp_dir().join(format!("trowel-realtime-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let table = dir.join("presses.parquet");
+    let t = table.display().to_string();
+    let v = json(&trowel(&[
+        "campaign",
+        "--plant",
+        "axis",
+        "--methods",
+        "constant,feedback",
+        "--forces-n",
+        "8",
+        "--runs",
+        "5",
+        "--json",
+        "--out",
+        &t,
+    ]));
+    // The simulated time is the presses' durations, summed from the per-press table.
+    let reader = SerializedFileReader::new(std::fs::File::open(&table).unwrap()).unwrap();
+    let at = trowel_sim::row::PressRow::COLUMNS
+        .iter()
+        .position(|c| c.name == "duration_s")
+        .unwrap();
+    let total: f64 = reader
+        .get_row_iter(None)
+        .unwrap()
+        .map(|r| r.unwrap().get_double(at).unwrap())
+        .sum();
+    let simulated = v["simulated_s"].as_f64().unwrap();
+    assert!(
+        (simulated - total).abs() < 1e-9 * total,
+        "{simulated} against {total}"
+    );
+    let (wall, factor) = (
+        v["wall_s"].as_f64().unwrap(),
+        v["realtime_factor"].as_f64().unwrap(),
+    );
+    assert!(wall > 0.0 && (factor * wall - simulated).abs() < 1e-9 * simulated);
+    std::fs::remove_dir_all(&dir).unwrap();
+}

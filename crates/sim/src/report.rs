@@ -102,9 +102,23 @@ pub struct CampaignReport {
     pub bricks_done: u64,
     /// Whether the campaign stopped before its last brick (time limit or Ctrl-C).
     pub partial: bool,
+    /// Simulated press time, s: every press's `duration_s`, summed.
+    pub simulated_s: f64,
+    /// Wall-clock time of the presses, s (all threads together), when measured.
+    pub wall_s: Option<f64>,
+    /// Simulated seconds per wall-clock second, `simulated_s / wall_s`, when measured.
+    pub realtime_factor: Option<f64>,
 }
 
 impl CampaignReport {
+    /// The report with its timing: `simulated_s` of presses in `wall_s` of wall-clock time.
+    pub fn timed(mut self, simulated_s: f64, wall_s: f64) -> CampaignReport {
+        self.simulated_s = simulated_s;
+        self.wall_s = Some(wall_s);
+        self.realtime_factor = (wall_s > 0.0).then(|| simulated_s / wall_s);
+        self
+    }
+
     /// The report of `cells`, with the paper's Table 3 and every cell's predicted bond strength.
     pub fn new(
         scenario: String,
@@ -130,6 +144,9 @@ impl CampaignReport {
             bond,
             bricks_done: outcome.bricks,
             partial: outcome.partial,
+            simulated_s: 0.0,
+            wall_s: None,
+            realtime_factor: None,
         })
     }
 }

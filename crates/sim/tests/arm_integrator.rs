@@ -9,7 +9,11 @@ use trowel_sim::{
 };
 
 fn twin(integrator: ArmIntegrator, substep_ms: f64) -> SimConfig {
-    let mut s = Scenario::named("twin").unwrap();
+    named("twin", integrator, substep_ms)
+}
+
+fn named(scenario: &str, integrator: ArmIntegrator, substep_ms: f64) -> SimConfig {
+    let mut s = Scenario::named(scenario).unwrap();
     s.run.plant = PlantKind::Arm;
     s.arm.integrator = integrator;
     s.arm.substep_ms = substep_ms;
@@ -54,8 +58,17 @@ fn the_implicit_step_converges_to_the_explicit_one_as_the_step_shrinks() {
 
 #[test]
 fn at_one_millisecond_the_implicit_step_stays_near_the_reference() {
-    let reference = open_loop(&twin(ArmIntegrator::Explicit, 0.1), 4..9);
-    let implicit = open_loop(&twin(ArmIntegrator::Implicit, 1.0), 4..9);
+    // The realistic scenario's compliant gripper and relaxing mortar as well as the twin's.
+    let mut reference = open_loop(&twin(ArmIntegrator::Explicit, 0.1), 4..9);
+    let mut implicit = open_loop(&twin(ArmIntegrator::Implicit, 1.0), 4..9);
+    reference.extend(open_loop(
+        &named("realistic", ArmIntegrator::Explicit, 0.1),
+        0..5,
+    ));
+    implicit.extend(open_loop(
+        &named("realistic", ArmIntegrator::Implicit, 1.0),
+        0..5,
+    ));
     // The reference's own error, explicit at 0.05 against 0.1 ms on bricks 0-2 of the main
     // job: 0.004 N and 0.6 µm at worst over the open-loop presses; implicit at 1 ms was 0.0066 N
     // and 0.9 µm off on the same presses. Held here, on other bricks, to under four times the

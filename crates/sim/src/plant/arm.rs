@@ -195,7 +195,7 @@ impl ArmPlant {
             .controller
             .step(&self.q, &self.v, &reference, Some(&self.f_ext), dt)?;
         // Held over the tick's substeps, as a drive holds its torque command.
-        self.tau.copy_from_slice(&tau[..]);
+        self.tau.copy_from_slice(tau);
         for _ in 0..self.substeps {
             if self.implicit {
                 self.implicit_substep()?;
