@@ -101,7 +101,14 @@ fn campaign_cells_at_one_millisecond_match_the_reference() {
         .map(|(r, e)| (r.f_max_mean_n - e.f_max_mean_n).abs())
         .fold(0.0, f64::max);
     assert!(off > 0.3, "explicit at 1 ms is only {off} N off");
-    for (r, i) in reference.iter().zip(&implicit) {
+    // And realistic.toml's relaxing mortar, mismatch, gripper and slow load cell.
+    let mut pairs: Vec<_> = reference.into_iter().zip(implicit).collect();
+    pairs.extend(
+        cells(&named("realistic", ArmIntegrator::Explicit, 0.1))
+            .into_iter()
+            .zip(cells(&named("realistic", ArmIntegrator::Implicit, 1.0))),
+    );
+    for (r, i) in &pairs {
         // The main job's feedback and adaptive cells moved by at most 0.003 N in the mean and
         // the spread at 1 ms.
         assert!(
