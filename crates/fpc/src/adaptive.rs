@@ -208,6 +208,7 @@ impl<T: Real> Adaptive<T> {
             estimator: EstimatorSettings {
                 lambda,
                 inv_lambda: T::one() / lambda,
+                lambda_rt: T::one() / (T::one() / lambda),
                 sigma_c0: cfg.noise * T::lit(3.0) + cfg_p.f_activation * T::lit(0.5),
                 spread: cfg.prior_spread,
                 bound: cfg.bound,

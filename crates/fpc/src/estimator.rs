@@ -21,7 +21,7 @@
 
 use crate::filter::Butterworth2;
 use crate::Real;
-use trowel_mortar::identify::rls_step;
+use trowel_mortar::identify::{p_phi, rls_update};
 
 /// Capacity of the regressor delay line: the longest sensor delay the estimator can align, in
 /// control ticks.
@@ -33,9 +33,11 @@ const OUTLIER_STREAK: u8 = 3;
 /// What the estimator is told and allowed, derived once from the validated configuration.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct EstimatorSettings<T> {
-    /// Forgetting factor per update λ and 1/λ.
+    /// Forgetting factor per update λ and 1/λ, and 1/(1/λ), the λ the update divides by (so
+    /// the step is bit for bit the plain RLS step's).
     pub lambda: T,
     pub inv_lambda: T,
+    pub lambda_rt: T,
     /// Prior standard deviations of c₀ (N), a and b (relative).
     pub sigma_c0: T,
     pub spread: T,
@@ -224,11 +226,11 @@ impl<T: Real> MortarEstimator<T> {
             let predicted = self.theta[0] + self.theta[1] * past[0] + self.theta[2] * past[1];
             // The gate widens with what the estimate does not know yet (φᵀ P φ) and gives way
             // to a residual that persists: one wild reading is dropped, a real change is not.
+            // P φ serves the gate and the update.
+            let pphi = p_phi(&self.p, &phi);
             let mut var = T::one();
             for i in 0..3 {
-                for j in 0..3 {
-                    var = var + phi[i] * self.p[i][j] * phi[j];
-                }
+                var = var + phi[i] * pphi[i];
             }
             let var = var * s.noise_var;
             let r = f_c - predicted;
@@ -237,7 +239,15 @@ impl<T: Real> MortarEstimator<T> {
                 self.streak = 0;
                 let mut theta = self.theta;
                 let mut p = self.p;
-                rls_step(&mut theta, &mut p, s.inv_lambda, &phi, f_c);
+                rls_update(
+                    &mut theta,
+                    &mut p,
+                    s.lambda_rt,
+                    s.inv_lambda,
+                    &phi,
+                    &pphi,
+                    f_c,
+                );
                 self.accept(s, theta, p);
                 self.last_update_dp = past[1];
                 self.updates = self.updates.saturating_add(1);
@@ -260,14 +270,19 @@ impl<T: Real> MortarEstimator<T> {
             theta[k + 1] = theta[k + 1].max(prior / s.bound).min(prior * s.bound);
         }
         let mut scale = [T::one(); 3];
+        let mut capped = false;
         for i in 0..3 {
             if p[i][i] > self.p0[i] {
                 scale[i] = (self.p0[i] / p[i][i]).sqrt();
+                capped = true;
             }
         }
-        for i in 0..3 {
-            for j in 0..3 {
-                p[i][j] = p[i][j] * scale[i] * scale[j];
+        // Scaling by ones changes no bit: skipped, as it is on most updates.
+        if capped {
+            for i in 0..3 {
+                for j in 0..3 {
+                    p[i][j] = p[i][j] * scale[i] * scale[j];
+                }
             }
         }
         let finite = theta.iter().all(|x| x.is_finite())

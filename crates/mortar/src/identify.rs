@@ -230,13 +230,36 @@ pub fn rls_step<T: Real, const N: usize>(
     phi: &[T; N],
     y: T,
 ) -> T {
+    let pphi = p_phi(p, phi);
+    rls_update(theta, p, T::one() / inv_lambda, inv_lambda, phi, &pphi, y)
+}
+
+/// P φ, the product [`rls_update`] takes: a caller that also needs φᵀ P φ (an outlier gate)
+/// computes it once.
+#[inline]
+pub fn p_phi<T: Real, const N: usize>(p: &[[T; N]; N], phi: &[T; N]) -> [T; N] {
     let mut pphi = [T::zero(); N];
     for i in 0..N {
         for j in 0..N {
             pphi[i] = pphi[i] + p[i][j] * phi[j];
         }
     }
-    let mut denom = T::one() / inv_lambda;
+    pphi
+}
+
+/// [`rls_step`] with λ, 1/λ and `pphi` = P φ ([`p_phi`]) given, so a hot loop pays neither
+/// the division for λ nor the product twice; the same arithmetic, so the same bits.
+#[inline]
+pub fn rls_update<T: Real, const N: usize>(
+    theta: &mut [T; N],
+    p: &mut [[T; N]; N],
+    lambda: T,
+    inv_lambda: T,
+    phi: &[T; N],
+    pphi: &[T; N],
+    y: T,
+) -> T {
+    let mut denom = lambda;
     let mut pred = T::zero();
     for i in 0..N {
         denom = denom + phi[i] * pphi[i];
