@@ -260,7 +260,14 @@ impl<T: Real> Adaptive<T> {
             let mut top = law.total(&f);
             for phase in profile.phases() {
                 f = law.advance(phase, f);
-                top = top.max(law.total(&f));
+                // A compare and select, not `max`: on the Cortex-M4F `fmaxf` costs 25
+                // instructions, and this runs six times in the dearest tick. f_c passed the
+                // activation test, so `top` is never NaN; a NaN total is passed over, as
+                // `max` would.
+                let total = law.total(&f);
+                if total > top {
+                    top = total;
+                }
             }
             top
         };
