@@ -43,6 +43,16 @@ impl RunOptions {
         max_seconds: None,
         oracle_reach: false,
     };
+    /// [`RunOptions::SUMMARIES`] with every press's time series kept, for a log.
+    pub const TRACED: RunOptions = RunOptions {
+        keep_traces: true,
+        ..RunOptions::SUMMARIES
+    };
+    /// [`RunOptions::SUMMARIES`] with the oracle reach measured, a diagnostic.
+    pub const ORACLE: RunOptions = RunOptions {
+        oracle_reach: true,
+        ..RunOptions::SUMMARIES
+    };
 }
 
 /// What a streamed campaign produced.

@@ -20,10 +20,7 @@ fn cells(s: &Scenario, methods: &[Method], forces_n: &[f64]) -> Vec<CellStats> {
     run_campaign(
         &s.to_si().unwrap(),
         &spec,
-        &trowel_sim::RunOptions {
-            oracle_reach: true,
-            ..trowel_sim::RunOptions::SUMMARIES
-        },
+        &trowel_sim::RunOptions::ORACLE,
         &quiet,
     )
     .unwrap()
@@ -85,10 +82,7 @@ fn holds(s: &Scenario, what: &str) {
     let result = run_campaign(
         &s.to_si().unwrap(),
         &spec,
-        &trowel_sim::RunOptions {
-            oracle_reach: true,
-            ..trowel_sim::RunOptions::SUMMARIES
-        },
+        &trowel_sim::RunOptions::ORACLE,
         &quiet,
     )
     .unwrap();
@@ -145,4 +139,16 @@ fn adaptive_meets_the_bounds_behind_another_filter_and_another_noise() {
     let mut s = twin();
     s.sensor.delay_jitter_ms = 2.0;
     holds(&s, "delay jitter 2 ms");
+}
+
+#[test]
+fn adaptive_meets_the_bounds_with_a_tenth_of_mortar_mismatch() {
+    // The envelope's mismatch axis where the README finds it holding (0-10 %), on seed 7 with
+    // the twin's slow cell above, and the believed delay 2 ms off the truth in both directions.
+    for told_ms in [2.0, 6.0] {
+        let mut s = twin();
+        s.mortar.mismatch = 0.1;
+        s.controller.sensor_delay_ms = Some(told_ms);
+        holds(&s, &format!("mismatch 10 %, told {told_ms} ms for 4 ms"));
+    }
 }

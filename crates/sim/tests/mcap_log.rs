@@ -23,15 +23,9 @@ fn a_campaign_log_reads_back_complete() {
         forces_n: vec![8.0],
         runs: 2,
     };
-    let presses = run_campaign(
-        &cfg,
-        &spec,
-        &trowel_sim::RunOptions {
-            keep_traces: true,
-            ..trowel_sim::RunOptions::SUMMARIES
-        },
-        &|_, _| ControlFlow::Continue(()),
-    )
+    let presses = run_campaign(&cfg, &spec, &trowel_sim::RunOptions::TRACED, &|_, _| {
+        ControlFlow::Continue(())
+    })
     .unwrap()
     .presses;
     let path = tmp("campaign.mcap");

@@ -32,15 +32,9 @@ fn measured(n: usize) -> trowel_sim::CampaignResult {
         forces_n: vec![6.0, 8.0],
         runs: n,
     };
-    run_campaign(
-        &truth,
-        &spec,
-        &trowel_sim::RunOptions {
-            keep_traces: true,
-            ..trowel_sim::RunOptions::SUMMARIES
-        },
-        &|_, _| ControlFlow::Continue(()),
-    )
+    run_campaign(&truth, &spec, &trowel_sim::RunOptions::TRACED, &|_, _| {
+        ControlFlow::Continue(())
+    })
     .unwrap()
 }
 

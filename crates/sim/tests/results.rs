@@ -64,17 +64,9 @@ fn arm_campaign_reproduces_table_3() {
         forces_n: vec![7.5, 9.0],
         runs: 8,
     };
-    let cells = run_campaign(
-        &s,
-        &spec,
-        &trowel_sim::RunOptions {
-            oracle_reach: true,
-            ..trowel_sim::RunOptions::SUMMARIES
-        },
-        &quiet,
-    )
-    .unwrap()
-    .cells;
+    let cells = run_campaign(&s, &spec, &trowel_sim::RunOptions::ORACLE, &quiet)
+        .unwrap()
+        .cells;
     let get = |m: Method, f: f64| {
         cells
             .iter()
@@ -121,16 +113,7 @@ fn a_brick_outside_its_own_reach_is_counted_and_averaged() {
         forces_n: vec![7.0, 8.0],
         runs: 3,
     };
-    let r = run_campaign(
-        &s,
-        &spec,
-        &trowel_sim::RunOptions {
-            oracle_reach: true,
-            ..trowel_sim::RunOptions::SUMMARIES
-        },
-        &quiet,
-    )
-    .unwrap();
+    let r = run_campaign(&s, &spec, &trowel_sim::RunOptions::ORACLE, &quiet).unwrap();
     let (cells, presses) = (r.cells, r.presses);
     // The controller's own check and the oracle agree here, and every brick is in the mean,
     // pressed as softly as the limits allow: above F_d, so the bias is what it costs.
@@ -170,10 +153,7 @@ fn campaigns_are_bit_identical_whatever_the_thread_count() {
                 run_campaign(
                     &s.to_si().unwrap(),
                     &spec,
-                    &trowel_sim::RunOptions {
-                        oracle_reach: true,
-                        ..trowel_sim::RunOptions::SUMMARIES
-                    },
+                    &trowel_sim::RunOptions::ORACLE,
                     &quiet,
                 )
             })
@@ -187,10 +167,7 @@ fn campaigns_are_bit_identical_whatever_the_thread_count() {
     let cells = run_campaign(
         &other_seed.to_si().unwrap(),
         &spec,
-        &trowel_sim::RunOptions {
-            oracle_reach: true,
-            ..trowel_sim::RunOptions::SUMMARIES
-        },
+        &trowel_sim::RunOptions::ORACLE,
         &quiet,
     )
     .unwrap()
@@ -307,17 +284,9 @@ fn a_faulty_load_cell_ends_in_its_named_fault_and_the_campaign_counts_it() {
         forces_n: vec![8.0],
         runs: 3,
     };
-    for cell in run_campaign(
-        &dead,
-        &spec,
-        &trowel_sim::RunOptions {
-            oracle_reach: true,
-            ..trowel_sim::RunOptions::SUMMARIES
-        },
-        &quiet,
-    )
-    .unwrap()
-    .cells
+    for cell in run_campaign(&dead, &spec, &trowel_sim::RunOptions::ORACLE, &quiet)
+        .unwrap()
+        .cells
     {
         assert_eq!(cell.faults, cell.runs, "{:?}", cell.method);
     }

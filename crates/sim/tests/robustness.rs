@@ -19,10 +19,7 @@ fn cells(s: &Scenario, methods: &[Method], forces_n: &[f64], runs: usize) -> Vec
     run_campaign(
         &s.to_si().unwrap(),
         &spec,
-        &trowel_sim::RunOptions {
-            oracle_reach: true,
-            ..trowel_sim::RunOptions::SUMMARIES
-        },
+        &trowel_sim::RunOptions::ORACLE,
         &quiet,
     )
     .unwrap()
@@ -76,10 +73,7 @@ fn on_realistic_mortar_every_brick_counted_adaptive_beats_feedback() {
     let r = run_campaign(
         &s.to_si().unwrap(),
         &spec,
-        &trowel_sim::RunOptions {
-            oracle_reach: true,
-            ..trowel_sim::RunOptions::SUMMARIES
-        },
+        &trowel_sim::RunOptions::ORACLE,
         &quiet,
     )
     .unwrap();
@@ -147,10 +141,7 @@ fn a_force_out_of_some_bricks_reach_is_counted_and_the_rest_run() {
     let r = run_campaign(
         &s.to_si().unwrap(),
         &spec,
-        &trowel_sim::RunOptions {
-            oracle_reach: true,
-            ..trowel_sim::RunOptions::SUMMARIES
-        },
+        &trowel_sim::RunOptions::ORACLE,
         &quiet,
     )
     .unwrap();

@@ -153,10 +153,7 @@ fn adaptive_on_the_twin_meets_its_goals_on_the_bricks_in_reach() {
         let result = run_campaign(
             &s.to_si().unwrap(),
             &spec,
-            &trowel_sim::RunOptions {
-                oracle_reach: true,
-                ..trowel_sim::RunOptions::SUMMARIES
-            },
+            &trowel_sim::RunOptions::ORACLE,
             &quiet,
         )
         .unwrap();

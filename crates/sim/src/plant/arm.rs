@@ -243,17 +243,7 @@ impl ArmPlant {
         let x_brick = self.contact.brick_position(x, self.x_contact);
         self.applied_torque(f)?;
         let acc = aba_from_kinematics(&self.truth, &mut self.data, &self.v, &self.applied)?;
-        // Press-axis acceleration J q̈ (the J̇ q̇ term is negligible at press speeds).
-        let a_x: f64 = self
-            .axis_row
-            .iter()
-            .zip(acc.iter())
-            .map(|(r, a)| r * a)
-            .sum();
-        for i in 0..self.q.len() {
-            self.v[i] += acc[i] * h;
-            self.q[i] += self.v[i] * h;
-        }
+        let a_x = advance(&mut self.q, &mut self.v, &self.axis_row, acc, h);
         self.state = PlantState {
             x,
             x_brick,
@@ -286,16 +276,7 @@ impl ArmPlant {
             &self.applied,
             &self.armature,
         )?;
-        let a_x: f64 = self
-            .axis_row
-            .iter()
-            .zip(acc.iter())
-            .map(|(r, a)| r * a)
-            .sum();
-        for i in 0..self.q.len() {
-            self.v[i] += acc[i] * h;
-            self.q[i] += self.v[i] * h;
-        }
+        let a_x = advance(&mut self.q, &mut self.v, &self.axis_row, acc, h);
         let (x, xdot) = self.axis_kinematics()?;
         let f = self.contact.step(x - self.x_contact, h);
         self.state = PlantState {
@@ -307,6 +288,17 @@ impl ArmPlant {
         };
         Ok(())
     }
+}
+
+/// One semi-implicit Euler step of the joints with accelerations `acc` over `h`: q̇ first, then
+/// q with the new q̇. Returns the press-axis acceleration J q̈ (`row` is J's press-axis row; the
+/// J̇ q̇ term is negligible at press speeds).
+fn advance(q: &mut [f64], v: &mut [f64], row: &[f64], acc: &nalgebra::DVector<f64>, h: f64) -> f64 {
+    for i in 0..q.len() {
+        v[i] += acc[i] * h;
+        q[i] += v[i] * h;
+    }
+    row.iter().zip(acc.iter()).map(|(r, a)| r * a).sum()
 }
 
 /// The joints that put the brick at press-axis position `x` (m) on `line`.
