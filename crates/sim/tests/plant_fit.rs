@@ -81,6 +81,12 @@ fn recovers_thickness_from_summary_cells() {
     let targets = Targets::new(cells).unwrap();
     let report = plant_fit::fit(&plant(2.5, 0.15, 1), &targets, &settings(), &mut |_| {}).unwrap();
     assert_recovered(&report);
+    // The report's predictions are the fitted scenario's, bit for bit, whether or not the fit
+    // ran them again.
+    let again = plant_fit::predict(&report.scenario, &targets.cells, 30, settings().seed).unwrap();
+    let reported: Vec<f64> = report.residuals.iter().map(|r| r.predicted_n).collect();
+    let fresh: Vec<f64> = again.iter().flat_map(|(m, s)| [*m, *s]).collect();
+    assert_eq!(reported, fresh);
     // The fitted scenario is a scenario: it parses back with the fitted values.
     let text = plant_fit::fitted_toml(&report, "cells", "test").unwrap();
     let back = Scenario::from_toml_str(&text).unwrap();

@@ -235,6 +235,9 @@ pub fn fit(
     base.to_si()?;
     let steps: Vec<f64> = start.iter().map(|v| 0.02 * v.abs().max(1e-3)).collect();
     let mut count = 0;
+    // Every finite prediction, by its point: the solution's is among them, so the report
+    // needs no campaign of its own.
+    let mut seen: Vec<(Vec<f64>, Vec<(f64, f64)>)> = Vec::new();
     let mut evaluate = |x: &[f64]| -> Result<Option<Vec<f64>>, SimError> {
         count += 1;
         progress(count);
@@ -251,12 +254,12 @@ pub fn fit(
         {
             return Ok(None);
         }
-        Ok(Some(
-            residuals(targets, &predicted, settings.runs)
-                .iter()
-                .map(|r| r.z)
-                .collect(),
-        ))
+        let z = residuals(targets, &predicted, settings.runs)
+            .iter()
+            .map(|r| r.z)
+            .collect();
+        seen.push((x.to_vec(), predicted));
+        Ok(Some(z))
     };
     let solution = lm::minimise(&start, &steps, settings.max_iterations, &mut evaluate)?.ok_or(
         SimError::Scenario {
@@ -266,7 +269,14 @@ pub fn fit(
         },
     )?;
     let scenario = with_values(base, &settings.keys, &solution.x)?;
-    let predicted = predict(&scenario, &targets.cells, settings.runs, settings.seed)?;
+    // Common random numbers: the prediction at the solution is the one its evaluation made.
+    let (predicted, again) = match seen.iter().rev().find(|(x, _)| *x == solution.x) {
+        Some((_, p)) => (p.clone(), 0),
+        None => (
+            predict(&scenario, &targets.cells, settings.runs, settings.seed)?,
+            1,
+        ),
+    };
     let keys = settings
         .keys
         .iter()
@@ -284,7 +294,7 @@ pub fn fit(
         dof: residuals.len().saturating_sub(settings.keys.len()),
         keys,
         residuals,
-        evaluations: solution.evaluations + 1,
+        evaluations: solution.evaluations + again,
         validation: Vec::new(),
         validation_chi2: 0.0,
         scenario,
