@@ -132,7 +132,7 @@ fn adaptive_meets_the_bounds_behind_another_filter_and_another_noise() {
         holds(&s, &format!("cut-off told x{cut_off}"));
     }
     // Told twice the noise it has. (Told half of it, the estimator trusts its readings too much
-    // and lands 1.3 % off at 6 N: the README states that miss.)
+    // and lands 0.64 % off with a 0.14 N spread at 6 N: the README states that miss.)
     let mut s = twin();
     s.controller.sensor_noise_n = Some(2.0 * s.to_si().unwrap().sensor().effective_noise());
     holds(&s, "noise told x2");

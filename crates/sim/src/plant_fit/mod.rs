@@ -142,6 +142,9 @@ pub fn predict(
     predict_on(&s.to_si()?, cells, runs)
 }
 
+/// Each target cell's predicted (mean, std) of the peak force, N.
+type Prediction = Vec<(f64, f64)>;
+
 /// [`predict`] on a configuration already validated, with its own seed.
 fn predict_on(
     cfg: &crate::SimConfig,
@@ -237,7 +240,7 @@ pub fn fit(
     let mut count = 0;
     // Every finite prediction, by its point: the solution's is among them, so the report
     // needs no campaign of its own.
-    let mut seen: Vec<(Vec<f64>, Vec<(f64, f64)>)> = Vec::new();
+    let mut seen: Vec<(Vec<f64>, Prediction)> = Vec::new();
     let mut evaluate = |x: &[f64]| -> Result<Option<Vec<f64>>, SimError> {
         count += 1;
         progress(count);
