@@ -21,33 +21,23 @@ fn presses(c: &mut Criterion) {
         ..arm.brick(0).expect("brick")
     };
     let mut g = c.benchmark_group("sim");
+    // One feedback press at 8 N of `brick` on `cfg`'s plant, its F_max.
+    let press = |cfg: &trowel_sim::SimConfig| {
+        run_press(
+            cfg,
+            &Calibration::none(),
+            Method::Feedback,
+            8.0,
+            &brick,
+            false,
+        )
+        .map(|r| r.summary.f_max_n)
+    };
     g.bench_function("axis_press_feedback", |b| {
-        b.iter(|| {
-            run_press(
-                black_box(&axis),
-                &Calibration::none(),
-                Method::Feedback,
-                8.0,
-                &brick,
-                false,
-            )
-            .map(|r| r.summary.f_max_n)
-        })
+        b.iter(|| press(black_box(&axis)))
     });
     g.sample_size(20);
-    g.bench_function("arm_press_feedback", |b| {
-        b.iter(|| {
-            run_press(
-                black_box(&arm),
-                &Calibration::none(),
-                Method::Feedback,
-                8.0,
-                &brick,
-                false,
-            )
-            .map(|r| r.summary.f_max_n)
-        })
-    });
+    g.bench_function("arm_press_feedback", |b| b.iter(|| press(black_box(&arm))));
     // The same press on the explicit 0.1 ms reference integrator (the default is implicit at
     // 1 ms since issue 20).
     let mut explicit = Scenario::default();
@@ -55,17 +45,7 @@ fn presses(c: &mut Criterion) {
     explicit.arm.substep_ms = 0.1;
     let explicit = explicit.to_si().expect("explicit arm");
     g.bench_function("arm_press_feedback_explicit_0_1ms", |b| {
-        b.iter(|| {
-            run_press(
-                black_box(&explicit),
-                &Calibration::none(),
-                Method::Feedback,
-                8.0,
-                &brick,
-                false,
-            )
-            .map(|r| r.summary.f_max_n)
-        })
+        b.iter(|| press(black_box(&explicit)))
     });
     // What a press builds before its first tick: the arm model, its perturbed twin, the press
     // line, joint gains and the static-pose tool calibration.

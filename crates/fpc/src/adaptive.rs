@@ -199,16 +199,16 @@ impl<T: Real> Adaptive<T> {
                 limit: nyquist.to_f64_lossless(),
             });
         }
-        let lambda = (-(T::one() / rate) / memory).exp();
+        let inv_lambda = T::one() / (-(T::one() / rate) / memory).exp();
         let noise_var = cfg.noise * cfg.noise;
         let cfg_p = params.config();
         Ok(Self {
             params,
             prior,
             estimator: EstimatorSettings {
-                lambda,
-                inv_lambda: T::one() / lambda,
-                lambda_rt: T::one() / (T::one() / lambda),
+                // λ as 1/(1/λ): the value plain `rls_step` divides out, so the update keeps its bits.
+                lambda: T::one() / inv_lambda,
+                inv_lambda,
                 sigma_c0: cfg.noise * T::lit(3.0) + cfg_p.f_activation * T::lit(0.5),
                 spread: cfg.prior_spread,
                 bound: cfg.bound,

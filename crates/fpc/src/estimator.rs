@@ -33,11 +33,9 @@ const OUTLIER_STREAK: u8 = 3;
 /// What the estimator is told and allowed, derived once from the validated configuration.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct EstimatorSettings<T> {
-    /// Forgetting factor per update λ and 1/λ, and 1/(1/λ), the λ the update divides by (so
-    /// the step is bit for bit the plain RLS step's).
+    /// Forgetting factor per update λ and 1/λ.
     pub lambda: T,
     pub inv_lambda: T,
-    pub lambda_rt: T,
     /// Prior standard deviations of c₀ (N), a and b (relative).
     pub sigma_c0: T,
     pub spread: T,
@@ -239,15 +237,7 @@ impl<T: Real> MortarEstimator<T> {
                 self.streak = 0;
                 let mut theta = self.theta;
                 let mut p = self.p;
-                rls_update(
-                    &mut theta,
-                    &mut p,
-                    s.lambda_rt,
-                    s.inv_lambda,
-                    &phi,
-                    &pphi,
-                    f_c,
-                );
+                rls_update(&mut theta, &mut p, s.lambda, s.inv_lambda, &phi, &pphi, f_c);
                 self.accept(s, theta, p);
                 self.last_update_dp = past[1];
                 self.updates = self.updates.saturating_add(1);

@@ -40,7 +40,7 @@ pub use aba::{aba, aba_from_kinematics, aba_with_armature};
 pub use crba::crba;
 pub use data::{AbaData, Data, DynamicsData, KinematicsData, RegressorData};
 pub use error::{IoError, RobotError};
-pub use friction::friction;
+pub use friction::{friction, friction_linearised};
 pub use kinematics::{
     forward_kinematics, frame_jacobian, frame_jacobian_from_kinematics, frame_placement,
     update_frame_placements, JacobianFrame,

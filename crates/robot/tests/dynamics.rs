@@ -70,6 +70,40 @@ fn aba_with_armature_solves_the_inertia_plus_the_armature() {
 }
 
 #[test]
+fn the_linearised_friction_is_the_friction_and_its_central_difference() {
+    let model = arm::model_with_brick().unwrap().0;
+    let n = model.nv();
+    let mut data = Data::new(&model);
+    let mut rng = Rng::new(14);
+    let eps = 0.05;
+    for _ in 0..50 {
+        // Velocities around the smoothing width, where the slope is steepest and varies most.
+        let v = rng.vec(n, 3.0 * eps);
+        let mut slope = vec![0.0; n];
+        let fr = friction_linearised(&model, &mut data, &v, eps, &mut slope)
+            .unwrap()
+            .clone();
+        assert_eq!(fr, friction(&model, &mut data, &v, eps).unwrap().clone());
+        for i in 0..n {
+            let h = 1e-7;
+            let (mut up, mut down) = (v.clone(), v.clone());
+            up[i] += h;
+            down[i] -= h;
+            let d = (friction(&model, &mut data, &up, eps).unwrap()[i]
+                - friction(&model, &mut data, &down, eps).unwrap()[i])
+                / (2.0 * h);
+            assert!(
+                (slope[i] - d).abs() <= 1e-5 * d.abs().max(1.0),
+                "joint {i}: {} against {d}",
+                slope[i]
+            );
+        }
+    }
+    let mut slope = vec![0.0; n];
+    assert!(friction_linearised(&model, &mut data, &vec![0.0; n], 0.0, &mut slope).is_err());
+}
+
+#[test]
 fn crba_is_spd_and_matches_rnea_columns() {
     for (name, model) in models() {
         let n = model.nv();

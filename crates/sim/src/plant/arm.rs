@@ -6,7 +6,7 @@ use super::{Contact, PlantState};
 use crate::config::{BrickSpec, BrickStream, SimConfig};
 use crate::sensor::{calibrate_payload, LoadCell};
 use crate::SimError;
-use nalgebra::Vector3;
+use nalgebra::{DVector, Vector3};
 use trowel_fpc::Command;
 use trowel_rng::Draw;
 use trowel_robot::control::{JointController, JointReference, PpiGains};
@@ -14,8 +14,8 @@ use trowel_robot::ik::PressLine;
 use trowel_robot::spatial::{Force, Se3};
 use trowel_robot::{
     aba_from_kinematics, aba_with_armature, arm, forward_kinematics,
-    frame_jacobian_from_kinematics, frame_placement, friction, model_parameters, with_parameters,
-    Data, FrameId, JacobianFrame, Model,
+    frame_jacobian_from_kinematics, frame_placement, friction, friction_linearised,
+    model_parameters, with_parameters, Data, FrameId, JacobianFrame, Model,
 };
 
 /// Coulomb friction is smoothed as tanh(q̇/ε) in the plant, ε in rad/s: small enough to act at
@@ -56,7 +56,7 @@ pub struct ArmPlant {
     substeps: usize,
     h: f64,
     implicit: bool,
-    /// h ∂τ_friction/∂q̇ per joint, the armature of the implicit step.
+    /// h ∂τ_friction/∂q̇ per joint, the armature of the implicit step (∂τ_f/∂q̇ until scaled).
     armature: Vec<f64>,
     q: Vec<f64>,
     v: Vec<f64>,
@@ -229,9 +229,7 @@ impl ArmPlant {
     /// friction at q̇, into `applied`.
     fn applied_torque(&mut self, f: f64) -> Result<(), SimError> {
         let fr = friction(&self.truth, &mut self.data, &self.v, FRICTION_SMOOTHING)?;
-        for i in 0..self.q.len() {
-            self.applied[i] = self.tau[i] - self.axis_row[i] * f - fr[i];
-        }
+        subtract_loads(&mut self.applied, &self.tau, &self.axis_row, f, fr);
         Ok(())
     }
 
@@ -262,12 +260,22 @@ impl ArmPlant {
     fn implicit_substep(&mut self) -> Result<(), SimError> {
         let h = self.h;
         self.axis_kinematics()?;
-        self.applied_torque(self.state.f_contact)?;
-        for (i, joint) in self.truth.joints.iter().enumerate() {
-            let t = (self.v[i] / FRICTION_SMOOTHING).tanh();
-            let slope = joint.friction.coulomb * (1.0 - t * t) / FRICTION_SMOOTHING
-                + joint.friction.viscous;
-            self.armature[i] = h * slope;
+        let fr = friction_linearised(
+            &self.truth,
+            &mut self.data,
+            &self.v,
+            FRICTION_SMOOTHING,
+            &mut self.armature,
+        )?;
+        subtract_loads(
+            &mut self.applied,
+            &self.tau,
+            &self.axis_row,
+            self.state.f_contact,
+            fr,
+        );
+        for d in self.armature.iter_mut() {
+            *d *= h;
         }
         let acc = aba_with_armature(
             &self.truth,
@@ -290,10 +298,18 @@ impl ArmPlant {
     }
 }
 
+/// `applied` = τ − Jᵀ F − τ_f: the held torque less the contact force f along the axis (Jᵀ F,
+/// F = −f along the axis at the brick, `row` the Jacobian's press-axis row) and the friction.
+fn subtract_loads(applied: &mut [f64], tau: &[f64], row: &[f64], f: f64, fr: &DVector<f64>) {
+    for i in 0..applied.len() {
+        applied[i] = tau[i] - row[i] * f - fr[i];
+    }
+}
+
 /// One semi-implicit Euler step of the joints with accelerations `acc` over `h`: q̇ first, then
 /// q with the new q̇. Returns the press-axis acceleration J q̈ (`row` is J's press-axis row; the
 /// J̇ q̇ term is negligible at press speeds).
-fn advance(q: &mut [f64], v: &mut [f64], row: &[f64], acc: &nalgebra::DVector<f64>, h: f64) -> f64 {
+fn advance(q: &mut [f64], v: &mut [f64], row: &[f64], acc: &DVector<f64>, h: f64) -> f64 {
     for i in 0..q.len() {
         v[i] += acc[i] * h;
         q[i] += v[i] * h;
