@@ -37,6 +37,7 @@ fn _trowel(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(campaign::campaign_result, m)?)?;
     m.add_function(wrap_pyfunction!(campaign::press_rows, m)?)?;
     m.add_function(wrap_pyfunction!(plant_fit::calibrate, m)?)?;
+    m.add_function(wrap_pyfunction!(plant_fit::calibrate_point, m)?)?;
     m.add_function(wrap_pyfunction!(plant_fit::bond_strength, m)?)?;
     let schemas = pyo3::types::PyDict::new(py);
     for (name, schema) in trowel_sim::schema::json_schemas() {

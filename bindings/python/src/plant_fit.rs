@@ -7,14 +7,18 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use trowel_sim::bond::BondModel;
 use trowel_sim::plant_fit::{
-    fit as run_fit, fitted_toml, save_fitted, FitSettings, TargetCell, Targets,
+    evaluate, fit as run_fit, fit_with, fitted_toml, save_fitted, FitSettings, Prediction,
+    TargetCell, Targets,
 };
+use trowel_sim::SimError;
 
 /// Fits the scenario keys `fit` so the simulated presses match `targets`: a targets TOML path, or a
 /// list of cells (method, f_d_n, mean_n, std_n, n). The GIL is released while it runs. Returns
 /// the fit report with the fitted scenario as TOML (`scenario_toml`); `out` also writes it.
+/// `evaluate_batch(cells, points)`, when given, evaluates each step's candidate points (a
+/// list of `calibrate_point` results, in order) instead of this process's threads.
 #[pyfunction]
-#[pyo3(signature = (targets, fit, config=None, runs=40, max_iterations=20, out=None, **scenario))]
+#[pyo3(signature = (targets, fit, config=None, runs=40, max_iterations=20, out=None, evaluate_batch=None, **scenario))]
 #[allow(clippy::too_many_arguments)]
 pub fn calibrate<'py>(
     py: Python<'py>,
@@ -24,6 +28,7 @@ pub fn calibrate<'py>(
     runs: usize,
     max_iterations: usize,
     out: Option<std::path::PathBuf>,
+    evaluate_batch: Option<Py<PyAny>>,
     scenario: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let base = convert::scenario(config, scenario)?;
@@ -50,9 +55,38 @@ pub fn calibrate<'py>(
         seed: base.run.seed,
         ..FitSettings::new(fit)
     };
-    let report = py
-        .detach(|| run_fit(&base, &targets, &settings, &mut |_| {}))
-        .map_err(sim)?;
+    let report = match evaluate_batch {
+        None => py
+            .detach(|| run_fit(&base, &targets, &settings, &mut |_| {}))
+            .map_err(sim)?,
+        Some(batch) => {
+            let cells = to_py(py, &targets.cells)?.unbind();
+            // A Python failure ends the fit; it is raised as itself, not as a fit error.
+            let mut failure: Option<PyErr> = None;
+            let fitted = py.detach(|| {
+                fit_with(&base, &targets, &settings, &mut |_| {}, &mut |points| {
+                    Python::attach(|py| {
+                        batch
+                            .bind(py)
+                            .call1((cells.bind(py), points.to_vec()))?
+                            .extract::<Vec<Option<Prediction>>>()
+                    })
+                    .map_err(|e| {
+                        failure = Some(e);
+                        SimError::Scenario {
+                            field: "evaluate_batch",
+                            value: points.len() as f64,
+                            why: "the batch evaluator raised",
+                        }
+                    })
+                })
+            });
+            if let Some(e) = failure {
+                return Err(e);
+            }
+            fitted.map_err(sim)?
+        }
+    };
     let command = "trowel.calibrate (Python)";
     let toml = match &out {
         Some(path) => save_fitted(&report, &source, command, path),
@@ -62,6 +96,43 @@ pub fn calibrate<'py>(
     let d = to_py(py, &report)?;
     d.set_item("scenario_toml", toml)?;
     Ok(d)
+}
+
+/// The prediction, (mean, std) N per target cell, at one candidate point of a fit: the values
+/// `point` of the keys `fit` on the scenario, with its seed; None where the scenario refuses
+/// them. What `calibrate` evaluates at each point, for a Dask worker to run. GIL released.
+#[pyfunction]
+#[pyo3(signature = (cells, fit, point, runs=40, config=None, **scenario))]
+pub fn calibrate_point<'py>(
+    py: Python<'py>,
+    cells: &Bound<'py, PyAny>,
+    fit: Vec<String>,
+    point: Vec<f64>,
+    runs: usize,
+    config: Option<&str>,
+    scenario: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Option<Prediction>> {
+    let base = convert::scenario(config, scenario)?;
+    let cells: Vec<TargetCell> = pythonize::depythonize(cells).map_err(|e| {
+        crate::errors::bad(format!(
+            "cells: {e} (a list of dicts with method, f_d_n, mean_n, std_n, n)"
+        ))
+    })?;
+    if point.len() != fit.len() {
+        return Err(crate::errors::bad(format!(
+            "point has {} values for {} keys ({}): give one value per key",
+            point.len(),
+            fit.len(),
+            fit.join(", ")
+        )));
+    }
+    let settings = FitSettings {
+        runs,
+        seed: base.run.seed,
+        ..FitSettings::new(fit)
+    };
+    py.detach(|| evaluate(&base, &cells, &settings, &point))
+        .map_err(sim)
 }
 
 /// The shear bond strength predicted for presses of peak-force mean and spread (N), from the

@@ -53,3 +53,40 @@ def test_bad_input_fails_before_anything_is_sent():
 def test_without_a_client_it_starts_and_closes_a_local_cluster():
     kw = dict(methods=["constant", "feedback"], forces=[8.0], runs=3, config="paper", plant="axis")
     assert exact(td.campaign(**kw)) == exact(trowel.campaign(**kw))
+
+
+def test_a_calibration_on_the_cluster_is_the_local_one_bit_for_bit(client):
+    # Two keys: each Jacobian sends its two candidate points to the workers at once.
+    truth = dict(config="paper_experiment", plant="axis", thickness_distribution="normal", thickness_min_mm=1.5,
+                 thickness_max_mm=4.2)
+    measured = trowel.campaign(["constant", "feedforward"], [7.0, 9.0], runs=20, seed=5, thickness_mean_mm=2.8,
+                               thickness_std_mm=0.3, **truth)
+    cells = [dict(method=c["method"], f_d_n=c["f_d_n"], mean_n=c["f_max_mean_n"], std_n=c["f_max_std_n"], n=20)
+             for c in measured["cells"]]
+    keys = ["thickness.mean_mm", "thickness.std_mm"]
+    start = dict(thickness_mean_mm=2.5, thickness_std_mm=0.2, **truth)
+    local = trowel.calibrate(cells, keys, runs=20, **start)
+    remote = trowel.calibrate(cells, keys, runs=20, client=client, **start)
+    assert exact(remote) == exact(local)
+    assert local["evaluations"] >= 1 + 2 + 1 + 2  # start, a Jacobian, a step, a Jacobian
+    # The workers ran the points: what one returns is the prediction the fit reports.
+    fitted = [k["value"] for k in local["keys"]]
+    point = td._calibrate_point(cells, keys, fitted, 20, start.pop("config"), start)
+    assert [v for cell in point for v in cell] == [r["predicted_n"] for r in local["residuals"]]
+
+
+def test_a_failing_evaluator_raises_its_own_error():
+    cells = [dict(method="constant", f_d_n=8.0, mean_n=8.0, std_n=0.5, n=10)]
+
+    def broken(cells, points):
+        raise ZeroDivisionError("worker lost")
+
+    with pytest.raises(ZeroDivisionError, match="worker lost"):
+        trowel._trowel.calibrate(cells, ["thickness.mean_mm"], "paper_experiment", 10, 5, None, broken,
+                                 plant="axis")
+    with pytest.raises(trowel.TrowelError, match="one prediction per candidate point"):
+        trowel._trowel.calibrate(cells, ["thickness.mean_mm"], "paper_experiment", 10, 5, None,
+                                 lambda cells, points: [], plant="axis")
+    with pytest.raises(trowel.TrowelError, match="2 values for 1 keys"):
+        trowel._trowel.calibrate_point(cells, ["thickness.mean_mm"], [2.5, 0.3], 10, "paper_experiment",
+                                       plant="axis")

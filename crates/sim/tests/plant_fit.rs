@@ -92,6 +92,22 @@ fn recovers_thickness_from_summary_cells() {
     let back = Scenario::from_toml_str(&text).unwrap();
     assert_eq!(back.thickness.mean_mm, report.keys[0].value);
     assert!(text.contains("# thickness.mean_mm = "));
+
+    // One point at a time, in order, on this thread: the same fit bit for bit as rayon's
+    // parallel batches, and every Jacobian asked for both keys' points at once.
+    let base = plant(2.5, 0.15, 1);
+    let mut sizes = Vec::new();
+    let serial = plant_fit::fit_with(&base, &targets, &settings(), &mut |_| {}, &mut |points| {
+        sizes.push(points.len());
+        points
+            .iter()
+            .map(|x| plant_fit::evaluate(&base, &targets.cells, &settings(), x))
+            .collect()
+    })
+    .unwrap();
+    assert_eq!(format!("{serial:?}"), format!("{report:?}"));
+    assert!(sizes.iter().filter(|&&n| n == 2).count() >= 2, "{sizes:?}");
+    assert_eq!(sizes.iter().sum::<usize>(), report.evaluations);
 }
 
 #[test]

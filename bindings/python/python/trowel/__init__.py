@@ -123,12 +123,19 @@ def calibrate_cell(config: Optional[str] = None, **scenario) -> Calibration:
 
 
 def calibrate(targets: Union[str, Sequence[TargetCell]], fit: Sequence[str], config: Optional[str] = None,
-              runs: int = 40, max_iterations: int = 20, out: Optional[str] = None, **scenario) -> FitReport:
+              runs: int = 40, max_iterations: int = 20, out: Optional[str] = None, client=None,
+              **scenario) -> FitReport:
     """`trowel calibrate`: fits the scenario keys `fit` (``"thickness.mean_mm"``) so simulated
     presses match `targets` (a targets TOML path, or cells with method, f_d_n, mean_n, std_n and
     n), by least squares on z-scores with one seed for every evaluation. Returns every fitted key
     with its standard error, every target's residual, chi2 and the fitted scenario as TOML
-    (`scenario_toml`, also written to `out`)."""
+    (`scenario_toml`, also written to `out`). Each step's candidate points are evaluated in
+    parallel: on this process's threads, or on a Dask cluster's workers with ``client=`` (the
+    same fit bit for bit, see :func:`trowel.distributed.calibrate`)."""
+    if client is not None:
+        from .distributed import calibrate as on_cluster
+
+        return on_cluster(targets, fit, config, runs, max_iterations, out, client=client, **scenario)
     return _trowel.calibrate(targets, list(fit), config, runs, max_iterations, out, **scenario)
 
 

@@ -27,7 +27,7 @@ from trowel.types import (
 __all__ = [
     "ConvergenceError", "HAS_SDP", "HuntCrossleyMortar", "IdentifiedMortar", "MAIN_JOB", "MortarRls",
     "PAPER", "PressController", "Profile", "Robot", "TrowelError", "__version__", "calibrate_cell", "campaign",
-    "JSON_SCHEMAS", "IDENTIFY_DEFAULTS", "PRESS_COLUMNS", "campaign_result", "campaign_chunk", "press_rows", "calibrate", "bond_strength",
+    "JSON_SCHEMAS", "IDENTIFY_DEFAULTS", "PRESS_COLUMNS", "campaign_result", "campaign_chunk", "press_rows", "calibrate", "calibrate_point", "bond_strength",
     "feedforward", "fit_mortar_arrays", "reachability", "simulate_press",
 ]
 __version__: str
@@ -116,7 +116,8 @@ PRESS_COLUMNS: List[Dict[str, str]]
 JSON_SCHEMAS: Dict[str, Dict[str, object]]
 IDENTIFY_DEFAULTS: Dict[str, object]
 def campaign_result(methods: Sequence[Method], forces: Sequence[float], presses: Sequence[CampaignPress]) -> CampaignResult: ...
-def calibrate(targets: Union[str, Sequence[TargetCell]], fit: Sequence[str], config: Optional[str] = None, runs: int = 40, max_iterations: int = 20, out: Optional[str] = None, **scenario: object) -> FitReport: ...
+def calibrate(targets: Union[str, Sequence[TargetCell]], fit: Sequence[str], config: Optional[str] = None, runs: int = 40, max_iterations: int = 20, out: Optional[str] = None, evaluate_batch: Optional[Callable[[List[TargetCell], List[List[float]]], Sequence[Optional[List[Tuple[float, float]]]]]] = None, **scenario: object) -> FitReport: ...
+def calibrate_point(cells: Sequence[TargetCell], fit: Sequence[str], point: Sequence[float], runs: int = 40, config: Optional[str] = None, **scenario: object) -> Optional[List[Tuple[float, float]]]: ...
 def bond_strength(f_max_mean_n: float, f_max_std_n: float, n: int = 10) -> BondStrength: ...
 
 @final

@@ -7,6 +7,10 @@ into the cells' online statistics in brick order (:func:`trowel._trowel.campaign
 same fold a local campaign runs, so the reduction order is fixed and independent of how the
 bricks were chunked or scheduled.
 
+:func:`calibrate` sends each step's candidate points of a plant fit to the workers, one task per
+point (:func:`trowel._trowel.calibrate_point`): every point's campaign uses the fit's one seed, so
+the fit is the local one bit for bit.
+
 Without ``client=``, a :class:`distributed.LocalCluster` of worker processes on this machine is
 started for the call and closed after it. For several machines, start ``dask scheduler`` on one
 and ``dask worker tcp://SCHEDULER:8786`` on each (every worker needs ``trowel`` installed), then
@@ -16,10 +20,10 @@ pass ``client=distributed.Client("tcp://SCHEDULER:8786")``.
 from __future__ import annotations
 
 import contextlib
-from typing import Any, Dict, Iterator, List, Optional, Sequence
+from typing import Any, Dict, Iterator, List, Optional, Sequence, Tuple, Union
 
 from . import MAIN_JOB, PAPER, _trowel
-from .types import CampaignResult, Method
+from .types import CampaignResult, FitReport, Method, TargetCell
 
 #: Chunks per worker thread when ``chunk_bricks`` is not given: enough that uneven chunks (a
 #: brick out of reach presses longer) still balance, few enough that the scheduler's 1-3 ms per
@@ -105,3 +109,27 @@ def sweep(grid: Sequence[Dict[str, Any]], methods: Sequence[Method] = tuple(MAIN
     with _client(client) as c:
         pending = [_submit(c, methods_, forces_, int(runs), chunk_bricks, config, point) for point in points]
         return [_assemble(methods_, forces_, c.gather(futures), config) for futures in pending]
+
+
+def _calibrate_point(cells: List[dict], keys: List[str], point: List[float], runs: int,
+                     config: Optional[str], scenario: Dict[str, Any]) -> Optional[List[Tuple[float, float]]]:
+    from trowel import _trowel as native
+
+    return native.calibrate_point(cells, keys, point, runs, config, **scenario)
+
+
+def calibrate(targets: Union[str, Sequence[TargetCell]], fit: Sequence[str], config: Optional[str] = None,
+              runs: int = 40, max_iterations: int = 20, out: Optional[str] = None, client=None,
+              **scenario) -> FitReport:
+    """:func:`trowel.calibrate` with each Levenberg-Marquardt step's candidate points (the
+    Jacobian's columns together) evaluated on a Dask cluster, one task per point: the same
+    arguments and the same fit, bit for bit."""
+    keys = list(fit)
+
+    def evaluate_batch(cells: List[dict], points: List[List[float]]):
+        futures = [c.submit(_calibrate_point, cells, keys, p, int(runs), config, scenario, pure=False)
+                   for p in points]
+        return c.gather(futures)
+
+    with _client(client) as c:
+        return _trowel.calibrate(targets, keys, config, runs, max_iterations, out, evaluate_batch, **scenario)

@@ -1,6 +1,8 @@
 //! Levenberg–Marquardt on residuals that are z-scores, with a forward-difference Jacobian and
 //! a model that may refuse a point (an implausible scenario value): a refused or worse step
-//! raises the damping, so the fit stays inside the keys' plausible ranges. Written here rather
+//! raises the damping, so the fit stays inside the keys' plausible ranges. The residuals are asked
+//! for a batch of points at a time (the Jacobian's columns together), so a caller may evaluate
+//! them in parallel, on threads or on a cluster. Written here rather
 //! than taken from a crate because each residual evaluation is a simulated campaign that can
 //! fail, and the few-parameter dense case needs nothing more than nalgebra's solve.
 
@@ -23,8 +25,8 @@ pub struct Solution {
     pub iterations: usize,
 }
 
-/// Minimises Σ r(x)² from `x0`. `residuals` returns `None` for a point the model refuses;
-/// `steps` are the forward-difference steps per parameter.
+/// Minimises Σ r(x)² from `x0`. `residuals` maps a batch of points to their residuals, `None`
+/// for a point the model refuses; `steps` are the forward-difference steps per parameter.
 pub fn minimise<E>(
     x0: &[f64],
     steps: &[f64],
@@ -32,7 +34,7 @@ pub fn minimise<E>(
     residuals: &mut Residuals<'_, E>,
 ) -> Result<Option<Solution>, E> {
     let k = x0.len();
-    let Some(mut r) = residuals(x0)? else {
+    let Some(mut r) = one(residuals, x0)? else {
         return Ok(None);
     };
     let mut evaluations = 1;
@@ -57,7 +59,7 @@ pub fn minimise<E>(
             };
             let trial: Vec<f64> = x.iter().zip(delta.iter()).map(|(a, b)| a + b).collect();
             evaluations += 1;
-            match residuals(&trial)? {
+            match one(residuals, &trial)? {
                 Some(rt) if sum_sq(&rt) < chi2 => {
                     let relative = (chi2 - sum_sq(&rt)) / chi2.max(1e-300);
                     x = trial;
@@ -93,9 +95,16 @@ pub fn minimise<E>(
     }))
 }
 
-type Residuals<'a, E> = dyn FnMut(&[f64]) -> Result<Option<Vec<f64>>, E> + 'a;
+/// The residuals of each point of a batch, in order; `None` where the model refuses a point.
+pub type Residuals<'a, E> = dyn FnMut(&[Vec<f64>]) -> Result<Vec<Option<Vec<f64>>>, E> + 'a;
 
-/// The forward-difference Jacobian at `x` (a refused forward step is taken backward).
+/// The residuals at one point.
+fn one<E>(residuals: &mut Residuals<'_, E>, x: &[f64]) -> Result<Option<Vec<f64>>, E> {
+    Ok(residuals(&[x.to_vec()])?.pop().flatten())
+}
+
+/// The forward-difference Jacobian at `x` (a refused forward step is taken backward): the
+/// forward points in one batch, then the backward ones in another.
 fn jacobian<E>(
     x: &[f64],
     r: &[f64],
@@ -103,21 +112,27 @@ fn jacobian<E>(
     residuals: &mut Residuals<'_, E>,
     evaluations: &mut usize,
 ) -> Result<DMatrix<f64>, E> {
-    let mut j = DMatrix::zeros(r.len(), x.len());
-    for p in 0..x.len() {
+    let step = |p: usize, h: f64| {
         let mut trial = x.to_vec();
-        let mut h = steps[p];
         trial[p] = x[p] + h;
-        *evaluations += 1;
-        let rp = match residuals(&trial)? {
-            Some(rp) => rp,
-            None => {
-                h = -h;
-                trial[p] = x[p] + h;
-                *evaluations += 1;
-                residuals(&trial)?.unwrap_or_else(|| r.to_vec())
-            }
-        };
+        trial
+    };
+    let forward: Vec<Vec<f64>> = (0..x.len()).map(|p| step(p, steps[p])).collect();
+    *evaluations += forward.len();
+    let mut columns: Vec<(f64, Option<Vec<f64>>)> =
+        steps.iter().copied().zip(residuals(&forward)?).collect();
+    let refused: Vec<usize> = (0..x.len()).filter(|&p| columns[p].1.is_none()).collect();
+    if !refused.is_empty() {
+        let backward: Vec<Vec<f64>> = refused.iter().map(|&p| step(p, -steps[p])).collect();
+        *evaluations += backward.len();
+        for (&p, rp) in refused.iter().zip(residuals(&backward)?) {
+            columns[p] = (-steps[p], rp);
+        }
+    }
+    let mut j = DMatrix::zeros(r.len(), x.len());
+    for (p, (h, rp)) in columns.iter().enumerate() {
+        // Refused both ways: a zero column, which leaves the covariance infinite in that key.
+        let rp = rp.as_deref().unwrap_or(r);
         for i in 0..r.len() {
             j[(i, p)] = (rp[i] - r[i]) / h;
         }
@@ -133,6 +148,14 @@ fn sum_sq(r: &[f64]) -> f64 {
 mod tests {
     use super::*;
 
+    /// Each point's residuals, or `None` where refused.
+    type Batch = Result<Vec<Option<Vec<f64>>>, ()>;
+
+    /// A batch evaluator from a point-wise one.
+    fn each(f: impl Fn(&[f64]) -> Option<Vec<f64>>) -> impl FnMut(&[Vec<f64>]) -> Batch {
+        move |points| Ok(points.iter().map(|x| f(x)).collect())
+    }
+
     #[test]
     fn fits_a_line_and_its_covariance_is_the_closed_form() {
         // y = 2 + 3 t with unit errors: least squares has a closed form and (XᵀX)⁻¹.
@@ -141,11 +164,8 @@ mod tests {
             .iter()
             .map(|t| 2.0 + 3.0 * t + 0.1 * (t * 7.0_f64).sin())
             .collect();
-        let mut f = |x: &[f64]| -> Result<Option<Vec<f64>>, ()> {
-            Ok(Some(
-                t.iter().zip(&y).map(|(t, y)| x[0] + x[1] * t - y).collect(),
-            ))
-        };
+        let mut f =
+            each(|x: &[f64]| Some(t.iter().zip(&y).map(|(t, y)| x[0] + x[1] * t - y).collect()));
         let s = minimise(&[0.0, 0.0], &[1e-6, 1e-6], 20, &mut f)
             .unwrap()
             .unwrap();
@@ -169,10 +189,39 @@ mod tests {
     #[test]
     fn a_refused_region_is_not_entered() {
         // The minimum of (x - 3)² lies where the model refuses (x > 2): the fit stops inside.
-        let mut f = |x: &[f64]| -> Result<Option<Vec<f64>>, ()> {
-            Ok((x[0] <= 2.0).then(|| vec![x[0] - 3.0]))
-        };
+        let mut f = each(|x: &[f64]| (x[0] <= 2.0).then(|| vec![x[0] - 3.0]));
         let s = minimise(&[0.0], &[1e-3], 50, &mut f).unwrap().unwrap();
         assert!(s.x[0] <= 2.0 && s.x[0] > 1.9, "{:?}", s.x);
+    }
+
+    #[test]
+    fn the_jacobian_comes_in_one_batch_and_a_refused_step_is_taken_backward() {
+        // r = (x0 − 1, 2 x1 − 4, x2²) with x2 refused above 0: every Jacobian asks for its three
+        // columns at once, and the x2 column, refused forward at x2 = 0, is still 2 x2 = 0 backward.
+        let mut sizes = Vec::new();
+        let mut f = |points: &[Vec<f64>]| -> Batch {
+            sizes.push(points.len());
+            Ok(points
+                .iter()
+                .map(|x| (x[2] <= 0.0).then(|| vec![x[0] - 1.0, 2.0 * x[1] - 4.0, x[2] * x[2]]))
+                .collect())
+        };
+        let s = minimise(&[0.0, 0.0, 0.0], &[1e-4; 3], 20, &mut f)
+            .unwrap()
+            .unwrap();
+        assert!(
+            (s.x[0] - 1.0).abs() < 1e-6 && (s.x[1] - 2.0).abs() < 1e-6,
+            "{:?}",
+            s.x
+        );
+        assert_eq!(
+            sizes[..3],
+            [1, 3, 1],
+            "start, forward columns, backward column"
+        );
+        assert!(sizes.iter().all(|&n| n == 1 || n == 3), "{sizes:?}");
+        assert_eq!(s.evaluations, sizes.iter().sum::<usize>());
+        // d r / d x1 = 2 exactly (linear): (JᵀJ)⁻¹ holds 1/4 there.
+        assert!((s.covariance[(1, 1)] - 0.25).abs() < 1e-6);
     }
 }

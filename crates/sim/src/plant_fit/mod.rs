@@ -3,7 +3,9 @@
 //! (each residual over its sampling error, [`Targets::sigmas`]). Every evaluation presses the same
 //! bricks (common random numbers: one seed for the whole fit), so the objective moves with the
 //! keys, not with the draws. The uncertainty of each fitted key is the Gauss-Newton covariance
-//! (JᵀJ)⁻¹ at the minimum: what the targets' sampling errors allow.
+//! (JᵀJ)⁻¹ at the minimum: what the targets' sampling errors allow. The candidate points of a
+//! step (the Jacobian's columns) are evaluated together: on rayon's threads by [`fit`], or by any
+//! evaluator given to [`fit_with`] (Python's `trowel.calibrate(..., client=)` sends them to Dask).
 
 pub mod lm;
 pub mod targets;
@@ -143,7 +145,47 @@ pub fn predict(
 }
 
 /// Each target cell's predicted (mean, std) of the peak force, N.
-type Prediction = Vec<(f64, f64)>;
+pub type Prediction = Vec<(f64, f64)>;
+
+/// The prediction of `cells` at one candidate point `x` of `settings.keys` on `base`, with the
+/// fit's seed; `None` where the scenario refuses the values or a prediction is not finite.
+/// Deterministic: the same point gives the same prediction bit for bit, in any process.
+pub fn evaluate(
+    base: &Scenario,
+    cells: &[TargetCell],
+    settings: &FitSettings,
+    x: &[f64],
+) -> Result<Option<Prediction>, SimError> {
+    let mut s = with_values(base, &settings.keys, x)?;
+    s.run.seed = settings.seed;
+    // A value outside its plausible range (or inconsistent with another) is refused.
+    let Ok(cfg) = s.to_si() else {
+        return Ok(None);
+    };
+    let predicted = predict_on(&cfg, cells, settings.runs)?;
+    Ok(predicted
+        .iter()
+        .all(|(m, s)| m.is_finite() && s.is_finite())
+        .then_some(predicted))
+}
+
+/// [`evaluate`] at every point of a batch, in parallel on rayon's threads, in order.
+pub fn evaluate_parallel(
+    base: &Scenario,
+    cells: &[TargetCell],
+    settings: &FitSettings,
+    points: &[Vec<f64>],
+) -> Result<Vec<Option<Prediction>>, SimError> {
+    use rayon::prelude::*;
+    points
+        .par_iter()
+        .map(|x| evaluate(base, cells, settings, x))
+        .collect()
+}
+
+/// Evaluates a batch of candidate points: [`evaluate`] at each, in order.
+pub type BatchEvaluator<'a> =
+    dyn FnMut(&[Vec<f64>]) -> Result<Vec<Option<Prediction>>, SimError> + 'a;
 
 /// [`predict`] on a configuration already validated, with its own seed.
 fn predict_on(
@@ -207,13 +249,27 @@ pub fn residuals(targets: &Targets, predicted: &[(f64, f64)], runs: usize) -> Ve
     out
 }
 
-/// Fits `settings.keys` of `base` to `targets`. `progress(evaluations)` is told of each
-/// simulated evaluation.
+/// Fits `settings.keys` of `base` to `targets`, evaluating each step's candidate points in
+/// parallel on rayon's threads. `progress(evaluations)` is told after each batch.
 pub fn fit(
     base: &Scenario,
     targets: &Targets,
     settings: &FitSettings,
     progress: &mut dyn FnMut(usize),
+) -> Result<FitReport, SimError> {
+    fit_with(base, targets, settings, progress, &mut |points| {
+        evaluate_parallel(base, &targets.cells, settings, points)
+    })
+}
+
+/// [`fit`] with the candidate points evaluated by `batch`, which must return what [`evaluate`]
+/// returns at each point (a cluster's workers, for one): the fit is then the same bit for bit.
+pub fn fit_with(
+    base: &Scenario,
+    targets: &Targets,
+    settings: &FitSettings,
+    progress: &mut dyn FnMut(usize),
+    batch: &mut BatchEvaluator<'_>,
 ) -> Result<FitReport, SimError> {
     if settings.keys.is_empty() {
         return Err(SimError::Scenario {
@@ -241,28 +297,39 @@ pub fn fit(
     // Every finite prediction, by its point: the solution's is among them, so the report
     // needs no campaign of its own.
     let mut seen: Vec<(Vec<f64>, Prediction)> = Vec::new();
-    let mut evaluate = |x: &[f64]| -> Result<Option<Vec<f64>>, SimError> {
-        count += 1;
-        progress(count);
-        let mut s = with_values(base, &settings.keys, x)?;
-        s.run.seed = settings.seed;
-        // A value outside its plausible range (or inconsistent with another) is refused.
-        let Ok(cfg) = s.to_si() else {
-            return Ok(None);
-        };
-        let predicted = predict_on(&cfg, &targets.cells, settings.runs)?;
-        if predicted
-            .iter()
-            .any(|(m, s)| !(m.is_finite() && s.is_finite()))
-        {
-            return Ok(None);
+    let mut evaluate = |points: &[Vec<f64>]| -> Result<Vec<Option<Vec<f64>>>, SimError> {
+        let predictions = batch(points)?;
+        if predictions.len() != points.len() {
+            return Err(SimError::Scenario {
+                field: "fit",
+                value: predictions.len() as f64,
+                why: "the evaluator must return one prediction per candidate point",
+            });
         }
-        let z = residuals(targets, &predicted, settings.runs)
-            .iter()
-            .map(|r| r.z)
-            .collect();
-        seen.push((x.to_vec(), predicted));
-        Ok(Some(z))
+        count += points.len();
+        progress(count);
+        let mut out = Vec::with_capacity(points.len());
+        for (x, predicted) in points.iter().zip(predictions) {
+            out.push(match predicted {
+                Some(p) if p.len() == targets.cells.len() => {
+                    let z = residuals(targets, &p, settings.runs)
+                        .iter()
+                        .map(|r| r.z)
+                        .collect();
+                    seen.push((x.clone(), p));
+                    Some(z)
+                }
+                Some(_) => {
+                    return Err(SimError::Scenario {
+                        field: "fit",
+                        value: points.len() as f64,
+                        why: "the evaluator must predict every target cell",
+                    })
+                }
+                None => None,
+            });
+        }
+        Ok(out)
     };
     let solution = lm::minimise(&start, &steps, settings.max_iterations, &mut evaluate)?.ok_or(
         SimError::Scenario {
