@@ -13,11 +13,15 @@
 //!   grows toward the A_m trapezoid that its activation check assumes.
 //! * Activation and the over-force abort are debounced: the reading must stay past the
 //!   threshold for `debounce` seconds, so one spike neither activates nor aborts.
+//! * The reading's noise is measured during the approach (`noise.rs`) and the estimator assumes
+//!   the larger of it and the told value (at most [`NOISE_CAP`] times the told σ), so a
+//!   datasheet noise that is too low does not make it trust its readings too much.
 
 use crate::estimator::{EstimatorSettings, MortarEstimator, DELAY_TICKS_MAX};
 use crate::feedback::{from_activation, place, regulate, Estimate};
 use crate::filter::Butterworth2;
 use crate::guard::Wish;
+use crate::noise::NoiseMeter;
 use crate::predict::{Predict, SolidLaw};
 use crate::{
     Case, Fault, Measurement, Output, ParamError, PressParams, PressState, PressStrategy, Real,
@@ -25,6 +29,10 @@ use crate::{
 };
 use trowel_mortar::Identified;
 use trowel_profile::{reachability_by, TrapezoidProfile};
+
+/// The most the measured noise σ may exceed the told one by: a fault in the approach (a spike,
+/// a glitch) cannot make the estimator ignore its readings.
+pub const NOISE_CAP: f64 = 4.0;
 
 /// How the adaptive strategy learns and what it is told about its sensor, SI units.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -44,7 +52,8 @@ pub struct AdaptiveConfig<T> {
     /// Width k_f of the tanh law, N (default: the press configuration's). The estimate is
     /// smooth, so it can regulate more tightly than a raw 0.08 N reading allows.
     pub k_f: T,
-    /// Standard deviation of a reading, N: noise and quantisation (default 0.05 N).
+    /// Standard deviation of a reading, N: noise and quantisation (default 0.05 N). The least
+    /// a press assumes: a larger noise measured during the approach replaces it.
     pub noise: T,
     /// Outlier gate, in standard deviations of the prediction (default 6).
     pub outlier_gate: T,
@@ -93,6 +102,7 @@ pub struct Adaptive<T> {
     estimator: EstimatorSettings<T>,
     debounce: T,
     inv_k_f: T,
+    noise_cap_var: T,
 }
 
 /// The adaptive strategy's state: the press and the estimator, small and `Copy`.
@@ -103,6 +113,8 @@ pub struct AdaptiveState<T> {
     pub press: PressState<T>,
     /// The online mortar estimate.
     pub estimator: MortarEstimator<T>,
+    /// The reading's noise measured during the approach.
+    pub noise: NoiseMeter<T>,
     x_prev: T,
     above_activation: T,
     above_abort: T,
@@ -236,6 +248,7 @@ impl<T: Real> Adaptive<T> {
             },
             debounce: cfg.debounce,
             inv_k_f: T::one() / k_f,
+            noise_cap_var: noise_var * T::lit(NOISE_CAP * NOISE_CAP),
         })
     }
 
@@ -285,6 +298,7 @@ impl<T: Real> PressStrategy<T> for Adaptive<T> {
         AdaptiveState {
             press: PressState::at_rest(),
             estimator: MortarEstimator::idle(),
+            noise: NoiseMeter::new(),
             x_prev: T::nan(),
             above_activation: T::zero(),
             above_abort: T::zero(),
@@ -320,6 +334,13 @@ impl<T: Real> PressStrategy<T> for Adaptive<T> {
                 T::zero()
             };
             if !(s.above_activation > self.debounce) {
+                // Not on the activation tick, the dearest: it only reads the result.
+                s.noise.tick(
+                    m.f_c,
+                    self.estimator.sample_ticks,
+                    self.estimator.noise_var,
+                    self.noise_cap_var,
+                );
                 return self.params.finish(&mut s.press, m, Wish::approach(cfg.v0));
             }
             // As in Feedback: the activation tick places the brick on the model and starts the
@@ -327,8 +348,13 @@ impl<T: Real> PressStrategy<T> for Adaptive<T> {
             // own law (the prior with the batch's relaxation), not the rate form.
             place(&self.prior, &mut s.press, m);
             s.press.unreachable = self.reach(&s.press, m);
-            s.estimator =
-                MortarEstimator::start(&self.estimator, m.f_c, self.prior.a(), self.prior.b());
+            s.estimator = MortarEstimator::start(
+                &self.estimator,
+                m.f_c,
+                self.prior.a(),
+                self.prior.b(),
+                s.noise.assumed(self.estimator.noise_var),
+            );
             s.x_prev = m.x;
             let hold = Wish {
                 stage: Stage::Regulating(Case::Case1),

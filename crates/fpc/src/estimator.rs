@@ -43,7 +43,7 @@ pub(crate) struct EstimatorSettings<T> {
     pub bound: T,
     /// Residuals beyond this many standard deviations of the prediction are outliers.
     pub gate: T,
-    /// The reading's noise variance, N².
+    /// The reading's noise variance the controller is told, N²: the least a press assumes.
     pub noise_var: T,
     /// Least change that makes a reading a new sample, N.
     pub fresh: T,
@@ -87,6 +87,8 @@ pub struct MortarEstimator<T> {
     /// The regressors where the estimated force was highest, so the peak is re-evaluated with
     /// the latest a and b instead of ratcheting up on estimation noise.
     peak_at: [T; 2],
+    /// The reading's noise variance this press assumes, N² (see [`Self::start`]).
+    noise_var: T,
     updates: u32,
     rejected: u32,
     streak: u8,
@@ -109,6 +111,7 @@ impl<T: Real> MortarEstimator<T> {
             last_update_dp: T::zero(),
             age: T::zero(),
             peak_at: [T::zero(); 2],
+            noise_var: T::one(),
             updates: 0,
             rejected: 0,
             streak: 0,
@@ -116,11 +119,12 @@ impl<T: Real> MortarEstimator<T> {
         }
     }
 
-    /// Starts at activation with the reading `f_act` (N) and the prior model (a, b).
-    pub(crate) fn start(s: &EstimatorSettings<T>, f_act: T, a: T, b: T) -> Self {
+    /// Starts at activation with the reading `f_act` (N), the prior model (a, b) and the
+    /// reading's noise variance `noise_var` (N²): the told one, or what the approach measured.
+    pub(crate) fn start(s: &EstimatorSettings<T>, f_act: T, a: T, b: T, noise_var: T) -> Self {
         // P is kept in units of the reading's noise variance (the covariance is σ² P), so the
         // prior and the samples weigh what they are worth.
-        let inv_noise = T::one() / s.noise_var;
+        let inv_noise = T::one() / noise_var;
         let p0 = [
             s.sigma_c0 * s.sigma_c0 * inv_noise,
             (s.spread * a) * (s.spread * a) * inv_noise,
@@ -141,6 +145,7 @@ impl<T: Real> MortarEstimator<T> {
             prior: [a, b],
             filters: [filter, filter],
             last_reading: f_act,
+            noise_var,
             ..Self::idle()
         }
     }
@@ -166,6 +171,11 @@ impl<T: Real> MortarEstimator<T> {
     /// The highest force so far in this press by the latest estimate, N.
     pub fn peak(&self) -> T {
         self.theta[0] + self.theta[1] * self.peak_at[0] + self.theta[2] * self.peak_at[1]
+    }
+
+    /// The reading's noise variance this press assumes, N².
+    pub fn noise_var(&self) -> T {
+        self.noise_var
     }
 
     /// Samples used and samples rejected as outliers.
@@ -230,7 +240,7 @@ impl<T: Real> MortarEstimator<T> {
             for i in 0..3 {
                 var = var + phi[i] * pphi[i];
             }
-            let var = var * s.noise_var;
+            let var = var * self.noise_var;
             let r = f_c - predicted;
             let within = r * r <= s.gate * s.gate * var;
             if within || self.streak >= OUTLIER_STREAK {

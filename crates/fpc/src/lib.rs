@@ -44,6 +44,7 @@ mod feedforward;
 pub mod filter;
 mod guard;
 mod io;
+pub mod noise;
 mod params;
 mod predict;
 #[cfg(feature = "serde")]

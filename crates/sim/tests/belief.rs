@@ -74,10 +74,15 @@ fn unnamed_beliefs_are_the_truth_and_a_named_one_reaches_only_the_controller() {
 /// is too thick to be pressed down to 6 N at all, and every brick counted it alone puts the
 /// spread near 0.08 N, whatever the sensor chain.
 fn holds(s: &Scenario, what: &str) {
+    holds_on(s, what, 24);
+}
+
+/// [`holds`] on `runs` bricks, at least 20 of them in reach.
+fn holds_on(s: &Scenario, what: &str, runs: usize) {
     let spec = CampaignSpec {
         methods: vec![Method::Adaptive],
         forces_n: vec![6.0, 7.0],
-        runs: 24,
+        runs,
     };
     let result = run_campaign(
         &s.to_si().unwrap(),
@@ -131,11 +136,14 @@ fn adaptive_meets_the_bounds_behind_another_filter_and_another_noise() {
         s.controller.sensor_filter_hz = Some(30.0 * cut_off);
         holds(&s, &format!("cut-off told x{cut_off}"));
     }
-    // Told twice the noise it has. (Told half of it, the estimator trusts its readings too much
-    // and lands 0.64 % off with a 0.14 N spread at 6 N: the README states that miss.)
-    let mut s = twin();
-    s.controller.sensor_noise_n = Some(2.0 * s.to_si().unwrap().sensor().effective_noise());
-    holds(&s, "noise told x2");
+    // Told twice the noise it has, or half of it: the approach's own measurement of the noise
+    // is a floor under a told value too low (before it, told half the estimator trusted its
+    // readings too much and landed 0.64 % off with a 0.14 N spread at 6 N).
+    for told in [2.0, 0.5] {
+        let mut s = twin();
+        s.controller.sensor_noise_n = Some(told * s.to_si().unwrap().sensor().effective_noise());
+        holds(&s, &format!("noise told x{told}"));
+    }
     let mut s = twin();
     s.sensor.delay_jitter_ms = 2.0;
     holds(&s, "delay jitter 2 ms");
@@ -151,4 +159,14 @@ fn adaptive_meets_the_bounds_with_a_tenth_of_mortar_mismatch() {
         s.controller.sensor_delay_ms = Some(told_ms);
         holds(&s, &format!("mismatch 10 %, told {told_ms} ms for 4 ms"));
     }
+}
+
+#[test]
+fn adaptive_meets_the_bounds_with_30_percent_mismatch_on_the_bricks_in_reach() {
+    // The envelope's far edge. Every brick counted it misses (the README's table: 0.9-1.0 %,
+    // 0.25 N), because the stiffest, thickest bricks cannot be pressed down to 6-7 N at all; on
+    // the bricks a press can bring to F_d, the estimate learns each brick's a and b.
+    let mut s = twin();
+    s.mortar.mismatch = 0.3;
+    holds_on(&s, "mismatch 30 %", 36);
 }

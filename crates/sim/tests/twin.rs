@@ -187,9 +187,9 @@ fn adaptive_on_the_twin_meets_its_goals_on_the_bricks_in_reach() {
             let mean = f.iter().sum::<f64>() / n;
             let std = (f.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
             let bias = (mean - c.f_d_n).abs() / c.f_d_n * 100.0;
-            // At 9 N the goal's 0.3 % is met by a hair (0.26 and 0.30 % on seeds 11 and 12;
-            // 0.31 % on seed 12 before the arm's and the tanh's changes): bricks near the top
-            // of their reach land short. The README states it; 0.5 % bounds it here.
+            // At 9 N the goal's 0.3 % is met or missed by a hair (0.20 and 0.32 % on seeds 11
+            // and 12 since the approach measures the noise; 0.26 and 0.30 % before): bricks near
+            // the top of their reach land short. The README states it; 0.5 % bounds it here.
             let goal = if c.f_d_n < 9.0 { 0.3 } else { 0.5 };
             assert!(
                 n >= 15.0 && bias <= goal && std <= 0.05,
