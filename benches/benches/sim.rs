@@ -1,6 +1,6 @@
 //! Simulator throughput: one press on the axis plant, one arm control tick (one friction-implicit
-//! 1 ms substep with contact, IK, joint control), one arm press and its set-up, and a 1000-brick arm campaign on
-//! all cores.
+//! 1 ms substep with contact, IK, joint control), one arm press and its set-up, a strategy's
+//! build, and a 1000-brick arm campaign on all cores.
 //! Run: `cargo bench -p trowel-benches --bench sim`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -52,6 +52,21 @@ fn presses(c: &mut Criterion) {
     g.bench_function("arm_plant_setup", |b| {
         b.iter(|| ArmPlant::new(black_box(&arm), &brick, target_pose()).map(|p| p.state().x))
     });
+    // What a campaign now builds once per (method, F_d) instead of once per press: the
+    // strategy, with the feedforward plan solved for F_d.
+    for method in [Method::Feedforward, Method::Feedback, Method::Adaptive] {
+        g.bench_function(format!("strategy_build_{}", method.name()), |b| {
+            b.iter(|| {
+                trowel_sim::strategy::build_strategy(
+                    black_box(&axis),
+                    &Calibration::none(),
+                    method,
+                    8.0,
+                )
+                .map(|s| s.method())
+            })
+        });
+    }
     g.bench_function("arm_model_with_brick", |b| {
         b.iter(|| trowel_robot::arm::model_with_brick().map(|(m, _)| m.nv()))
     });

@@ -130,6 +130,20 @@ pub fn run_press_at(
     target: Se3,
 ) -> Result<PressRun, SimError> {
     let strategy = crate::strategy::build_strategy(cfg, calibration, method, f_d)?;
+    run_press_with(cfg, &strategy, brick, record, target)
+}
+
+/// As [`run_press_at`] with a strategy already built by
+/// [`build_strategy`](crate::strategy::build_strategy) for `cfg` (a campaign builds one per
+/// method and F_d, not one per press); its method and F_d are the press's.
+pub fn run_press_with(
+    cfg: &SimConfig,
+    strategy: &crate::strategy::Strategy,
+    brick: &BrickSpec,
+    record: bool,
+    target: Se3,
+) -> Result<PressRun, SimError> {
+    let (method, f_d) = (strategy.method(), strategy.params().config().f_d);
     let dt = cfg.dt();
     let mortar = &cfg.mortar;
     let mut plant = match cfg.plant {

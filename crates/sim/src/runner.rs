@@ -7,8 +7,10 @@
 
 use crate::campaign::{CampaignPress, CampaignResult, CampaignSpec, CellStats, Cells};
 use crate::config::SimConfig;
-use crate::press::run_press;
+use crate::plant::target_pose;
+use crate::press::{run_press, run_press_with};
 use crate::setup::CampaignSetup;
+use crate::strategy::{build_strategy, Strategy};
 use crate::SimError;
 use rayon::prelude::*;
 use serde::Serialize;
@@ -161,6 +163,15 @@ pub fn stream_campaign_bricks_with(
         WAVE_BRICKS
     };
     let (probe, calibration) = (&setup.probe, &setup.calibration);
+    // One strategy (and feedforward plan) per (method, F_d), shared by every press of the cell.
+    let strategies: Vec<Result<Strategy, SimError>> = methods
+        .iter()
+        .flat_map(|&m| {
+            forces
+                .iter()
+                .map(move |&f_d| build_strategy(cfg, calibration, m, f_d))
+        })
+        .collect();
     let (first, runs) = (bricks.start, bricks.end);
     let mut next = first;
     while next < runs && !stopped() {
@@ -176,7 +187,8 @@ pub fn stream_campaign_bricks_with(
         let n_jobs = methods.len() * nb;
         let next_job = AtomicUsize::new(0);
         let job = |j: usize| -> JobResult {
-            let (method, brick) = (methods[j % methods.len()], &bricks[j / methods.len()]);
+            let mi = j % methods.len();
+            let (method, brick) = (methods[mi], &bricks[j / methods.len()]);
             if stopped() {
                 return None;
             }
@@ -186,11 +198,18 @@ pub fn stream_campaign_bricks_with(
                 None => None,
             };
             let mut out = Vec::with_capacity(forces.len());
-            for &f_d in forces {
+            for (fi, &f_d) in forces.iter().enumerate() {
                 if stopped() {
                     return None;
                 }
-                let run = match run_press(cfg, calibration, method, f_d, brick, keep_traces) {
+                let pressed = match &strategies[mi * forces.len() + fi] {
+                    Ok(strategy) => {
+                        run_press_with(cfg, strategy, brick, keep_traces, target_pose())
+                    }
+                    // The build's own error, raised where a press built per brick raised it.
+                    Err(_) => run_press(cfg, calibration, method, f_d, brick, keep_traces),
+                };
+                let run = match pressed {
                     Ok(r) => r,
                     Err(e) => return Some(Err(e)),
                 };
