@@ -44,6 +44,11 @@ pub fn target_pose() -> Se3 {
 pub struct ArmPlant {
     truth: Model,
     data: Data,
+    /// Kinematics of the tick's joint reference, apart from `data`, which keeps the joints'.
+    reference_data: Data,
+    /// Whether `data`, `axis_row` and the contact hold the kinematics at the current q (the
+    /// implicit substep ends with them), so the next substep need not compute them again.
+    kinematics_current: bool,
     brick: FrameId,
     last_body: usize,
     brick_in_body: Se3,
@@ -114,7 +119,9 @@ impl ArmPlant {
         let q0 = joints_at(&line, &truth, x0)?;
         let contact = Contact::new(brick.mortar.plant()?, cfg.gripper.stiffness);
         Ok(ArmPlant {
+            reference_data: data.clone(),
             data,
+            kinematics_current: false,
             brick: brick_frame,
             last_body,
             brick_in_body,
@@ -179,8 +186,8 @@ impl ArmPlant {
         self.line
             .reference(&self.truth, (start, cmd.v_ref, cmd.a_ref), (q_r, v_r, a_r))?;
         // The contact wrench on the brick, as a body force on the last body (body frame).
-        forward_kinematics(&self.truth, &mut self.data, q_r)?;
-        let r = self.data.kinematics.o_m_i[self.last_body].rotation;
+        forward_kinematics(&self.truth, &mut self.reference_data, q_r)?;
+        let r = self.reference_data.kinematics.o_m_i[self.last_body].rotation;
         let f_body = r.transpose() * (-self.axis * f_measured.max(0.0));
         self.f_ext[self.last_body] = Force {
             linear: f_body,
@@ -242,6 +249,7 @@ impl ArmPlant {
         self.applied_torque(f)?;
         let acc = aba_from_kinematics(&self.truth, &mut self.data, &self.v, &self.applied)?;
         let a_x = advance(&mut self.q, &mut self.v, &self.axis_row, acc, h);
+        self.kinematics_current = false;
         self.state = PlantState {
             x,
             x_brick,
@@ -259,7 +267,9 @@ impl ArmPlant {
     /// start would be a whole tick old.
     fn implicit_substep(&mut self) -> Result<(), SimError> {
         let h = self.h;
-        self.axis_kinematics()?;
+        if !self.kinematics_current {
+            self.axis_kinematics()?;
+        }
         let fr = friction_linearised(
             &self.truth,
             &mut self.data,
@@ -286,6 +296,7 @@ impl ArmPlant {
         )?;
         let a_x = advance(&mut self.q, &mut self.v, &self.axis_row, acc, h);
         let (x, xdot) = self.axis_kinematics()?;
+        self.kinematics_current = true;
         let f = self.contact.step(x - self.x_contact, h);
         self.state = PlantState {
             x,
