@@ -104,7 +104,7 @@ pub struct CampaignReport {
     pub partial: bool,
     /// Simulated press time, s: every press's `duration_s`, summed.
     pub simulated_s: f64,
-    /// Wall-clock time of the presses, s (all threads together), when measured.
+    /// Wall-clock time the presses took, s (elapsed, not summed over threads), when measured.
     pub wall_s: Option<f64>,
     /// Simulated seconds per wall-clock second, `simulated_s / wall_s`, when measured.
     pub realtime_factor: Option<f64>,

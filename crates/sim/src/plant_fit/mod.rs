@@ -319,10 +319,10 @@ pub fn fit_with(
                     seen.push((x.clone(), p));
                     Some(z)
                 }
-                Some(_) => {
+                Some(p) => {
                     return Err(SimError::Scenario {
                         field: "fit",
-                        value: points.len() as f64,
+                        value: p.len() as f64,
                         why: "the evaluator must predict every target cell",
                     })
                 }
