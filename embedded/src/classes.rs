@@ -86,7 +86,7 @@ impl Class {
 pub type Sample<St> = (St, Measurement<f32>);
 
 /// How many states along a press [`Probe`] keeps for the hostile draws.
-pub const POOL: usize = 128;
+pub const POOL: usize = 64;
 
 /// A strategy with a recorder around it: behaves exactly like the strategy it wraps (same
 /// outputs, bit for bit) and records samples and instruction counts on the way.

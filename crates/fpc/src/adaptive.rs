@@ -214,6 +214,10 @@ impl<T: Real> Adaptive<T> {
         let inv_lambda = T::one() / (-(T::one() / rate) / memory).exp();
         let noise_var = cfg.noise * cfg.noise;
         let cfg_p = params.config();
+        let sigma_c0 = cfg.noise * T::lit(3.0) + cfg_p.f_activation * T::lit(0.5);
+        let (a0, b0) = (prior.a(), prior.b());
+        let (b_e, b_m) = (rho * b0, (T::one() - rho) * b0);
+        let spread = cfg.prior_spread;
         Ok(Self {
             params,
             prior,
@@ -221,9 +225,22 @@ impl<T: Real> Adaptive<T> {
                 // λ as 1/(1/λ): the value plain `rls_step` divides out, so the update keeps its bits.
                 lambda: T::one() / inv_lambda,
                 inv_lambda,
-                sigma_c0: cfg.noise * T::lit(3.0) + cfg_p.f_activation * T::lit(0.5),
-                spread: cfg.prior_spread,
                 bound: cfg.bound,
+                inv_bound: T::one() / cfg.bound,
+                prior: [a0, b_e, b_m],
+                p0: [
+                    sigma_c0 * sigma_c0,
+                    (spread * a0) * (spread * a0),
+                    // A brick's own ρ may lie anywhere the hold test's batch value does not
+                    // say, so each share of b is as uncertain as the whole b, not a fraction of
+                    // its own prior; without relaxation b_m stays exactly 0.
+                    (spread * b0) * (spread * b0),
+                    if b_m > T::zero() {
+                        (T::lit(0.5) * spread * b0) * (T::lit(0.5) * spread * b0)
+                    } else {
+                        T::zero()
+                    },
+                ],
                 gate: cfg.outlier_gate,
                 noise_var,
                 fresh: cfg.noise * T::lit(0.1),
@@ -351,8 +368,6 @@ impl<T: Real> PressStrategy<T> for Adaptive<T> {
             s.estimator = MortarEstimator::start(
                 &self.estimator,
                 m.f_c,
-                self.prior.a(),
-                self.prior.b(),
                 s.noise.assumed(self.estimator.noise_var),
             );
             s.x_prev = m.x;
@@ -370,11 +385,14 @@ impl<T: Real> PressStrategy<T> for Adaptive<T> {
         s.estimator
             .tick(&self.estimator, m.x - s.x_prev, m.dt, m.f_c);
         s.x_prev = m.x;
-        let (a, b) = s.estimator.ab();
+        // The brick's own ρ from its fitted equilibrium and relaxing stiffnesses (both held
+        // positive by the estimator's bounds, b_m exactly 0 without relaxation).
+        let (a, b_e, b_m) = s.estimator.stiffness();
+        let b = b_e + b_m;
         let law = SolidLaw {
             a,
             b,
-            rho: self.estimator.rho,
+            rho: b_e / b,
             relax_rate: self.estimator.relax_rate,
         };
         let wish = regulate(
@@ -382,7 +400,7 @@ impl<T: Real> PressStrategy<T> for Adaptive<T> {
             &mut s.press,
             m,
             &Estimate {
-                force: s.estimator.parts(self.estimator.rho),
+                force: s.estimator.parts(),
                 peak: Some(s.estimator.peak()),
                 predict: &law,
                 speed_up: cfg.a_m,

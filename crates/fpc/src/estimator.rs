@@ -4,12 +4,15 @@
 //! mortar under this brick. It fits them online to the integral form of the law,
 //!
 //! ```text
-//! F(t) = c₀ + a Ψ₁(t) + b (ρ Δp + Ψ₂(t)),
-//! dΨ₁ = v dp − Ψ₁ / τ dt,      dΨ₂ = (1 − ρ) dp − Ψ₂ / τ dt,
+//! F(t) = c₀ + a Ψ₁(t) + b_e Δp + b_m Ψ₂(t),
+//! dΨ₁ = v dp − Ψ₁ / τ dt,      dΨ₂ = dp − Ψ₂ / τ dt,
 //! ```
 //!
-//! by recursive least squares with forgetting, from the identified model as its prior. Without
-//! relaxation (τ = ∞) this is the rate form of Eq. (30): F = c₀ + a ∫ v dp + b Δp. The force is
+//! by recursive least squares with forgetting, from the identified model as its prior
+//! (b_e = ρ b, b_m = (1 − ρ) b). The equilibrium and relaxing stiffnesses are fitted apart, so
+//! a brick whose mortar keeps more or less of its stiffness than the hold test's batch (its own
+//! ρ) is learned, not only its a and b. Without relaxation (τ = ∞, ρ = 1, b_m = 0 and never
+//! updated) this is the rate form of Eq. (30): F = c₀ + a ∫ v dp + b Δp. The force is
 //! never differentiated: the regressors are integrals of the measured motion. A reading left
 //! the load cell's filter and bus a while ago, so it is regressed on the regressors passed
 //! through the same filter and delayed by the same time; the fitted law at the current
@@ -20,13 +23,17 @@
 //! (outliers), and a and b stay within bounds around the prior.
 
 use crate::filter::Butterworth2;
+use crate::packed::{self, Packed, DIAGONAL};
 use crate::Real;
-use trowel_mortar::identify::{p_phi, rls_update};
 
 /// Capacity of the regressor delay line: the longest sensor delay the estimator can align, in
 /// control ticks.
 pub const DELAY_TICKS_MAX: usize = 15;
 const RING: usize = DELAY_TICKS_MAX + 1;
+/// Parameters: c₀, a, b_e, b_m.
+const N: usize = packed::N;
+/// Regressors passed through the filter and the delay line: Ψ₁, Δp, Ψ₂.
+const R: usize = 3;
 /// Consecutive outliers after which a residual counts as a change of the mortar, not a spike.
 const OUTLIER_STREAK: u8 = 3;
 
@@ -36,11 +43,14 @@ pub(crate) struct EstimatorSettings<T> {
     /// Forgetting factor per update λ and 1/λ.
     pub lambda: T,
     pub inv_lambda: T,
-    /// Prior standard deviations of c₀ (N), a and b (relative).
-    pub sigma_c0: T,
-    pub spread: T,
-    /// a and b stay in [prior / bound, prior · bound].
+    /// a and b_e stay in [prior / bound, prior · bound], b_m in [0, prior b · bound].
     pub bound: T,
+    /// 1 / bound, so the lower bounds take no division per update.
+    pub inv_bound: T,
+    /// The prior a, b_e = ρ b and b_m = (1 − ρ) b.
+    pub prior: [T; 3],
+    /// The prior variances of c₀, a, b_e and b_m (N², before scaling by the noise).
+    pub p0: [T; N],
     /// Residuals beyond this many standard deviations of the prediction are outliers.
     pub gate: T,
     /// The reading's noise variance the controller is told, N²: the least a press assumes.
@@ -71,22 +81,23 @@ pub(crate) struct EstimatorSettings<T> {
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct MortarEstimator<T> {
-    /// [c₀ (N), a (N·s/m²), b (N/m)].
-    theta: [T; 3],
-    p: [[T; 3]; 3],
-    p0: [T; 3],
-    prior: [T; 2],
+    /// [c₀ (N), a (N·s/m²), b_e (N/m), b_m (N/m)].
+    theta: [T; N],
+    /// P, symmetric, as its upper triangle.
+    p: Packed<T>,
     /// Ψ₁ (m²/s), Ψ₂ (m) and Δp (m) since activation.
     psi: [T; 3],
-    filters: [Option<Butterworth2<T>>; 2],
-    ring: [[T; 2]; RING],
+    /// The delay states of each regressor's pass through the settings' filter (its
+    /// coefficients are the settings', not copied into every state).
+    filter_z: [[T; 2]; R],
+    ring: [[T; R]; RING],
     head: u8,
     last_reading: T,
     last_update_dp: T,
     age: T,
     /// The regressors where the estimated force was highest, so the peak is re-evaluated with
     /// the latest a and b instead of ratcheting up on estimation noise.
-    peak_at: [T; 2],
+    peak_at: [T; R],
     /// The reading's noise variance this press assumes, N² (see [`Self::start`]).
     noise_var: T,
     updates: u32,
@@ -99,18 +110,16 @@ impl<T: Real> MortarEstimator<T> {
     /// Unused until [`Self::start`].
     pub(crate) fn idle() -> Self {
         Self {
-            theta: [T::zero(); 3],
-            p: [[T::zero(); 3]; 3],
-            p0: [T::zero(); 3],
-            prior: [T::zero(); 2],
+            theta: [T::zero(); N],
+            p: [T::zero(); packed::LEN],
             psi: [T::zero(); 3],
-            filters: [None; 2],
-            ring: [[T::zero(); 2]; RING],
+            filter_z: [[T::zero(); 2]; R],
+            ring: [[T::zero(); R]; RING],
             head: 0,
             last_reading: T::nan(),
             last_update_dp: T::zero(),
             age: T::zero(),
-            peak_at: [T::zero(); 2],
+            peak_at: [T::zero(); R],
             noise_var: T::one(),
             updates: 0,
             rejected: 0,
@@ -119,58 +128,58 @@ impl<T: Real> MortarEstimator<T> {
         }
     }
 
-    /// Starts at activation with the reading `f_act` (N), the prior model (a, b) and the
+    /// Starts at activation with the reading `f_act` (N), the settings' prior and the
     /// reading's noise variance `noise_var` (N²): the told one, or what the approach measured.
-    pub(crate) fn start(s: &EstimatorSettings<T>, f_act: T, a: T, b: T, noise_var: T) -> Self {
-        // P is kept in units of the reading's noise variance (the covariance is σ² P), so the
-        // prior and the samples weigh what they are worth.
-        let inv_noise = T::one() / noise_var;
-        let p0 = [
-            s.sigma_c0 * s.sigma_c0 * inv_noise,
-            (s.spread * a) * (s.spread * a) * inv_noise,
-            (s.spread * b) * (s.spread * b) * inv_noise,
-        ];
-        let mut p = [[T::zero(); 3]; 3];
-        for i in 0..3 {
-            p[i][i] = p0[i];
-        }
-        let mut filter = s.filter;
-        if let Some(f) = filter.as_mut() {
-            f.settle(T::zero());
-        }
-        Self {
-            theta: [f_act, a, b],
-            p,
-            p0,
-            prior: [a, b],
-            filters: [filter, filter],
+    pub(crate) fn start(s: &EstimatorSettings<T>, f_act: T, noise_var: T) -> Self {
+        let rest = s.filter.map_or([T::zero(); 2], |f| f.rest(T::zero()));
+        let mut e = Self {
+            filter_z: [rest; R],
             last_reading: f_act,
             noise_var,
             ..Self::idle()
-        }
+        };
+        e.reset_to_prior(s, f_act);
+        e
     }
 
-    /// The estimated a (N·s/m²) and b (N/m).
-    pub fn ab(&self) -> (T, T) {
-        (self.theta[1], self.theta[2])
+    /// The prior estimate with c₀ = `c0` and the prior covariance. P is kept in units of the
+    /// reading's noise variance (the covariance is σ² P), so the prior and the samples weigh
+    /// what they are worth.
+    fn reset_to_prior(&mut self, s: &EstimatorSettings<T>, c0: T) {
+        self.theta = [c0, s.prior[0], s.prior[1], s.prior[2]];
+        let inv_noise = T::one() / self.noise_var;
+        let mut d = [T::zero(); N];
+        for i in 0..N {
+            d[i] = s.p0[i] * inv_noise;
+        }
+        self.p = packed::diagonal(&d);
+    }
+
+    /// The estimated a (N·s/m²), equilibrium stiffness b_e = ρ b and relaxing stiffness
+    /// b_m = (1 − ρ) b (N/m).
+    pub fn stiffness(&self) -> (T, T, T) {
+        (self.theta[1], self.theta[2], self.theta[3])
     }
 
     /// The estimated force now, N, and its parts: (equilibrium, relaxing).
-    pub fn parts(&self, s_rho: T) -> (T, T) {
-        let [c0, a, b] = self.theta;
+    pub fn parts(&self) -> (T, T) {
+        let [c0, a, b_e, b_m] = self.theta;
         let [psi1, psi2, dp] = self.psi;
-        (c0 + b * s_rho * dp, a * psi1 + b * psi2)
+        (c0 + b_e * dp, a * psi1 + b_m * psi2)
     }
 
     /// The estimated force now, N: the fitted law at the current regressors.
-    pub fn force(&self, s_rho: T) -> T {
-        let (eq, m) = self.parts(s_rho);
+    pub fn force(&self) -> T {
+        let (eq, m) = self.parts();
         eq + m
     }
 
     /// The highest force so far in this press by the latest estimate, N.
     pub fn peak(&self) -> T {
-        self.theta[0] + self.theta[1] * self.peak_at[0] + self.theta[2] * self.peak_at[1]
+        self.theta[0]
+            + self.theta[1] * self.peak_at[0]
+            + self.theta[2] * self.peak_at[1]
+            + self.theta[3] * self.peak_at[2]
     }
 
     /// The reading's noise variance this press assumes, N².
@@ -202,14 +211,14 @@ impl<T: Real> MortarEstimator<T> {
             };
             let v = dx / dt;
             self.psi[0] = self.psi[0] * keep + v * v * gain;
-            self.psi[1] = self.psi[1] * keep + (T::one() - s.rho) * v * gain;
+            self.psi[1] = self.psi[1] * keep + v * gain;
             self.psi[2] = self.psi[2] + dx;
         }
-        let regressors = [self.psi[0], s.rho * self.psi[2] + self.psi[1]];
+        let regressors = [self.psi[0], self.psi[2], self.psi[1]];
         let mut aligned = regressors;
-        for (k, f) in self.filters.iter_mut().enumerate() {
-            if let Some(f) = f {
-                aligned[k] = f.step(regressors[k]);
+        if let Some(f) = &s.filter {
+            for (k, z) in self.filter_z.iter_mut().enumerate() {
+                aligned[k] = f.step_on(z, regressors[k]);
             }
         }
         // Masked: a state restored by serde may carry any head, and the step must not panic.
@@ -230,14 +239,17 @@ impl<T: Real> MortarEstimator<T> {
         }
         let moved = (past[1] - self.last_update_dp).abs() >= s.min_excitation;
         if fresh && moved && self.age >= s.settle {
-            let phi = [T::one(), past[0], past[1]];
-            let predicted = self.theta[0] + self.theta[1] * past[0] + self.theta[2] * past[1];
+            let phi = [T::one(), past[0], past[1], past[2]];
+            let predicted = self.theta[0]
+                + self.theta[1] * past[0]
+                + self.theta[2] * past[1]
+                + self.theta[3] * past[2];
             // The gate widens with what the estimate does not know yet (φᵀ P φ) and gives way
             // to a residual that persists: one wild reading is dropped, a real change is not.
             // P φ serves the gate and the update.
-            let pphi = p_phi(&self.p, &phi);
+            let pphi = packed::p_phi(&self.p, &phi);
             let mut var = T::one();
-            for i in 0..3 {
+            for i in 0..N {
                 var = var + phi[i] * pphi[i];
             }
             let var = var * self.noise_var;
@@ -245,10 +257,16 @@ impl<T: Real> MortarEstimator<T> {
             let within = r * r <= s.gate * s.gate * var;
             if within || self.streak >= OUTLIER_STREAK {
                 self.streak = 0;
-                let mut theta = self.theta;
-                let mut p = self.p;
-                rls_update(&mut theta, &mut p, s.lambda, s.inv_lambda, &phi, &pphi, f_c);
-                self.accept(s, theta, p);
+                packed::rls_update(
+                    &mut self.theta,
+                    &mut self.p,
+                    s.lambda,
+                    s.inv_lambda,
+                    &phi,
+                    &pphi,
+                    f_c,
+                );
+                self.accept(s);
                 self.last_update_dp = past[1];
                 self.updates = self.updates.saturating_add(1);
             } else {
@@ -256,40 +274,49 @@ impl<T: Real> MortarEstimator<T> {
                 self.streak += 1;
             }
         }
-        if self.force(s.rho) > self.peak() {
+        if self.force() > self.peak() {
             self.peak_at = regressors;
         }
     }
 
     /// Keeps an update within the safeguards: a and b within bounds, the covariance no larger
     /// than the prior's on each axis (a congruence D P D keeps it positive semidefinite), and
-    /// nothing non-finite.
-    fn accept(&mut self, s: &EstimatorSettings<T>, mut theta: [T; 3], mut p: [[T; 3]; 3]) {
+    /// nothing non-finite: an update that overflowed (only hostile inputs make one) restarts
+    /// the estimate from the prior, which keeps no copy of the last one on the stack.
+    fn accept(&mut self, s: &EstimatorSettings<T>) {
+        let (theta, p) = (&mut self.theta, &mut self.p);
         for k in 0..2 {
-            let prior = self.prior[k];
-            theta[k + 1] = theta[k + 1].max(prior / s.bound).min(prior * s.bound);
+            let prior = s.prior[k];
+            theta[k + 1] = theta[k + 1].max(prior * s.inv_bound).min(prior * s.bound);
         }
-        let mut scale = [T::one(); 3];
+        // The relaxing stiffness is bounded by the whole prior b, not around its own prior: a
+        // batch whose hold-test brick kept nearly all its stiffness (b_m small) must still let
+        // a brick that relaxes more be learned.
+        let b_m_max = (s.prior[1] + s.prior[2]) * s.bound;
+        theta[3] = theta[3].max(T::zero()).min(b_m_max);
+        // P is in units of the noise variance: its prior diagonal is p0 / σ². Compared as
+        // σ² P_ii > p0, so the common update divides nothing.
+        let mut scale = [T::one(); N];
         let mut capped = false;
-        for i in 0..3 {
-            if p[i][i] > self.p0[i] {
-                scale[i] = (self.p0[i] / p[i][i]).sqrt();
+        for i in 0..N {
+            let covariance = p[DIAGONAL[i]] * self.noise_var;
+            if covariance > s.p0[i] {
+                scale[i] = (s.p0[i] / covariance).sqrt();
                 capped = true;
             }
         }
         // Scaling by ones changes no bit: skipped, as it is on most updates.
         if capped {
-            for i in 0..3 {
-                for j in 0..3 {
-                    p[i][j] = p[i][j] * scale[i] * scale[j];
-                }
-            }
+            packed::scale(p, &scale);
         }
-        let finite = theta.iter().all(|x| x.is_finite())
-            && p.iter().all(|row| row.iter().all(|x| x.is_finite()));
-        if finite {
-            self.theta = theta;
-            self.p = p;
+        let finite = theta.iter().all(|x| x.is_finite()) && p.iter().all(|x| x.is_finite());
+        if !finite {
+            let c0 = if self.last_reading.is_finite() {
+                self.last_reading
+            } else {
+                T::zero()
+            };
+            self.reset_to_prior(s, c0);
         }
     }
 }

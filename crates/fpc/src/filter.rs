@@ -34,15 +34,30 @@ impl<T: Real> Butterworth2<T> {
 
     /// Puts the filter at rest on a constant input `x` (its output is then `x`).
     pub fn settle(&mut self, x: T) {
-        self.z = [x * (T::one() - self.b[0]), x * (self.b[2] - self.a[1])];
+        self.z = self.rest(x);
     }
 
     /// One step: the output for input `x`.
     #[inline]
     pub fn step(&mut self, x: T) -> T {
-        let y = self.b[0] * x + self.z[0];
-        self.z[0] = self.b[1] * x - self.a[0] * y + self.z[1];
-        self.z[1] = self.b[2] * x - self.a[1] * y;
+        let mut z = self.z;
+        let y = self.step_on(&mut z, x);
+        self.z = z;
+        y
+    }
+
+    /// The delay states at rest on a constant input `x`, for [`Self::step_on`].
+    pub fn rest(&self, x: T) -> [T; 2] {
+        [x * (T::one() - self.b[0]), x * (self.b[2] - self.a[1])]
+    }
+
+    /// One step of this filter's coefficients on delay states `z` kept elsewhere: several
+    /// signals through one filter share its coefficients (the adaptive estimator's regressors).
+    #[inline]
+    pub fn step_on(&self, z: &mut [T; 2], x: T) -> T {
+        let y = self.b[0] * x + z[0];
+        z[0] = self.b[1] * x - self.a[0] * y + z[1];
+        z[1] = self.b[2] * x - self.a[1] * y;
         y
     }
 }

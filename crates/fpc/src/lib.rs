@@ -45,6 +45,7 @@ pub mod filter;
 mod guard;
 mod io;
 pub mod noise;
+mod packed;
 mod params;
 mod predict;
 #[cfg(feature = "serde")]

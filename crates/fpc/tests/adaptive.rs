@@ -26,9 +26,16 @@ fn press<T: Real, S: PressStrategy<T>>(
     strategy: &S,
     plant_mortar: Identified<T>,
 ) -> Pressed<S::State> {
+    press_on(strategy, Rate::new(plant_mortar))
+}
+
+/// [`press`] on any plant mortar.
+fn press_on<T: Real, S: PressStrategy<T>>(
+    strategy: &S,
+    mut plant: impl MortarPlant<T>,
+) -> Pressed<S::State> {
     let cfg = strategy.params().config();
     let x_contact = cfg.x_d - T::lit(trowel_profile::PAPER_THICKNESS - trowel_profile::PAPER_GAP);
-    let mut plant = Rate::new(plant_mortar);
     let mut state = strategy.initial_state();
     let (mut x, mut f, mut f_max) = (x_contact - T::lit(0.2e-3), T::zero(), 0.0f64);
     let mut stage = Stage::Approach;
@@ -86,7 +93,9 @@ fn recovers_the_plant<T: Real>(what: &str) {
     )
     .unwrap();
     let r = press(&adaptive, off_prior::<T>());
-    let (a, b) = r.state.estimator.ab();
+    // No relaxation: the relaxing stiffness stays exactly 0 and b_e is the whole of b.
+    let (a, b, b_m) = r.state.estimator.stiffness();
+    assert_eq!(b_m.to_f64_lossless(), 0.0, "{what}");
     // One press at 1-3 mm/s seen through 0.08 N steps: b carries most of the force (b Δp
     // against a ∫v dp, about 5:1 here) and is pinned tighter than a, which only shows through
     // the speed changes. The prior starts 25 % (b) and 17 % (a) off the plant.
@@ -130,4 +139,39 @@ fn adaptive_reaches_the_force_that_feedback_on_the_same_prior_misses() {
         assert!(adaptive.stage == Stage::Done && adaptive.state.as_ref().fault.is_none());
         assert!(adaptive.position_error.abs() < 1e-6);
     }
+}
+
+/// A relaxing mortar (τ = 2 s) that keeps ρ = 0.45 of its stiffness, pressed by a controller
+/// whose hold test found the batch's ρ = 0.8: the equilibrium and relaxing stiffnesses are
+/// fitted apart, so the estimate's ρ = b_e / (b_e + b_m) moves from the prior toward the
+/// brick's own.
+fn learns_the_bricks_equilibrium_share<T: Real>(what: &str) {
+    let (rho_true, rho_prior) = (0.45, 0.8);
+    let p = params::<T>(8.0);
+    let adaptive = Adaptive::new(
+        p,
+        Identified::paper(),
+        AdaptiveConfig {
+            relaxation_time: T::lit(2.0),
+            relaxation_equilibrium: T::lit(rho_prior),
+            ..AdaptiveConfig::for_period(p.config().dt)
+        },
+    )
+    .unwrap();
+    let plant =
+        trowel_mortar::plant::Relaxing::new(Identified::paper(), T::lit(2.0), T::lit(rho_true))
+            .unwrap();
+    let r = press_on(&adaptive, plant);
+    let (_, b_e, b_m) = r.state.estimator.stiffness();
+    let rho = (b_e / (b_e + b_m)).to_f64_lossless();
+    assert!(
+        (rho - rho_true).abs() < 0.5 * (rho_prior - rho_true),
+        "{what}: ρ {rho}, the brick's {rho_true}, the prior {rho_prior}"
+    );
+}
+
+#[test]
+fn the_online_estimate_learns_a_bricks_own_equilibrium_share() {
+    learns_the_bricks_equilibrium_share::<f64>("f64");
+    learns_the_bricks_equilibrium_share::<f32>("f32");
 }

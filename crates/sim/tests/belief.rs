@@ -170,3 +170,22 @@ fn adaptive_meets_the_bounds_with_30_percent_mismatch_on_the_bricks_in_reach() {
     s.mortar.mismatch = 0.3;
     holds_on(&s, "mismatch 30 %", 36);
 }
+
+#[test]
+fn adaptive_meets_the_bounds_with_relaxation_drawn_per_brick() {
+    // Relaxing mortar whose share ρ that never relaxes is drawn per brick, 0.4-0.9 (0.65 ±
+    // 38.5 %, uniform), and its τ, 1-3 s (2 s ± 50 %): the hold test finds one calibration brick's ρ, and the
+    // estimator fits the equilibrium and relaxing stiffnesses apart, so each brick's own ρ is
+    // learned. 72 bricks, so that at least 20 are in reach at 6 N (37 are). With one τ and ρ
+    // for the batch, as before, the same bricks landed 1.6 % / 0.15 N off at 6 N and
+    // 2.4 % / 0.16 N at 7 N.
+    let mut s = Scenario::named("twin").unwrap();
+    s.run.plant = PlantKind::Axis;
+    s.run.seed = 7;
+    s.mortar.plant = trowel_sim::scenario::PlantMortarKind::Relaxing;
+    s.mortar.relaxation_time_s = 2.0;
+    s.mortar.relaxation_time_spread = 0.5;
+    s.mortar.relaxation_equilibrium = 0.65;
+    s.mortar.relaxation_equilibrium_spread = 0.385;
+    holds_on(&s, "τ and ρ per brick", 72);
+}

@@ -86,8 +86,8 @@ fn feedback_lands_low_whatever_the_sensor_chain() {
 }
 
 /// "Feedback's bias stays at 4.1-4.5 % while its spread grows from 0.30 N to 0.76 N and its
-/// mean absolute error from 4.1 % to 7.0 %; the adaptive controller's spread grows from 0.25 N
-/// to 0.62 N and its mean absolute error from 1.1 % to 2.7 %" (arm plant, 8 N, 20 bricks).
+/// mean absolute error from 4.1 % to 7.0 %; the adaptive controller's spread grows from 0.26 N
+/// to 0.62 N and its mean absolute error from 1.0 % to 2.7 %" (arm plant, 8 N, 20 bricks).
 #[test]
 fn the_mismatch_sweep_ends_as_the_readme_says() {
     let at = |mismatch: f64, method| {
@@ -107,9 +107,9 @@ fn the_mismatch_sweep_ends_as_the_readme_says() {
     assert!((0.755..0.765).contains(&f30.f_max_std_n), "{f30:?}");
     assert!((4.05..4.15).contains(&f0.mae_pct) && (6.95..7.05).contains(&f30.mae_pct));
     let (a0, a30) = (at(0.0, Method::Adaptive), at(0.3, Method::Adaptive));
-    assert!((0.245..0.255).contains(&a0.f_max_std_n), "{a0:?}");
+    assert!((0.25..0.26).contains(&a0.f_max_std_n), "{a0:?}");
     assert!((0.615..0.625).contains(&a30.f_max_std_n), "{a30:?}");
-    assert!((1.05..1.15).contains(&a0.mae_pct) && (2.65..2.75).contains(&a30.mae_pct));
+    assert!((0.95..1.05).contains(&a0.mae_pct) && (2.65..2.75).contains(&a30.mae_pct));
     // At every end the adaptive controller errs and spreads less than feedback.
     for (a, f) in [(&a0, &f0), (&a30, &f30)] {
         assert!(a.mae_pct < f.mae_pct && a.f_max_std_n < f.f_max_std_n);

@@ -1,0 +1,145 @@
+//! The adaptive estimator's 4×4 covariance stored as its upper triangle (10 numbers, not 16),
+//! with the recursive-least-squares step on that storage: P stays exactly symmetric, the
+//! controller's state is 24 B smaller in f32 (it is copied whole by the Cortex-M4F harness),
+//! and the rank-one update touches 10 entries instead of 16. The arithmetic per entry is
+//! `trowel_mortar::identify::rls_update`'s.
+
+use crate::Real;
+
+/// Rows and columns.
+pub const N: usize = 4;
+/// Stored entries: N (N + 1) / 2.
+pub const LEN: usize = N * (N + 1) / 2;
+
+/// Where entry (i, j) lives, for either order of i and j.
+const AT: [[usize; N]; N] = [[0, 1, 2, 3], [1, 4, 5, 6], [2, 5, 7, 8], [3, 6, 8, 9]];
+
+/// Where the diagonal entries live.
+pub const DIAGONAL: [usize; N] = [0, 4, 7, 9];
+
+/// A symmetric N×N matrix as its upper triangle, row by row.
+pub type Packed<T> = [T; LEN];
+
+/// Entry (i, j).
+#[cfg(test)]
+fn at<T: Copy>(p: &Packed<T>, i: usize, j: usize) -> T {
+    p[AT[i][j]]
+}
+
+/// The diagonal matrix with `d` on its diagonal.
+pub fn diagonal<T: Real>(d: &[T; N]) -> Packed<T> {
+    let mut p = [T::zero(); LEN];
+    for (i, &v) in d.iter().enumerate() {
+        p[DIAGONAL[i]] = v;
+    }
+    p
+}
+
+/// D P D for the diagonal D = diag(`s`): a congruence, so P stays positive semidefinite.
+#[inline]
+pub fn scale<T: Real>(p: &mut Packed<T>, s: &[T; N]) {
+    for i in 0..N {
+        for j in i..N {
+            let k = AT[i][j];
+            p[k] = p[k] * s[i] * s[j];
+        }
+    }
+}
+
+/// P φ.
+#[inline]
+pub fn p_phi<T: Real>(p: &Packed<T>, phi: &[T; N]) -> [T; N] {
+    let mut out = [T::zero(); N];
+    for (i, o) in out.iter_mut().enumerate() {
+        for (j, &f) in phi.iter().enumerate() {
+            *o = *o + p[AT[i][j]] * f;
+        }
+    }
+    out
+}
+
+/// One recursive-least-squares step with forgetting λ (and 1/λ) on sample (φ, y), given
+/// `pphi` = P φ: θ ← θ + P φ (y − φᵀθ) / (λ + φᵀ P φ), P ← (P − P φ φᵀ P / (λ + φᵀ P φ)) / λ.
+#[inline]
+pub fn rls_update<T: Real>(
+    theta: &mut [T; N],
+    p: &mut Packed<T>,
+    lambda: T,
+    inv_lambda: T,
+    phi: &[T; N],
+    pphi: &[T; N],
+    y: T,
+) {
+    let (inv_denom, _) = trowel_mortar::identify::rls_theta_update(theta, lambda, phi, pphi, y);
+    for i in 0..N {
+        let scaled = pphi[i] * inv_denom;
+        for j in i..N {
+            let k = AT[i][j];
+            p[k] = (p[k] - scaled * pphi[j]) * inv_lambda;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_packed_step_is_the_full_one_and_stays_symmetric() {
+        // A symmetric positive-definite P, a sample, and trowel_mortar's full-matrix step as
+        // the independent reference: the same θ, and the full P's upper triangle, to rounding.
+        let full0 = [
+            [4.0, 0.5, -0.3, 0.1],
+            [0.5, 2.0, 0.2, -0.4],
+            [-0.3, 0.2, 3.0, 0.6],
+            [0.1, -0.4, 0.6, 1.5],
+        ];
+        let mut packed = [0.0f64; LEN];
+        for i in 0..N {
+            for j in i..N {
+                packed[AT[i][j]] = full0[i][j];
+            }
+        }
+        let phi = [1.0, 0.7, -1.2, 0.4];
+        let (lambda, y) = (0.99, 2.5);
+        let (mut theta_full, mut theta_packed) = ([0.1, -0.2, 0.3, 0.05], [0.1, -0.2, 0.3, 0.05]);
+        let mut full = full0;
+        let pphi_full = trowel_mortar::identify::p_phi(&full, &phi);
+        trowel_mortar::identify::rls_update(
+            &mut theta_full,
+            &mut full,
+            lambda,
+            1.0 / lambda,
+            &phi,
+            &pphi_full,
+            y,
+        );
+        let before = packed;
+        let pphi = p_phi(&packed, &phi);
+        for i in 0..N {
+            assert!((pphi[i] - pphi_full[i]).abs() < 1e-12);
+        }
+        rls_update(
+            &mut theta_packed,
+            &mut packed,
+            lambda,
+            1.0 / lambda,
+            &phi,
+            &pphi,
+            y,
+        );
+        for i in 0..N {
+            assert!((theta_packed[i] - theta_full[i]).abs() < 1e-12);
+            for j in 0..N {
+                assert!((at(&packed, i, j) - full[i][j]).abs() < 1e-12, "({i}, {j})");
+                assert_eq!(at(&packed, i, j), at(&packed, j, i));
+            }
+        }
+        let d = diagonal(&[1.0, 2.0, 3.0, 4.0]);
+        assert_eq!((at(&d, 2, 2), at(&d, 1, 2)), (3.0, 0.0));
+        let mut p = before;
+        scale(&mut p, &[2.0, 1.0, 1.0, 0.5]);
+        assert_eq!(at(&p, 0, 3), at(&before, 0, 3) * 2.0 * 0.5);
+        assert_eq!(at(&p, 1, 2), at(&before, 1, 2));
+    }
+}
