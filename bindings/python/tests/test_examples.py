@@ -83,8 +83,8 @@ def test_the_readme_robustness_figures():
             assert cells["adaptive"]["mae_pct"] < cells["feedback"]["mae_pct"], (m, t)
             if t == 2.5:
                 assert cells["adaptive"]["unreach"] == 4, (m, t)
-    # "3.0-11.0 % and 0.22-0.86 N; ... 0.5-6.4 % and 0.09-0.90 N", to the last digit given.
+    # "3.0-11.0 % and 0.22-0.86 N; ... 0.6-6.3 % and 0.09-0.90 N", to the last digit given.
     assert round(min(mae["feedback"]), 1) == 3.0 and round(max(mae["feedback"]), 1) == 11.0
     assert round(min(std["feedback"]), 2) == 0.22 and round(max(std["feedback"]), 2) == 0.86
-    assert round(min(mae["adaptive"]), 1) == 0.5 and round(max(mae["adaptive"]), 1) == 6.4
+    assert round(min(mae["adaptive"]), 1) == 0.6 and round(max(mae["adaptive"]), 1) == 6.3
     assert round(min(std["adaptive"]), 2) == 0.09 and round(max(std["adaptive"]), 2) == 0.90

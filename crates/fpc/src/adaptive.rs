@@ -259,7 +259,6 @@ impl<T: Real> Adaptive<T> {
                 settle: cfg.settle,
                 max_step: cfg_p.v_max * dt * T::lit(10.0),
                 relax_rate,
-                rho,
                 decay: (-dt * relax_rate).exp(),
                 dt,
             },
@@ -278,10 +277,11 @@ impl<T: Real> Adaptive<T> {
     /// prior law with the batch's relaxation (Eq. 10 with this strategy's prediction).
     fn reach(&self, state: &PressState<T>, m: &Measurement<T>) -> Option<Unreachable<T>> {
         let (limits, travel) = from_activation(&self.params, state, m);
+        let [a, b_e, b_m] = self.estimator.prior;
         let law = SolidLaw {
-            a: self.prior.a(),
-            b: self.prior.b(),
-            rho: self.estimator.rho,
+            a,
+            b_e,
+            b_m,
             relax_rate: self.estimator.relax_rate,
         };
         let start = (m.f_c, T::zero());
@@ -385,14 +385,13 @@ impl<T: Real> PressStrategy<T> for Adaptive<T> {
         s.estimator
             .tick(&self.estimator, m.x - s.x_prev, m.dt, m.f_c);
         s.x_prev = m.x;
-        // The brick's own ρ from its fitted equilibrium and relaxing stiffnesses (both held
-        // positive by the estimator's bounds, b_m exactly 0 without relaxation).
+        // The brick's own equilibrium and relaxing stiffnesses, so its own ρ (b_m is exactly 0
+        // without relaxation).
         let (a, b_e, b_m) = s.estimator.stiffness();
-        let b = b_e + b_m;
         let law = SolidLaw {
             a,
-            b,
-            rho: b_e / b,
+            b_e,
+            b_m,
             relax_rate: self.estimator.relax_rate,
         };
         let wish = regulate(

@@ -69,9 +69,8 @@ pub(crate) struct EstimatorSettings<T> {
     pub settle: T,
     /// Largest plausible motion in one tick, m: a larger jump is a glitch, not integrated.
     pub max_step: T,
-    /// Relaxation rate 1/τ (1/s, 0: none) and equilibrium share ρ of the elastic stiffness.
+    /// Relaxation rate 1/τ (1/s, 0: none); the hold test's ρ lives on in the prior b_e, b_m.
     pub relax_rate: T,
-    pub rho: T,
     /// e^{−δt/τ} at the nominal period δt.
     pub decay: T,
     pub dt: T,

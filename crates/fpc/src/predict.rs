@@ -41,10 +41,10 @@ impl<T: Real, M: MortarModel<T>> Predict<T> for Increments<'_, M> {
 pub(crate) struct SolidLaw<T> {
     /// a, N·s/m².
     pub a: T,
-    /// b, N/m.
-    pub b: T,
-    /// ρ, the equilibrium share of b.
-    pub rho: T,
+    /// The equilibrium stiffness ρ b, N/m.
+    pub b_e: T,
+    /// The relaxing stiffness (1 − ρ) b, N/m.
+    pub b_m: T,
     /// 1/τ, 1/s (0: no relaxation).
     pub relax_rate: T,
 }
@@ -59,11 +59,11 @@ impl<T: Real> Predict<T> for SolidLaw<T> {
     fn advance(&self, phase: &Phase<T>, (eq, relaxing): (T, T)) -> (T, T) {
         let maxwell = RelaxingLaw {
             a: self.a,
-            b: (T::one() - self.rho) * self.b,
+            b: self.b_m,
             lambda: self.relax_rate,
         };
         (
-            eq + self.rho * self.b * phase.distance(),
+            eq + self.b_e * phase.distance(),
             maxwell.end_force(phase, relaxing),
         )
     }
