@@ -208,9 +208,10 @@ typedef struct TrowelParams {
 typedef struct TrowelAdaptiveConfig {
   // Memory of the estimator, s (10 s).
   double memory;
-  // Relative standard deviation of the prior a and b (0.3).
+  // Relative standard deviation of the prior a and b (0.3; b's shares: see `AdaptiveConfig`).
   double prior_spread;
-  // a and b stay within [prior / bound, prior · bound] (3).
+  // a stays within [prior / bound, prior · bound], each share of b below the whole prior b
+  // · bound (3).
   double bound;
   // Relaxation time τ of the mortar batch from a hold test, s (0: none).
   double relaxation_time;

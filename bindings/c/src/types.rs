@@ -231,9 +231,10 @@ pub struct TrowelOutput {
 pub struct TrowelAdaptiveConfig {
     /// Memory of the estimator, s (10 s).
     pub memory: f64,
-    /// Relative standard deviation of the prior a and b (0.3).
+    /// Relative standard deviation of the prior a and b (0.3; b's shares: see `AdaptiveConfig`).
     pub prior_spread: f64,
-    /// a and b stay within [prior / bound, prior · bound] (3).
+    /// a stays within [prior / bound, prior · bound], each share of b below the whole prior b
+    /// · bound (3).
     pub bound: f64,
     /// Relaxation time τ of the mortar batch from a hold test, s (0: none).
     pub relaxation_time: f64,

@@ -40,9 +40,11 @@ pub struct AdaptiveConfig<T> {
     /// Memory of the estimator, s: a sample `age` old weighs e^{−age/memory} (default 10 s; the
     /// mortar does not change within a press, forgetting only guards against slow drift).
     pub memory: T,
-    /// Relative standard deviation of the prior a and b (default 0.3).
+    /// Relative standard deviation of the prior a and b (default 0.3): a's is this times a, the
+    /// equilibrium stiffness's this times the whole b and the relaxing one's half that.
     pub prior_spread: T,
-    /// a and b stay within [prior / bound, prior · bound] (default 3).
+    /// a stays within [prior / bound, prior · bound], and each share of b between its prior /
+    /// bound (0 for the relaxing one) and the whole prior b · bound (default 3).
     pub bound: T,
     /// Relaxation time τ of the mortar batch, s, from a hold test (default 0: no relaxation,
     /// the paper's model).
@@ -173,6 +175,9 @@ impl<T: Real> Adaptive<T> {
         let k_f = field("k_f", cfg.k_f, cfg.k_f >= zero)?;
         let k_f = if k_f > zero { k_f } else { params.config().k_f };
         let relax_rate = if tau > zero { T::one() / tau } else { zero };
+        // Without relaxation nothing ever relaxes, whatever share the configuration names: the
+        // relaxing stiffness's regressor would equal the equilibrium one's.
+        let rho = if tau > zero { rho } else { T::one() };
         field("noise", cfg.noise, cfg.noise > zero)?;
         field("outlier_gate", cfg.outlier_gate, cfg.outlier_gate > zero)?;
         field(
@@ -386,7 +391,7 @@ impl<T: Real> PressStrategy<T> for Adaptive<T> {
             .tick(&self.estimator, m.x - s.x_prev, m.dt, m.f_c);
         s.x_prev = m.x;
         // The brick's own equilibrium and relaxing stiffnesses, so its own ρ (b_m is exactly 0
-        // without relaxation).
+        // without relaxation: its prior and prior variance are 0).
         let (a, b_e, b_m) = s.estimator.stiffness();
         let law = SolidLaw {
             a,
@@ -407,5 +412,67 @@ impl<T: Real> PressStrategy<T> for Adaptive<T> {
             },
         );
         self.params.finish(&mut s.press, m, wish)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::PressConfig;
+
+    fn relaxing(tau: f64, rho: f64) -> Adaptive<f64> {
+        let params = PressParams::new(PressConfig::paper()).unwrap();
+        let cfg = AdaptiveConfig {
+            relaxation_time: tau,
+            relaxation_equilibrium: rho,
+            ..AdaptiveConfig::for_period(params.config().dt)
+        };
+        Adaptive::new(params, Identified::paper(), cfg).unwrap()
+    }
+
+    /// 1 mm/s for `ticks` ms from activation at 0.6 N, the readings the prior law's own
+    /// (0.6 N + b Δp + a v Δp, no relaxation within the ramp's 0.3 s to speak of).
+    fn ramp(ad: &Adaptive<f64>, ticks: usize) -> (MortarEstimator<f64>, f64) {
+        let s = &ad.estimator;
+        let mut e = MortarEstimator::start(s, 0.6, s.noise_var);
+        let (dx, dt) = (1e-6, 1e-3);
+        let mut f = 0.6;
+        for k in 1..=ticks {
+            let dp = k as f64 * dx;
+            f = 0.6 + (ad.prior.b() + ad.prior.a() * 1e-3) * dp;
+            e.tick(s, dx, dt, f);
+        }
+        (e, f)
+    }
+
+    #[test]
+    fn an_overflowed_update_restarts_from_the_prior_without_a_jump_in_force() {
+        // Four infinite readings: three are outliers, the fourth is taken as a change of the
+        // mortar and overflows the update. The estimate restarts from the prior with c₀ chosen
+        // to predict what it predicted before, so the force now stays near the last good one
+        // (a restart at c₀ = 0 lands 0.6 N low, one at the last reading far off).
+        let ad = relaxing(2.0, 0.8);
+        let (mut e, f_good) = ramp(&ad, 300);
+        let before = e.force();
+        assert!((before - f_good).abs() < 0.1, "{before} against {f_good}");
+        for _ in 0..4 {
+            e.tick(&ad.estimator, 1e-6, 1e-3, f64::INFINITY);
+        }
+        let after = e.force();
+        assert!(
+            after.is_finite() && (after - before).abs() < 0.1,
+            "{after} against {before}"
+        );
+        assert_eq!(e.stiffness().0, ad.prior.a());
+    }
+
+    #[test]
+    fn without_relaxation_the_relaxing_stiffness_stays_exactly_zero_whatever_rho_is_named() {
+        // τ = 0 is no relaxation: Ψ₂ would equal Δp, so a named ρ < 1 must not open b_m.
+        let ad = relaxing(0.0, 0.5);
+        let (e, _) = ramp(&ad, 300);
+        let (_, b_e, b_m) = e.stiffness();
+        assert_eq!(b_m, 0.0);
+        assert!((b_e - ad.prior.b()).abs() < 0.05 * ad.prior.b(), "{b_e}");
     }
 }

@@ -1,7 +1,8 @@
 //! The adaptive strategy's online mortar estimate. The controller knows from a hold test of the
-//! mortar batch how wet mortar relaxes (a time constant τ and the share ρ of its elastic
-//! stiffness that never relaxes: a standard linear solid); it does not know a and b of the
-//! mortar under this brick. It fits them online to the integral form of the law,
+//! mortar batch how wet mortar relaxes (a time constant τ, and a share ρ of its elastic
+//! stiffness that never relaxes, found on one calibration brick: a standard linear solid); it
+//! does not know a, b and ρ of the mortar under this brick. It fits them online to the integral
+//! form of the law,
 //!
 //! ```text
 //! F(t) = c₀ + a Ψ₁(t) + b_e Δp + b_m Ψ₂(t),
@@ -20,7 +21,7 @@
 //!
 //! Safeguards: the covariance never grows past the prior's, a sample updates only when the
 //! brick has moved since the last update (excitation) and when its residual is within the gate
-//! (outliers), and a and b stay within bounds around the prior.
+//! (outliers), and a, b_e and b_m stay within bounds around the prior.
 
 use crate::filter::Butterworth2;
 use crate::packed::{self, Packed, DIAGONAL};
@@ -43,13 +44,15 @@ pub(crate) struct EstimatorSettings<T> {
     /// Forgetting factor per update λ and 1/λ.
     pub lambda: T,
     pub inv_lambda: T,
-    /// a and b_e stay in [prior / bound, prior · bound], b_m in [0, prior b · bound].
+    /// a stays in [prior / bound, prior · bound], b_e in [prior / bound, prior b · bound] and
+    /// b_m in [0, prior b · bound], where prior b = b_e + b_m.
     pub bound: T,
     /// 1 / bound, so the lower bounds take no division per update.
     pub inv_bound: T,
     /// The prior a, b_e = ρ b and b_m = (1 − ρ) b.
     pub prior: [T; 3],
-    /// The prior variances of c₀, a, b_e and b_m (N², before scaling by the noise).
+    /// The prior variances of c₀ (N²), a ((N·s/m²)²), b_e and b_m ((N/m)²), before scaling by
+    /// the noise.
     pub p0: [T; N],
     /// Residuals beyond this many standard deviations of the prediction are outliers.
     pub gate: T,
@@ -147,11 +150,11 @@ impl<T: Real> MortarEstimator<T> {
     fn reset_to_prior(&mut self, s: &EstimatorSettings<T>, c0: T) {
         self.theta = [c0, s.prior[0], s.prior[1], s.prior[2]];
         let inv_noise = T::one() / self.noise_var;
-        let mut d = [T::zero(); N];
+        // In place: a restart mid-press runs on the hostile path, where the stack peaks.
+        self.p = [T::zero(); packed::LEN];
         for i in 0..N {
-            d[i] = s.p0[i] * inv_noise;
+            self.p[DIAGONAL[i]] = s.p0[i] * inv_noise;
         }
-        self.p = packed::diagonal(&d);
     }
 
     /// The estimated a (N·s/m²), equilibrium stiffness b_e = ρ b and relaxing stiffness
@@ -265,7 +268,13 @@ impl<T: Real> MortarEstimator<T> {
                     &pphi,
                     f_c,
                 );
-                self.accept(s);
+                if !self.accept(s) {
+                    // Restarted from the prior, with c₀ set so that it predicts at `past` what
+                    // the estimate before the update did: the force does not jump.
+                    let prior = s.prior[0] * past[0] + s.prior[1] * past[1] + s.prior[2] * past[2];
+                    let c0 = predicted - prior;
+                    self.reset_to_prior(s, if c0.is_finite() { c0 } else { T::zero() });
+                }
                 self.last_update_dp = past[1];
                 self.updates = self.updates.saturating_add(1);
             } else {
@@ -278,21 +287,21 @@ impl<T: Real> MortarEstimator<T> {
         }
     }
 
-    /// Keeps an update within the safeguards: a and b within bounds, the covariance no larger
-    /// than the prior's on each axis (a congruence D P D keeps it positive semidefinite), and
-    /// nothing non-finite: an update that overflowed (only hostile inputs make one) restarts
-    /// the estimate from the prior, which keeps no copy of the last one on the stack.
-    fn accept(&mut self, s: &EstimatorSettings<T>) {
+    /// Keeps an update within the safeguards: a, b_e and b_m within bounds, the covariance no larger than the prior's on each axis (a congruence
+    /// D P D keeps it positive semidefinite), and nothing non-finite: an update that overflowed
+    /// (only hostile inputs make one) is reported by `false`, and the caller restarts the
+    /// estimate from the prior: no copy of the last estimate is kept on the stack.
+    fn accept(&mut self, s: &EstimatorSettings<T>) -> bool {
         let (theta, p) = (&mut self.theta, &mut self.p);
-        for k in 0..2 {
-            let prior = s.prior[k];
-            theta[k + 1] = theta[k + 1].max(prior * s.inv_bound).min(prior * s.bound);
-        }
-        // The relaxing stiffness is bounded by the whole prior b, not around its own prior: a
-        // batch whose hold-test brick kept nearly all its stiffness (b_m small) must still let
-        // a brick that relaxes more be learned.
-        let b_m_max = (s.prior[1] + s.prior[2]) * s.bound;
-        theta[3] = theta[3].max(T::zero()).min(b_m_max);
+        theta[1] = theta[1]
+            .max(s.prior[0] * s.inv_bound)
+            .min(s.prior[0] * s.bound);
+        // Each share of b may grow to the whole prior b times the bound, so a brick that keeps
+        // more or relaxes more of its stiffness than the hold test's calibration brick is
+        // learned; the relaxing share may fall to 0, the equilibrium one to its prior / bound.
+        let b_max = (s.prior[1] + s.prior[2]) * s.bound;
+        theta[2] = theta[2].max(s.prior[1] * s.inv_bound).min(b_max);
+        theta[3] = theta[3].max(T::zero()).min(b_max);
         // P is in units of the noise variance: its prior diagonal is p0 / σ². Compared as
         // σ² P_ii > p0, so the common update divides nothing.
         let mut scale = [T::one(); N];
@@ -308,14 +317,6 @@ impl<T: Real> MortarEstimator<T> {
         if capped {
             packed::scale(p, &scale);
         }
-        let finite = theta.iter().all(|x| x.is_finite()) && p.iter().all(|x| x.is_finite());
-        if !finite {
-            let c0 = if self.last_reading.is_finite() {
-                self.last_reading
-            } else {
-                T::zero()
-            };
-            self.reset_to_prior(s, c0);
-        }
+        theta.iter().all(|x| x.is_finite()) && p.iter().all(|x| x.is_finite())
     }
 }

@@ -26,15 +26,6 @@ fn at<T: Copy>(p: &Packed<T>, i: usize, j: usize) -> T {
     p[AT[i][j]]
 }
 
-/// The diagonal matrix with `d` on its diagonal.
-pub fn diagonal<T: Real>(d: &[T; N]) -> Packed<T> {
-    let mut p = [T::zero(); LEN];
-    for (i, &v) in d.iter().enumerate() {
-        p[DIAGONAL[i]] = v;
-    }
-    p
-}
-
 /// D P D for the diagonal D = diag(`s`): a congruence, so P stays positive semidefinite.
 #[inline]
 pub fn scale<T: Real>(p: &mut Packed<T>, s: &[T; N]) {
@@ -85,9 +76,11 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_packed_step_is_the_full_one_and_stays_symmetric() {
-        // A symmetric positive-definite P, a sample, and trowel_mortar's full-matrix step as
-        // the independent reference: the same θ, and the full P's upper triangle, to rounding.
+    fn the_packed_step_satisfies_the_rls_identities() {
+        // A symmetric positive-definite P and a sample. The step is checked against the RLS
+        // identities in forms other than the one it computes: the information form
+        // P' (λ I + φ φᵀ P) = P (Sherman-Morrison on P'⁻¹ = λ P⁻¹ + φ φᵀ), and the gain P' φ
+        // (θ' = θ + P' φ (y − φᵀθ)), both by plain matrix products.
         let full0 = [
             [4.0, 0.5, -0.3, 0.1],
             [0.5, 2.0, 0.2, -0.4],
@@ -102,25 +95,16 @@ mod tests {
         }
         let phi = [1.0, 0.7, -1.2, 0.4];
         let (lambda, y) = (0.99, 2.5);
-        let (mut theta_full, mut theta_packed) = ([0.1, -0.2, 0.3, 0.05], [0.1, -0.2, 0.3, 0.05]);
-        let mut full = full0;
-        let pphi_full = trowel_mortar::identify::p_phi(&full, &phi);
-        trowel_mortar::identify::rls_update(
-            &mut theta_full,
-            &mut full,
-            lambda,
-            1.0 / lambda,
-            &phi,
-            &pphi_full,
-            y,
-        );
+        let theta0 = [0.1, -0.2, 0.3, 0.05];
+        let mut theta = theta0;
         let before = packed;
         let pphi = p_phi(&packed, &phi);
         for i in 0..N {
-            assert!((pphi[i] - pphi_full[i]).abs() < 1e-12);
+            let direct: f64 = (0..N).map(|j| full0[i][j] * phi[j]).sum();
+            assert!((pphi[i] - direct).abs() < 1e-12);
         }
         rls_update(
-            &mut theta_packed,
+            &mut theta,
             &mut packed,
             lambda,
             1.0 / lambda,
@@ -128,15 +112,30 @@ mod tests {
             &pphi,
             y,
         );
+        // φᵀ P, a row.
+        let phit_p: [f64; N] = core::array::from_fn(|j| (0..N).map(|k| phi[k] * full0[k][j]).sum());
         for i in 0..N {
-            assert!((theta_packed[i] - theta_full[i]).abs() < 1e-12);
             for j in 0..N {
-                assert!((at(&packed, i, j) - full[i][j]).abs() < 1e-12, "({i}, {j})");
-                assert_eq!(at(&packed, i, j), at(&packed, j, i));
+                let lhs: f64 = (0..N)
+                    .map(|k| {
+                        let m = if k == j { lambda } else { 0.0 } + phi[k] * phit_p[j];
+                        at(&packed, i, k) * m
+                    })
+                    .sum();
+                assert!((lhs - full0[i][j]).abs() < 1e-12, "({i}, {j}): {lhs}");
             }
         }
-        let d = diagonal(&[1.0, 2.0, 3.0, 4.0]);
-        assert_eq!((at(&d, 2, 2), at(&d, 1, 2)), (3.0, 0.0));
+        let residual = y - (0..N).map(|k| phi[k] * theta0[k]).sum::<f64>();
+        for i in 0..N {
+            let gain: f64 = (0..N).map(|k| at(&packed, i, k) * phi[k]).sum();
+            assert!(
+                (theta[i] - (theta0[i] + gain * residual)).abs() < 1e-12,
+                "θ[{i}]"
+            );
+        }
+        for (i, &k) in DIAGONAL.iter().enumerate() {
+            assert_eq!(AT[i][i], k);
+        }
         let mut p = before;
         scale(&mut p, &[2.0, 1.0, 1.0, 0.5]);
         assert_eq!(at(&p, 0, 3), at(&before, 0, 3) * 2.0 * 0.5);

@@ -79,9 +79,14 @@ fn holds(s: &Scenario, what: &str) {
 
 /// [`holds`] on `runs` bricks, at least 20 of them in reach.
 fn holds_on(s: &Scenario, what: &str, runs: usize) {
+    holds_at(s, what, runs, &[6.0, 7.0]);
+}
+
+/// [`holds_on`] at the forces `forces_n`.
+fn holds_at(s: &Scenario, what: &str, runs: usize, forces_n: &[f64]) {
     let spec = CampaignSpec {
         methods: vec![Method::Adaptive],
-        forces_n: vec![6.0, 7.0],
+        forces_n: forces_n.to_vec(),
         runs,
     };
     let result = run_campaign(
@@ -91,7 +96,7 @@ fn holds_on(s: &Scenario, what: &str, runs: usize) {
         &quiet,
     )
     .unwrap();
-    for f_d in [6.0, 7.0] {
+    for &f_d in forces_n {
         let f: Vec<f64> = result
             .presses
             .iter()
@@ -188,4 +193,20 @@ fn adaptive_meets_the_bounds_with_relaxation_drawn_per_brick() {
     s.mortar.relaxation_equilibrium = 0.65;
     s.mortar.relaxation_equilibrium_spread = 0.385;
     holds_on(&s, "τ and ρ per brick", 72);
+}
+
+#[test]
+fn adaptive_meets_the_bounds_on_a_hunt_crossley_plant_of_exponent_1() {
+    // F = (k + c v) p, the instantaneous form of the identified law, which the estimator's rate
+    // form (F = c₀ + a ∫ v dp + b Δp) does not contain: the twin's thick bricks put 6-7 N out
+    // of most presses' reach (k p is matched to the identified law at the nominal 2.3 mm), so it
+    // is held at 8 and 9 N (21 and 32 of the 48 bricks in reach). Feedback spreads 0.085 and
+    // 0.144 N on them; from n = 1.15 adaptive misses on the bricks in reach too, 5-6 % over
+    // (README).
+    let mut s = Scenario::named("twin").unwrap();
+    s.run.plant = PlantKind::Axis;
+    s.run.seed = 7;
+    s.mortar.plant = trowel_sim::scenario::PlantMortarKind::HuntCrossley;
+    s.mortar.hunt_crossley_exponent = 1.0;
+    holds_at(&s, "Hunt-Crossley n = 1", 48, &[8.0, 9.0]);
 }

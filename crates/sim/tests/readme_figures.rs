@@ -107,7 +107,7 @@ fn the_mismatch_sweep_ends_as_the_readme_says() {
     assert!((0.755..0.765).contains(&f30.f_max_std_n), "{f30:?}");
     assert!((4.05..4.15).contains(&f0.mae_pct) && (6.95..7.05).contains(&f30.mae_pct));
     let (a0, a30) = (at(0.0, Method::Adaptive), at(0.3, Method::Adaptive));
-    assert!((0.25..0.26).contains(&a0.f_max_std_n), "{a0:?}");
+    assert!((0.255..0.265).contains(&a0.f_max_std_n), "{a0:?}");
     assert!((0.615..0.625).contains(&a30.f_max_std_n), "{a30:?}");
     assert!((0.95..1.05).contains(&a0.mae_pct) && (2.65..2.75).contains(&a30.mae_pct));
     // At every end the adaptive controller errs and spreads less than feedback.
