@@ -248,7 +248,7 @@ impl<T: Real> MortarEstimator<T> {
                 + self.theta[3] * past[2];
             // The gate widens with what the estimate does not know yet (φᵀ P φ) and gives way
             // to a residual that persists: one wild reading is dropped, a real change is not.
-            // P φ serves the gate and the update.
+            // P φ and the residual serve the gate and the update.
             let pphi = packed::p_phi(&self.p, &phi);
             let mut var = T::one();
             for i in 0..N {
@@ -266,14 +266,10 @@ impl<T: Real> MortarEstimator<T> {
                     s.inv_lambda,
                     &phi,
                     &pphi,
-                    f_c,
+                    r,
                 );
                 if !self.accept(s) {
-                    // Restarted from the prior, with c₀ set so that it predicts at `past` what
-                    // the estimate before the update did: the force does not jump.
-                    let prior = s.prior[0] * past[0] + s.prior[1] * past[1] + s.prior[2] * past[2];
-                    let c0 = predicted - prior;
-                    self.reset_to_prior(s, if c0.is_finite() { c0 } else { T::zero() });
+                    self.restart(s, predicted, &past);
                 }
                 self.last_update_dp = past[1];
                 self.updates = self.updates.saturating_add(1);
@@ -287,10 +283,22 @@ impl<T: Real> MortarEstimator<T> {
         }
     }
 
-    /// Keeps an update within the safeguards: a, b_e and b_m within bounds, the covariance no larger than the prior's on each axis (a congruence
-    /// D P D keeps it positive semidefinite), and nothing non-finite: an update that overflowed
-    /// (only hostile inputs make one) is reported by `false`, and the caller restarts the
-    /// estimate from the prior: no copy of the last estimate is kept on the stack.
+    /// Restarts from the prior after an overflowed update, with c₀ set so that it predicts at
+    /// `past` what the estimate before the update did (`predicted`): the force does not jump.
+    /// Out of line: only hostile inputs reach it, and it keeps the common tick's frame small.
+    #[cold]
+    #[inline(never)]
+    fn restart(&mut self, s: &EstimatorSettings<T>, predicted: T, past: &[T; R]) {
+        let prior = s.prior[0] * past[0] + s.prior[1] * past[1] + s.prior[2] * past[2];
+        let c0 = predicted - prior;
+        self.reset_to_prior(s, if c0.is_finite() { c0 } else { T::zero() });
+    }
+
+    /// Keeps an update within the safeguards: a, b_e and b_m within bounds, the covariance no
+    /// larger than the prior's on each axis (a congruence D P D keeps it positive
+    /// semidefinite), and nothing non-finite: an update that overflowed (only hostile inputs
+    /// make one) is reported by `false`, and the caller restarts the estimate from the prior:
+    /// no copy of the last estimate is kept on the stack.
     fn accept(&mut self, s: &EstimatorSettings<T>) -> bool {
         let (theta, p) = (&mut self.theta, &mut self.p);
         theta[1] = theta[1]

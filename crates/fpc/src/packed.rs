@@ -49,8 +49,9 @@ pub fn p_phi<T: Real>(p: &Packed<T>, phi: &[T; N]) -> [T; N] {
     out
 }
 
-/// One recursive-least-squares step with forgetting λ (and 1/λ) on sample (φ, y), given
-/// `pphi` = P φ: θ ← θ + P φ (y − φᵀθ) / (λ + φᵀ P φ), P ← (P − P φ φᵀ P / (λ + φᵀ P φ)) / λ.
+/// One recursive-least-squares step with forgetting λ (and 1/λ) on a sample φ with residual
+/// r = y − φᵀθ, given `pphi` = P φ: θ ← θ + P φ r / (λ + φᵀ P φ),
+/// P ← (P − P φ φᵀ P / (λ + φᵀ P φ)) / λ.
 #[inline]
 pub fn rls_update<T: Real>(
     theta: &mut [T; N],
@@ -59,9 +60,9 @@ pub fn rls_update<T: Real>(
     inv_lambda: T,
     phi: &[T; N],
     pphi: &[T; N],
-    y: T,
+    residual: T,
 ) {
-    let (inv_denom, _) = trowel_mortar::identify::rls_theta_update(theta, lambda, phi, pphi, y);
+    let inv_denom = trowel_mortar::identify::rls_theta_update(theta, lambda, phi, pphi, residual);
     for i in 0..N {
         let scaled = pphi[i] * inv_denom;
         for j in i..N {
@@ -103,6 +104,7 @@ mod tests {
             let direct: f64 = (0..N).map(|j| full0[i][j] * phi[j]).sum();
             assert!((pphi[i] - direct).abs() < 1e-12);
         }
+        let residual = y - (0..N).map(|k| phi[k] * theta0[k]).sum::<f64>();
         rls_update(
             &mut theta,
             &mut packed,
@@ -110,7 +112,7 @@ mod tests {
             1.0 / lambda,
             &phi,
             &pphi,
-            y,
+            residual,
         );
         // φᵀ P, a row.
         let phit_p: [f64; N] = core::array::from_fn(|j| (0..N).map(|k| phi[k] * full0[k][j]).sum());
@@ -125,7 +127,6 @@ mod tests {
                 assert!((lhs - full0[i][j]).abs() < 1e-12, "({i}, {j}): {lhs}");
             }
         }
-        let residual = y - (0..N).map(|k| phi[k] * theta0[k]).sum::<f64>();
         for i in 0..N {
             let gain: f64 = (0..N).map(|k| at(&packed, i, k) * phi[k]).sum();
             assert!(

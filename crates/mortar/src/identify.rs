@@ -247,29 +247,37 @@ pub fn p_phi<T: Real, const N: usize>(p: &[[T; N]; N], phi: &[T; N]) -> [T; N] {
     pphi
 }
 
-/// The estimate's half of an RLS step, θ ← θ + P φ (y − φᵀθ) / (λ + φᵀ P φ), given `pphi` =
-/// P φ: returns 1 / (λ + φᵀ P φ) and the residual y − φᵀθ for the covariance's half, so a
-/// covariance stored another way (a packed triangle) shares the same bits.
+/// The estimate's half of an RLS step, θ ← θ + P φ r / (λ + φᵀ P φ), given `pphi` = P φ and
+/// the residual r = y − φᵀθ (a caller with an outlier gate has it already): returns
+/// 1 / (λ + φᵀ P φ) for the covariance's half, so a covariance stored another way (a packed
+/// triangle) shares the same bits.
 #[inline]
 pub fn rls_theta_update<T: Real, const N: usize>(
     theta: &mut [T; N],
     lambda: T,
     phi: &[T; N],
     pphi: &[T; N],
-    y: T,
-) -> (T, T) {
+    residual: T,
+) -> T {
     let mut denom = lambda;
-    let mut pred = T::zero();
     for i in 0..N {
         denom = denom + phi[i] * pphi[i];
-        pred = pred + phi[i] * theta[i];
     }
     let inv_denom = T::one() / denom;
-    let residual = y - pred;
     for i in 0..N {
         theta[i] = theta[i] + pphi[i] * inv_denom * residual;
     }
-    (inv_denom, residual)
+    inv_denom
+}
+
+/// The residual y − φᵀθ, summed in the order [`rls_theta_update`]'s callers rely on.
+#[inline]
+pub fn rls_residual<T: Real, const N: usize>(theta: &[T; N], phi: &[T; N], y: T) -> T {
+    let mut pred = T::zero();
+    for i in 0..N {
+        pred = pred + phi[i] * theta[i];
+    }
+    y - pred
 }
 
 /// [`rls_step`] with λ, 1/λ and `pphi` = P φ ([`p_phi`]) given, so a hot loop pays neither
@@ -284,7 +292,8 @@ pub fn rls_update<T: Real, const N: usize>(
     pphi: &[T; N],
     y: T,
 ) -> T {
-    let (inv_denom, residual) = rls_theta_update(theta, lambda, phi, pphi, y);
+    let residual = rls_residual(theta, phi, y);
+    let inv_denom = rls_theta_update(theta, lambda, phi, pphi, residual);
     for i in 0..N {
         let scaled = pphi[i] * inv_denom;
         for j in 0..N {

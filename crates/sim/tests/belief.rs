@@ -27,11 +27,17 @@ fn cells(s: &Scenario, methods: &[Method], forces_n: &[f64]) -> Vec<CellStats> {
     .cells
 }
 
-/// The twin's load cell with a 4 ms delay and a 30 Hz filter, on seed 7 (not the README's).
-fn twin() -> Scenario {
+/// The twin on the axis plant, on seed 7 (not the README's).
+fn twin_seed_7() -> Scenario {
     let mut s = Scenario::named("twin").unwrap();
     s.run.plant = PlantKind::Axis;
     s.run.seed = 7;
+    s
+}
+
+/// [`twin_seed_7`] with its load cell's delay at 4 ms and its filter at 30 Hz.
+fn twin() -> Scenario {
+    let mut s = twin_seed_7();
     s.sensor.delay_ms = 4.0;
     s.sensor.filter_hz = 30.0;
     s
@@ -179,14 +185,12 @@ fn adaptive_meets_the_bounds_with_30_percent_mismatch_on_the_bricks_in_reach() {
 #[test]
 fn adaptive_meets_the_bounds_with_relaxation_drawn_per_brick() {
     // Relaxing mortar whose share ρ that never relaxes is drawn per brick, 0.4-0.9 (0.65 ±
-    // 38.5 %, uniform), and its τ, 1-3 s (2 s ± 50 %): the hold test finds one calibration brick's ρ, and the
-    // estimator fits the equilibrium and relaxing stiffnesses apart, so each brick's own ρ is
-    // learned. 72 bricks, so that at least 20 are in reach at 6 N (37 are). With one τ and ρ
+    // 38.5 %, uniform), and its τ, 1-3 s (2 s ± 50 %): the hold test finds one calibration
+    // brick's ρ, and the estimator fits the equilibrium and relaxing stiffnesses apart, so each
+    // brick's own ρ is learned. 72 bricks, so that at least 20 are in reach at 6 N (37 are). With one τ and ρ
     // for the batch, as before, the same bricks landed 1.6 % / 0.15 N off at 6 N and
     // 2.4 % / 0.16 N at 7 N.
-    let mut s = Scenario::named("twin").unwrap();
-    s.run.plant = PlantKind::Axis;
-    s.run.seed = 7;
+    let mut s = twin_seed_7();
     s.mortar.plant = trowel_sim::scenario::PlantMortarKind::Relaxing;
     s.mortar.relaxation_time_s = 2.0;
     s.mortar.relaxation_time_spread = 0.5;
@@ -203,9 +207,7 @@ fn adaptive_meets_the_bounds_on_a_hunt_crossley_plant_of_exponent_1() {
     // is held at 8 and 9 N (21 and 32 of the 48 bricks in reach). Feedback spreads 0.085 and
     // 0.144 N on them; from n = 1.15 adaptive misses on the bricks in reach too, 5-6 % over
     // (README).
-    let mut s = Scenario::named("twin").unwrap();
-    s.run.plant = PlantKind::Axis;
-    s.run.seed = 7;
+    let mut s = twin_seed_7();
     s.mortar.plant = trowel_sim::scenario::PlantMortarKind::HuntCrossley;
     s.mortar.hunt_crossley_exponent = 1.0;
     holds_at(&s, "Hunt-Crossley n = 1", 48, &[8.0, 9.0]);
