@@ -18,7 +18,7 @@ impl<T: Real> Butterworth2<T> {
     /// Cut-off `cutoff_hz` when stepped at `rate_hz`; needs 0 < cutoff < rate / 2 (checked by
     /// the caller's parameter validation).
     pub fn new(cutoff_hz: T, rate_hz: T) -> Self {
-        let k = (T::lit(core::f64::consts::PI) * cutoff_hz / rate_hz).tan();
+        let k = (T::lit(core::f64::consts::PI) * cutoff_hz / rate_hz).tan_first_quadrant();
         let sqrt2 = T::lit(core::f64::consts::SQRT_2);
         let norm = T::one() / (T::one() + sqrt2 * k + k * k);
         let b0 = k * k * norm;

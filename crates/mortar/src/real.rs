@@ -11,6 +11,32 @@ pub trait Real: Float + Debug + Display + Default + Send + Sync + 'static {
     fn lit(x: f64) -> Self;
     /// Widens to `f64` for reporting.
     fn to_f64_lossless(self) -> f64;
+    /// tan(x) for 0 ≤ x < π/2, the bilinear transform's pre-warp. `f64` takes libm's `tan`;
+    /// `f32` takes [`tan_first_quadrant_f32`], because libm's `tanf` computes in `f64`, which
+    /// an FPv4-SP core (Cortex-M4F) emulates in about 8 KiB of flash.
+    fn tan_first_quadrant(self) -> Self;
+}
+
+/// tan(x) for 0 ≤ x < π/2 in `f32` arithmetic alone, within a few ulp: x above π/4 is reflected
+/// (tan x = 1 / tan(π/2 − x), the subtraction exact by Sterbenz's lemma and π/2 carried in two
+/// parts), and sin and cos on [0, π/4] are their Taylor series to z⁹ and z¹⁰ (the next terms are below
+/// 2e-9).
+pub fn tan_first_quadrant_f32(x: f32) -> f32 {
+    const PIO2_HI: f32 = 1.570_796_4;
+    // π/2 − PIO2_HI, so that a cut-off just under Nyquist keeps its relative accuracy.
+    const PIO2_LO: f32 = -4.371_139e-8;
+    let reflect = x > core::f32::consts::FRAC_PI_4;
+    let z = if reflect { (PIO2_HI - x) + PIO2_LO } else { x };
+    let z2 = z * z;
+    // Horner in z²: sin z = z (1 − z²/3! + … + z⁸/9!), cos z = 1 − z²/2! + … − z¹⁰/10!.
+    let sin = z * (1.0 - z2 / 6.0 * (1.0 - z2 / 20.0 * (1.0 - z2 / 42.0 * (1.0 - z2 / 72.0))));
+    let cos = 1.0
+        - z2 / 2.0 * (1.0 - z2 / 12.0 * (1.0 - z2 / 30.0 * (1.0 - z2 / 56.0 * (1.0 - z2 / 90.0))));
+    if reflect {
+        cos / sin
+    } else {
+        sin / cos
+    }
 }
 
 impl Real for f32 {
@@ -22,6 +48,10 @@ impl Real for f32 {
     fn to_f64_lossless(self) -> f64 {
         self as f64
     }
+    #[inline]
+    fn tan_first_quadrant(self) -> Self {
+        tan_first_quadrant_f32(self)
+    }
 }
 
 impl Real for f64 {
@@ -32,5 +62,41 @@ impl Real for f64 {
     #[inline(always)]
     fn to_f64_lossless(self) -> f64 {
         self
+    }
+    #[inline]
+    fn tan_first_quadrant(self) -> Self {
+        self.tan()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_f32_tangent_is_within_a_few_ulp_of_the_f64_one() {
+        // Against libm's f64 tan of the same f32 argument, over the whole first quadrant and
+        // close to both of its ends (a cut-off near 0 and one just under Nyquist).
+        let mut worst: f64 = 0.0;
+        let mut check = |x: f32| {
+            let exact = (x as f64).tan();
+            let got = tan_first_quadrant_f32(x) as f64;
+            worst = worst.max(((got - exact) / exact).abs());
+        };
+        for k in 1..20_000 {
+            check(k as f32 * (core::f32::consts::FRAC_PI_2 / 20_000.0));
+        }
+        for k in 1..200 {
+            check(k as f32 * 1e-6);
+            check(core::f32::consts::FRAC_PI_2 - k as f32 * 1e-6);
+        }
+        // 4 ulp of f32 is 4.8e-7 relative: sin cut one term early (at z⁷) is 6e-7 off, and π/2
+        // in one part is 5 % off just under Nyquist.
+        assert!(
+            worst < 4.0 * f32::EPSILON as f64,
+            "worst relative error {worst:e}"
+        );
+        assert_eq!(tan_first_quadrant_f32(0.0), 0.0);
+        assert_eq!(0.3f64.tan_first_quadrant(), 0.3f64.tan());
     }
 }
