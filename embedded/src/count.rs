@@ -6,7 +6,7 @@
 //! and the same code runs with every count at zero.
 
 use core::hint::black_box;
-use trowel_fpc::{Measurement, Output, PressStrategy};
+use trowel_fpc::{Measurement, Output, PressStrategy, Stage};
 
 /// Counts the instructions a closure executes.
 pub trait Counter {
@@ -55,4 +55,22 @@ pub fn count_step<S: PressStrategy<f32>, C: Counter>(
         black_box(&out);
     });
     (step_once(strategy, state, m), n)
+}
+
+/// Counts one tick made on `state` itself and returns the stage it leaves the state in: for
+/// callers that throw the state away after the tick (the hostile draws, each on its own copy of
+/// a pool state), so no second copy of a large state sits on the stack. The counted window is
+/// [`count_step`]'s.
+#[inline(always)]
+pub fn count_step_in_place<S: PressStrategy<f32>, C: Counter>(
+    counter: &C,
+    strategy: &S,
+    state: &mut S::State,
+    m: &Measurement<f32>,
+) -> (Stage, u32) {
+    let n = counter.count(&mut || {
+        let out = strategy.step(state, black_box(m));
+        black_box(&out);
+    });
+    (state.as_ref().stage, n)
 }

@@ -8,7 +8,7 @@
 //! starts from a state met along a real press, so every stage is exercised.
 
 use crate::classes::Class;
-use crate::count::{count_step, Counter};
+use crate::count::{count_step_in_place, Counter};
 use trowel_fpc::{Measurement, PressStrategy, Stage};
 
 /// SplitMix64 (Steele, Lea, Flood 2014): 64 bits of state, full period, no division.
@@ -124,8 +124,8 @@ pub fn worst<S: PressStrategy<f32>, C: Counter>(
         let mut state = state(rng.below(n_states))?;
         let before = state.as_ref().stage;
         let m = measurement(&mut rng);
-        let (out, n) = count_step(counter, strategy, &mut state, &m);
-        if let Some(class) = Class::of(before, out.stage) {
+        let (after, n) = count_step_in_place(counter, strategy, &mut state, &m);
+        if let Some(class) = Class::of(before, after) {
             if let (Some(k), Some(mx)) = (
                 per_class.get_mut(class.index()),
                 max_per_class.get_mut(class.index()),
@@ -140,7 +140,7 @@ pub fn worst<S: PressStrategy<f32>, C: Counter>(
                 seed,
                 instructions: n,
                 before,
-                after: out.stage,
+                after,
                 input: m,
                 per_class,
                 max_per_class,
