@@ -235,6 +235,11 @@ typedef struct TrowelAdaptiveConfig {
   double settle;
   // How long a reading must stay past the activation or abort threshold, s (2 ms).
   double debounce;
+  // The prior stiffening q₀ from a loading test of the batch, N/m² (0: a straight stiffness,
+  // not estimated).
+  double stiffening;
+  // Relative standard deviation of q₀ (0.5).
+  double stiffening_spread;
 } TrowelAdaptiveConfig;
 
 // A press strategy with its parameters, opaque (caller-allocated; fill with one of the

@@ -85,6 +85,8 @@ pub(crate) fn adaptive_from_c(c: &TrowelAdaptiveConfig) -> AdaptiveConfig<f64> {
         sensor_rate_hz: c.sensor_rate_hz,
         settle: c.settle,
         debounce: c.debounce,
+        stiffening: c.stiffening,
+        stiffening_spread: c.stiffening_spread,
     }
 }
 
@@ -105,6 +107,8 @@ pub(crate) fn adaptive_to_c(c: &AdaptiveConfig<f64>) -> TrowelAdaptiveConfig {
         sensor_rate_hz: c.sensor_rate_hz,
         settle: c.settle,
         debounce: c.debounce,
+        stiffening: c.stiffening,
+        stiffening_spread: c.stiffening_spread,
     }
 }
 

@@ -258,4 +258,9 @@ pub struct TrowelAdaptiveConfig {
     pub settle: f64,
     /// How long a reading must stay past the activation or abort threshold, s (2 ms).
     pub debounce: f64,
+    /// The prior stiffening q₀ from a loading test of the batch, N/m² (0: a straight stiffness,
+    /// not estimated).
+    pub stiffening: f64,
+    /// Relative standard deviation of q₀ (0.5).
+    pub stiffening_spread: f64,
 }

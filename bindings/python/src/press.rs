@@ -132,8 +132,8 @@ pub struct PressController {
     force: f64,
 }
 
-/// The cell's calibration experiments (the mortar batch's hold test, 30 simulated seconds) on
-/// the scenario; the GIL is released while they run.
+/// The cell's calibration experiments (the mortar batch's hold test, 30 simulated seconds, and
+/// the loading test of the same press) on the scenario; the GIL is released while they run.
 #[pyfunction]
 #[pyo3(signature = (config=None, **scenario))]
 pub fn calibrate_cell<'py>(

@@ -170,6 +170,17 @@ def test_the_cells_calibration_runs_once_and_travels_with_the_controller():
         trowel.PressController("adaptive", 8.0, calibration={"relaxation": {"tau": "soon"}})
 
 
+def test_the_loading_test_finds_a_stiffening_mortar_and_the_controller_uses_it():
+    stiff = dict(plant="axis", plant_mortar="hunt_crossley", hunt_crossley_exponent=1.4)
+    cal = trowel.calibrate_cell(**stiff)
+    # F ∝ p^1.4 seen through the load cell alone, with the contact unknown to the fit.
+    assert abs(cal["loading"]["exponent"] - 1.4) < 0.03
+    assert abs(trowel.calibrate_cell(plant="axis")["loading"]["exponent"] - 1.0) < 0.03
+    given = trowel.simulate_press("adaptive", 8.0, calibration=cal, **stiff)["summary"]
+    blind = trowel.simulate_press("adaptive", 8.0, calibration={"relaxation": None}, **stiff)["summary"]
+    assert blind["f_max_n"] != given["f_max_n"]
+
+
 def test_a_flat_scenario_file_still_reads_with_a_deprecation_warning(tmp_path):
     flat = tmp_path / "flat.toml"
     flat.write_text("plant = 'axis'\nsensor_rate_hz = 100.0\n")

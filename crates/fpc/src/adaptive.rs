@@ -69,6 +69,12 @@ pub struct AdaptiveConfig<T> {
     pub sensor_rate_hz: T,
     /// Time after activation before samples are learned from, s (default 20 ms).
     pub settle: T,
+    /// The prior stiffening q₀, N/m²: the equilibrium stiffness grows as b_e + 2 q Δp. From a
+    /// loading test of the mortar batch (default 0: the identified law's straight stiffness,
+    /// and q is not estimated).
+    pub stiffening: T,
+    /// Relative standard deviation of the prior q₀ (default 0.5); q stays in [0, q₀ · bound].
+    pub stiffening_spread: T,
     /// How long a reading must stay past the activation or abort threshold, s (default 2 ms).
     pub debounce: T,
 }
@@ -91,6 +97,8 @@ impl<T: Real> AdaptiveConfig<T> {
             sensor_filter_hz: T::zero(),
             sensor_rate_hz: T::one() / dt,
             settle: T::lit(0.02),
+            stiffening: T::zero(),
+            stiffening_spread: T::lit(0.5),
             debounce: T::lit(2e-3),
         }
     }
@@ -186,6 +194,12 @@ impl<T: Real> Adaptive<T> {
             cfg.min_excitation >= zero,
         )?;
         field("settle", cfg.settle, cfg.settle >= zero)?;
+        let q0 = field("stiffening", cfg.stiffening, cfg.stiffening >= zero)?;
+        let stiffening_spread = field(
+            "stiffening_spread",
+            cfg.stiffening_spread,
+            cfg.stiffening_spread >= zero,
+        )?;
         field("debounce", cfg.debounce, cfg.debounce >= zero)?;
         let rate = field(
             "sensor_rate_hz",
@@ -232,7 +246,8 @@ impl<T: Real> Adaptive<T> {
                 inv_lambda,
                 bound: cfg.bound,
                 inv_bound: T::one() / cfg.bound,
-                prior: [a0, b_e, b_m],
+                q_max: q0 * cfg.bound,
+                prior: [a0, b_e, b_m, q0],
                 p0: [
                     sigma_c0 * sigma_c0,
                     (spread * a0) * (spread * a0),
@@ -245,6 +260,7 @@ impl<T: Real> Adaptive<T> {
                     } else {
                         T::zero()
                     },
+                    (stiffening_spread * q0) * (stiffening_spread * q0),
                 ],
                 gate: cfg.outlier_gate,
                 noise_var,
@@ -282,14 +298,15 @@ impl<T: Real> Adaptive<T> {
     /// prior law with the batch's relaxation (Eq. 10 with this strategy's prediction).
     fn reach(&self, state: &PressState<T>, m: &Measurement<T>) -> Option<Unreachable<T>> {
         let (limits, travel) = from_activation(&self.params, state, m);
-        let [a, b_e, b_m] = self.estimator.prior;
+        let [a, b_e, b_m, q] = self.estimator.prior;
         let law = SolidLaw {
             a,
             b_e,
             b_m,
+            q,
             relax_rate: self.estimator.relax_rate,
         };
-        let start = (m.f_c, T::zero());
+        let start = (m.f_c, T::zero(), T::zero());
         let peak = |profile: &TrapezoidProfile<T>| {
             let mut f = start;
             let mut top = law.total(&f);
@@ -397,6 +414,7 @@ impl<T: Real> PressStrategy<T> for Adaptive<T> {
             a,
             b_e,
             b_m,
+            q: s.estimator.stiffening(),
             relax_rate: self.estimator.relax_rate,
         };
         let wish = regulate(
@@ -443,6 +461,59 @@ mod tests {
             e.tick(s, dx, dt, f);
         }
         (e, f)
+    }
+
+    /// A strategy without relaxation whose loading test found the stiffening `q0`.
+    fn stiffening(q0: f64) -> Adaptive<f64> {
+        let params = PressParams::new(PressConfig::paper()).unwrap();
+        let cfg = AdaptiveConfig {
+            stiffening: q0,
+            ..AdaptiveConfig::for_period(params.config().dt)
+        };
+        Adaptive::new(params, Identified::paper(), cfg).unwrap()
+    }
+
+    /// 1 mm/s for 1.5 mm from activation at 0.6 N on a mortar that stiffens by `q` (N/m²):
+    /// F = 0.6 + (b + a v) Δp + q Δp².
+    fn stiff_ramp(ad: &Adaptive<f64>, q: f64) -> MortarEstimator<f64> {
+        let s = &ad.estimator;
+        let mut e = MortarEstimator::start(s, 0.6, s.noise_var);
+        for k in 1..=1500 {
+            let dp = k as f64 * 1e-6;
+            let f = 0.6 + (ad.prior.b() + ad.prior.a() * 1e-3) * dp + q * dp * dp;
+            e.tick(s, 1e-6, 1e-3, f);
+        }
+        e
+    }
+
+    #[test]
+    fn a_press_learns_the_stiffening_from_its_loading_test_prior() {
+        // The truth stiffens by 1.2e6 N/m² (the stiffness doubles over 1.5 mm); the loading test
+        // said half that. The press's own readings move the estimate more than halfway to the
+        // truth, and the force now follows the readings.
+        let q = 1.2e6;
+        let ad = stiffening(0.5 * q);
+        let e = stiff_ramp(&ad, q);
+        assert!(
+            (e.stiffening() - q).abs() < 0.25 * q,
+            "q {} against {q}",
+            e.stiffening()
+        );
+        let dp: f64 = 1.5e-3;
+        let truth = 0.6 + (ad.prior.b() + ad.prior.a() * 1e-3) * dp + q * dp * dp;
+        assert!(
+            (e.force() - truth).abs() < 0.05,
+            "{} against {truth}",
+            e.force()
+        );
+    }
+
+    #[test]
+    fn without_a_stiffening_batch_the_stiffening_stays_exactly_zero() {
+        // A straight loading curve gives q₀ = 0: however the readings bend, q is not estimated.
+        let ad = stiffening(0.0);
+        let e = stiff_ramp(&ad, 1.2e6);
+        assert_eq!(e.stiffening(), 0.0);
     }
 
     #[test]

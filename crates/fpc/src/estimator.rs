@@ -5,15 +5,22 @@
 //! form of the law,
 //!
 //! ```text
-//! F(t) = c₀ + a Ψ₁(t) + b_e Δp + b_m Ψ₂(t),
+//! F(t) = c₀ + a Ψ₁(t) + b_e Δp + b_m Ψ₂(t) + q Δp²,
 //! dΨ₁ = v dp − Ψ₁ / τ dt,      dΨ₂ = dp − Ψ₂ / τ dt,
 //! ```
 //!
 //! by recursive least squares with forgetting, from the identified model as its prior
 //! (b_e = ρ b, b_m = (1 − ρ) b). The equilibrium and relaxing stiffnesses are fitted apart, so
 //! a brick whose mortar keeps more or less of its stiffness than the hold test's batch (its own
-//! ρ) is learned, not only its a and b. Without relaxation (τ = ∞, ρ = 1, b_m = 0 and never
-//! updated) this is the rate form of Eq. (30): F = c₀ + a ∫ v dp + b Δp. The force is
+//! ρ) is learned, not only its a and b. The stiffening q is not in the identified law: it is
+//! how fast the equilibrium stiffness grows with penetration (b_e + 2 q Δp), zero for the
+//! paper's mortar and positive for a law that stiffens as a Hunt-Crossley pⁿ with n > 1 does.
+//! Its prior q₀ comes from the batch's loading test. A straight loading curve gives q₀ = 0, and
+//! then q is neither estimated nor predicted with. A stiffening one lets the prediction of the
+//! remaining rise know from activation on that the mortar is stiffer at the end of the press
+//! than at its start, which a straight stiffness fitted to the press so far cannot. Without
+//! relaxation and stiffening (τ = ∞, ρ = 1, b_m = q = 0) this is the rate form of Eq. (30):
+//! F = c₀ + a ∫ v dp + b Δp. The force is
 //! never differentiated: the regressors are integrals of the measured motion. A reading left
 //! the load cell's filter and bus a while ago, so it is regressed on the regressors passed
 //! through the same filter and delayed by the same time; the fitted law at the current
@@ -31,9 +38,12 @@ use crate::Real;
 /// control ticks.
 pub const DELAY_TICKS_MAX: usize = 15;
 const RING: usize = DELAY_TICKS_MAX + 1;
-/// Parameters: c₀, a, b_e, b_m.
+/// Parameters: c₀, a, b_e, b_m, q.
 const N: usize = packed::N;
-/// Regressors passed through the filter and the delay line: Ψ₁, Δp, Ψ₂.
+/// Regressors passed through the filter and the delay line: Ψ₁, Δp, Ψ₂. The stiffening's
+/// regressor is the square of the aligned Δp: the filtered square and the square of the filtered
+/// value differ by (v τ_f)², about 10⁻³ of Δp² for a 5 ms group delay at 5 mm/s, and squaring
+/// keeps the delay line and the filter states one regressor shorter.
 const R: usize = 3;
 /// Consecutive outliers after which a residual counts as a change of the mortar, not a spike.
 const OUTLIER_STREAK: u8 = 3;
@@ -47,12 +57,14 @@ pub(crate) struct EstimatorSettings<T> {
     /// a stays in [prior / bound, prior · bound], b_e in [prior / bound, prior b · bound] and
     /// b_m in [0, prior b · bound], where prior b = b_e + b_m.
     pub bound: T,
+    /// q stays in [0, q_max], N/m².
+    pub q_max: T,
     /// 1 / bound, so the lower bounds take no division per update.
     pub inv_bound: T,
-    /// The prior a, b_e = ρ b and b_m = (1 − ρ) b.
-    pub prior: [T; 3],
-    /// The prior variances of c₀ (N²), a ((N·s/m²)²), b_e and b_m ((N/m)²), before scaling by
-    /// the noise.
+    /// The prior a, b_e = ρ b, b_m = (1 − ρ) b and q₀.
+    pub prior: [T; 4],
+    /// The prior variances of c₀ (N²), a ((N·s/m²)²), b_e and b_m ((N/m)²) and q ((N/m²)²),
+    /// before scaling by the noise.
     pub p0: [T; N],
     /// Residuals beyond this many standard deviations of the prediction are outliers.
     pub gate: T,
@@ -83,7 +95,7 @@ pub(crate) struct EstimatorSettings<T> {
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct MortarEstimator<T> {
-    /// [c₀ (N), a (N·s/m²), b_e (N/m), b_m (N/m)].
+    /// [c₀ (N), a (N·s/m²), b_e (N/m), b_m (N/m), q (N/m²)].
     theta: [T; N],
     /// P, symmetric, as its upper triangle.
     p: Packed<T>,
@@ -148,7 +160,7 @@ impl<T: Real> MortarEstimator<T> {
     /// reading's noise variance (the covariance is σ² P), so the prior and the samples weigh
     /// what they are worth.
     fn reset_to_prior(&mut self, s: &EstimatorSettings<T>, c0: T) {
-        self.theta = [c0, s.prior[0], s.prior[1], s.prior[2]];
+        self.theta = [c0, s.prior[0], s.prior[1], s.prior[2], s.prior[3]];
         let inv_noise = T::one() / self.noise_var;
         // In place: a restart mid-press runs on the hostile path, where the stack peaks.
         self.p = [T::zero(); packed::LEN];
@@ -163,16 +175,22 @@ impl<T: Real> MortarEstimator<T> {
         (self.theta[1], self.theta[2], self.theta[3])
     }
 
-    /// The estimated force now, N, and its parts: (equilibrium, relaxing).
-    pub fn parts(&self) -> (T, T) {
-        let [c0, a, b_e, b_m] = self.theta;
+    /// The estimated stiffening q, N/m²: the equilibrium stiffness at Δp is b_e + 2 q Δp.
+    pub fn stiffening(&self) -> T {
+        self.theta[4]
+    }
+
+    /// The estimated force now, N, in parts: (equilibrium, relaxing, and the Δp since
+    /// activation, m, that the stiffening's prediction goes on from).
+    pub fn parts(&self) -> (T, T, T) {
+        let [c0, a, b_e, b_m, q] = self.theta;
         let [psi1, psi2, dp] = self.psi;
-        (c0 + b_e * dp, a * psi1 + b_m * psi2)
+        (c0 + (b_e + q * dp) * dp, a * psi1 + b_m * psi2, dp)
     }
 
     /// The estimated force now, N: the fitted law at the current regressors.
     pub fn force(&self) -> T {
-        let (eq, m) = self.parts();
+        let (eq, m, _) = self.parts();
         eq + m
     }
 
@@ -182,6 +200,7 @@ impl<T: Real> MortarEstimator<T> {
             + self.theta[1] * self.peak_at[0]
             + self.theta[2] * self.peak_at[1]
             + self.theta[3] * self.peak_at[2]
+            + self.theta[4] * self.peak_at[1] * self.peak_at[1]
     }
 
     /// The reading's noise variance this press assumes, N².
@@ -241,11 +260,12 @@ impl<T: Real> MortarEstimator<T> {
         }
         let moved = (past[1] - self.last_update_dp).abs() >= s.min_excitation;
         if fresh && moved && self.age >= s.settle {
-            let phi = [T::one(), past[0], past[1], past[2]];
+            let phi = [T::one(), past[0], past[1], past[2], past[1] * past[1]];
             let predicted = self.theta[0]
-                + self.theta[1] * past[0]
-                + self.theta[2] * past[1]
-                + self.theta[3] * past[2];
+                + self.theta[1] * phi[1]
+                + self.theta[2] * phi[2]
+                + self.theta[3] * phi[3]
+                + self.theta[4] * phi[4];
             // The gate widens with what the estimate does not know yet (φᵀ P φ) and gives way
             // to a residual that persists: one wild reading is dropped, a real change is not.
             // P φ and the residual serve the gate and the update.
@@ -269,7 +289,7 @@ impl<T: Real> MortarEstimator<T> {
                     r,
                 );
                 if !self.accept(s) {
-                    self.restart(s, predicted, &past);
+                    self.restart(s, predicted, &phi);
                 }
                 self.last_update_dp = past[1];
                 self.updates = self.updates.saturating_add(1);
@@ -284,32 +304,32 @@ impl<T: Real> MortarEstimator<T> {
     }
 
     /// Restarts from the prior after an overflowed update, with c₀ set so that it predicts at
-    /// `past` what the estimate before the update did (`predicted`): the force does not jump.
+    /// `phi` what the estimate before the update did (`predicted`): the force does not jump.
     /// Out of line: only hostile inputs reach it, and it keeps the common tick's frame small.
     #[cold]
     #[inline(never)]
-    fn restart(&mut self, s: &EstimatorSettings<T>, predicted: T, past: &[T; R]) {
-        let prior = s.prior[0] * past[0] + s.prior[1] * past[1] + s.prior[2] * past[2];
+    fn restart(&mut self, s: &EstimatorSettings<T>, predicted: T, phi: &[T; N]) {
+        let prior =
+            s.prior[0] * phi[1] + s.prior[1] * phi[2] + s.prior[2] * phi[3] + s.prior[3] * phi[4];
         let c0 = predicted - prior;
         self.reset_to_prior(s, if c0.is_finite() { c0 } else { T::zero() });
     }
 
-    /// Keeps an update within the safeguards: a, b_e and b_m within bounds, the covariance no
+    /// Keeps an update within the safeguards: a, b_e, b_m and q within bounds, the covariance no
     /// larger than the prior's on each axis (a congruence D P D keeps it positive
     /// semidefinite), and nothing non-finite: an update that overflowed (only hostile inputs
     /// make one) is reported by `false`, and the caller restarts the estimate from the prior:
     /// no copy of the last estimate is kept on the stack.
     fn accept(&mut self, s: &EstimatorSettings<T>) -> bool {
         let (theta, p) = (&mut self.theta, &mut self.p);
-        theta[1] = theta[1]
-            .max(s.prior[0] * s.inv_bound)
-            .min(s.prior[0] * s.bound);
+        theta[1] = clamp(theta[1], s.prior[0] * s.inv_bound, s.prior[0] * s.bound);
         // Each share of b may grow to the whole prior b times the bound, so a brick that keeps
         // more or relaxes more of its stiffness than the hold test's calibration brick is
         // learned; the relaxing share may fall to 0, the equilibrium one to its prior / bound.
         let b_max = (s.prior[1] + s.prior[2]) * s.bound;
-        theta[2] = theta[2].max(s.prior[1] * s.inv_bound).min(b_max);
-        theta[3] = theta[3].max(T::zero()).min(b_max);
+        theta[2] = clamp(theta[2], s.prior[1] * s.inv_bound, b_max);
+        theta[3] = clamp(theta[3], T::zero(), b_max);
+        theta[4] = clamp(theta[4], T::zero(), s.q_max);
         // P is in units of the noise variance: its prior diagonal is p0 / σ². Compared as
         // σ² P_ii > p0, so the common update divides nothing.
         let mut scale = [T::one(); N];
@@ -326,5 +346,19 @@ impl<T: Real> MortarEstimator<T> {
             packed::scale(p, &scale);
         }
         theta.iter().all(|x| x.is_finite()) && p.iter().all(|x| x.is_finite())
+    }
+}
+
+/// `x` held to [`low`, `high`] by compares and selects: on the Cortex-M4F `fmaxf` and `fminf` are
+/// library calls of about 25 instructions each, and the update clamps five parameters. A NaN
+/// passes through, and [`MortarEstimator::accept`]'s finiteness test then restarts the estimate.
+#[inline]
+fn clamp<T: Real>(x: T, low: T, high: T) -> T {
+    if x < low {
+        low
+    } else if x > high {
+        high
+    } else {
+        x
     }
 }

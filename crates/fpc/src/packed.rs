@@ -1,21 +1,27 @@
-//! The adaptive estimator's 4×4 covariance stored as its upper triangle (10 numbers, not 16),
+//! The adaptive estimator's 5×5 covariance stored as its upper triangle (15 numbers, not 25),
 //! with the recursive-least-squares step on that storage: P stays exactly symmetric, the
-//! controller's state is 24 B smaller in f32 (it is copied whole by the Cortex-M4F harness),
-//! and the rank-one update touches 10 entries instead of 16. The arithmetic per entry is
+//! controller's state is 40 B smaller in f32 (it is copied whole by the Cortex-M4F harness),
+//! and the rank-one update touches 15 entries instead of 25. The arithmetic per entry is
 //! `trowel_mortar::identify::rls_update`'s.
 
 use crate::Real;
 
 /// Rows and columns.
-pub const N: usize = 4;
+pub const N: usize = 5;
 /// Stored entries: N (N + 1) / 2.
 pub const LEN: usize = N * (N + 1) / 2;
 
 /// Where entry (i, j) lives, for either order of i and j.
-const AT: [[usize; N]; N] = [[0, 1, 2, 3], [1, 4, 5, 6], [2, 5, 7, 8], [3, 6, 8, 9]];
+const AT: [[usize; N]; N] = [
+    [0, 1, 2, 3, 4],
+    [1, 5, 6, 7, 8],
+    [2, 6, 9, 10, 11],
+    [3, 7, 10, 12, 13],
+    [4, 8, 11, 13, 14],
+];
 
 /// Where the diagonal entries live.
-pub const DIAGONAL: [usize; N] = [0, 4, 7, 9];
+pub const DIAGONAL: [usize; N] = [0, 5, 9, 12, 14];
 
 /// A symmetric N×N matrix as its upper triangle, row by row.
 pub type Packed<T> = [T; LEN];
@@ -83,10 +89,11 @@ mod tests {
         // P' (λ I + φ φᵀ P) = P (Sherman-Morrison on P'⁻¹ = λ P⁻¹ + φ φᵀ), and the gain P' φ
         // (θ' = θ + P' φ (y − φᵀθ)), both by plain matrix products.
         let full0 = [
-            [4.0, 0.5, -0.3, 0.1],
-            [0.5, 2.0, 0.2, -0.4],
-            [-0.3, 0.2, 3.0, 0.6],
-            [0.1, -0.4, 0.6, 1.5],
+            [4.0, 0.5, -0.3, 0.1, 0.2],
+            [0.5, 2.0, 0.2, -0.4, -0.1],
+            [-0.3, 0.2, 3.0, 0.6, 0.3],
+            [0.1, -0.4, 0.6, 1.5, -0.2],
+            [0.2, -0.1, 0.3, -0.2, 2.5],
         ];
         let mut packed = [0.0f64; LEN];
         for i in 0..N {
@@ -94,9 +101,9 @@ mod tests {
                 packed[AT[i][j]] = full0[i][j];
             }
         }
-        let phi = [1.0, 0.7, -1.2, 0.4];
+        let phi = [1.0, 0.7, -1.2, 0.4, 0.9];
         let (lambda, y) = (0.99, 2.5);
-        let theta0 = [0.1, -0.2, 0.3, 0.05];
+        let theta0 = [0.1, -0.2, 0.3, 0.05, -0.15];
         let mut theta = theta0;
         let before = packed;
         let pphi = p_phi(&packed, &phi);
@@ -138,8 +145,9 @@ mod tests {
             assert_eq!(AT[i][i], k);
         }
         let mut p = before;
-        scale(&mut p, &[2.0, 1.0, 1.0, 0.5]);
+        scale(&mut p, &[2.0, 1.0, 1.0, 0.5, 3.0]);
         assert_eq!(at(&p, 0, 3), at(&before, 0, 3) * 2.0 * 0.5);
         assert_eq!(at(&p, 1, 2), at(&before, 1, 2));
+        assert_eq!(at(&p, 4, 4), at(&before, 4, 4) * 9.0);
     }
 }

@@ -35,8 +35,9 @@ impl<T: Real, M: MortarModel<T>> Predict<T> for Increments<'_, M> {
 }
 
 /// The identified law as a standard linear solid (the estimator's, `estimator.rs`): an
-/// equilibrium part ρ b Δp that stays, and a relaxing part driven by ((1 − ρ) b + a v) v that
-/// decays at rate 1/τ. The force is carried as (equilibrium, relaxing).
+/// equilibrium part (ρ b + q Δp) Δp that stays, and a relaxing part driven by
+/// ((1 − ρ) b + a v) v that decays at rate 1/τ. The force is carried as (equilibrium,
+/// relaxing, Δp since activation).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct SolidLaw<T> {
     /// a, N·s/m².
@@ -45,26 +46,31 @@ pub(crate) struct SolidLaw<T> {
     pub b_e: T,
     /// The relaxing stiffness (1 − ρ) b, N/m.
     pub b_m: T,
+    /// The stiffening q, N/m²: the equilibrium stiffness at Δp is b_e + 2 q Δp.
+    pub q: T,
     /// 1/τ, 1/s (0: no relaxation).
     pub relax_rate: T,
 }
 
 impl<T: Real> Predict<T> for SolidLaw<T> {
-    type Force = (T, T);
+    type Force = (T, T, T);
     #[inline]
-    fn total(&self, f: &(T, T)) -> T {
+    fn total(&self, f: &(T, T, T)) -> T {
         f.0 + f.1
     }
     #[inline]
-    fn advance(&self, phase: &Phase<T>, (eq, relaxing): (T, T)) -> (T, T) {
+    fn advance(&self, phase: &Phase<T>, (eq, relaxing, dp): (T, T, T)) -> (T, T, T) {
         let maxwell = RelaxingLaw {
             a: self.a,
             b: self.b_m,
             lambda: self.relax_rate,
         };
+        // q ((Δp + d)² − Δp²) = q (2 Δp + d) d.
+        let d = phase.distance();
         (
-            eq + self.b_e * phase.distance(),
+            eq + (self.b_e + self.q * (dp + dp + d)) * d,
             maxwell.end_force(phase, relaxing),
+            dp + d,
         )
     }
 }
@@ -173,6 +179,38 @@ mod tests {
             f += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
         }
         f
+    }
+
+    #[test]
+    fn the_stiffening_adds_q_times_the_difference_of_the_squares_over_any_phases() {
+        // Without relaxation the equilibrium part over phases from Δp₀ to Δp₁ is
+        // b_e (Δp₁ − Δp₀) + q (Δp₁² − Δp₀²), however the travel is split into phases.
+        let law = SolidLaw::<f64> {
+            a: 0.0,
+            b_e: 3.25e3,
+            b_m: 0.0,
+            q: 8e5,
+            relax_rate: 0.0,
+        };
+        let cruise = Phase {
+            p0: 0.0,
+            v0: 3e-3,
+            accel: 0.0,
+            duration: 0.2,
+        };
+        let brake = Phase {
+            p0: 0.0,
+            v0: 3e-3,
+            accel: -0.02,
+            duration: 0.15,
+        };
+        let dp0: f64 = 4e-4;
+        let (eq, relaxing, dp1) = law.advance(&brake, law.advance(&cruise, (1.0, 0.0, dp0)));
+        let d = cruise.distance() + brake.distance();
+        assert!((dp1 - (dp0 + d)).abs() < 1e-15);
+        let closed = 1.0 + law.b_e * d + law.q * ((dp0 + d).powi(2) - dp0 * dp0);
+        assert!((eq - closed).abs() < 1e-12, "{eq} against {closed}");
+        assert_eq!(relaxing, 0.0);
     }
 
     #[test]

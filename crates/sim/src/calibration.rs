@@ -4,6 +4,7 @@
 
 use crate::config::SimConfig;
 use crate::hold_test::{hold_test, Relaxation};
+use crate::loading_test::{loading_test, Loading};
 use crate::SimError;
 use serde::{Deserialize, Serialize};
 use trowel_fpc::Method;
@@ -15,6 +16,10 @@ pub struct Calibration {
     /// The mortar batch's relaxation from the hold test ([`crate::hold_test`]); `None` when
     /// the test was not run or found no measurable relaxation.
     pub relaxation: Option<Relaxation>,
+    /// The batch's loading curve from the same press ([`crate::loading_test`]); `None` when
+    /// the test was not run or had too few readings to fit.
+    #[serde(default)]
+    pub loading: Option<Loading>,
 }
 
 impl Calibration {
@@ -23,11 +28,12 @@ impl Calibration {
         Self::default()
     }
 
-    /// Runs every calibration experiment of `cfg`'s cell: the hold test of its mortar batch
-    /// on its load cell (30 simulated seconds).
+    /// Runs every calibration experiment of `cfg`'s cell on its load cell: the hold test of its
+    /// mortar batch (30 simulated seconds) and the loading test of the same press.
     pub fn run(cfg: &SimConfig) -> Result<Self, SimError> {
         Ok(Self {
             relaxation: hold_test(cfg)?,
+            loading: loading_test(cfg)?,
         })
     }
 

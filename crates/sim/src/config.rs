@@ -375,6 +375,8 @@ pub enum BrickStream {
     Calibration = 3,
     /// Gripping and basket placement errors (wall building).
     Placement = 4,
+    /// Load-cell noise during the loading test of the calibration brick.
+    Loading = 5,
 }
 
 impl BrickSpec {

@@ -32,17 +32,46 @@ pub struct Relaxation {
 /// The calibration brick's index: its own stream, apart from every campaign's bricks.
 pub const CALIBRATION_BRICK: u64 = u64::MAX;
 
+/// The press of the calibration brick ([`CALIBRATION_BRICK`]) that the hold and loading tests
+/// make: its drawn brick, its contact behind the gripper, and the nominal travel past first
+/// contact at the baseline speed.
+pub(crate) struct CalibrationPress {
+    pub brick: crate::config::BrickSpec,
+    pub contact: Contact,
+    /// m.
+    pub travel: f64,
+    /// The baseline speed, m/s.
+    pub v: f64,
+    /// The control period, s.
+    pub dt: f64,
+}
+
+impl CalibrationPress {
+    pub fn new(cfg: &SimConfig) -> Result<Self, SimError> {
+        let brick = cfg.brick(CALIBRATION_BRICK)?;
+        let law: PlantMortar = brick.mortar;
+        Ok(Self {
+            contact: Contact::new(law.plant()?, cfg.gripper.stiffness),
+            brick,
+            travel: cfg.mortar.nominal_thickness - cfg.mortar.gap,
+            v: cfg.constant_speed,
+            dt: cfg.dt(),
+        })
+    }
+}
+
 /// Runs the hold test on `cfg`'s calibration brick ([`CALIBRATION_BRICK`]: the scenario's law,
 /// thickness and mismatch drawn for it) in its gripper, read by its load cell; `None` when the
 /// force does not measurably relax. Its τ and ρ may be off, as a real hold test's are: one
 /// brick's mortar, the cell's errors, and ρ read against the identified b.
 pub fn hold_test(cfg: &SimConfig) -> Result<Option<Relaxation>, SimError> {
-    let brick = cfg.brick(CALIBRATION_BRICK)?;
-    let travel = cfg.mortar.nominal_thickness - cfg.mortar.gap;
-    let law: PlantMortar = brick.mortar;
-    let mut contact = Contact::new(law.plant()?, cfg.gripper.stiffness);
-    let dt = cfg.dt();
-    let v = cfg.constant_speed;
+    let CalibrationPress {
+        brick,
+        mut contact,
+        travel,
+        v,
+        dt,
+    } = CalibrationPress::new(cfg)?;
     let press_ticks = (travel / v / dt).round() as usize;
     // The force when the press stops, before it relaxes: a sanity check of the test.
     let mut f0 = 0.0;

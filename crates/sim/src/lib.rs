@@ -21,6 +21,7 @@ pub mod envelope_plot;
 mod error;
 pub mod fault;
 pub mod hold_test;
+pub mod loading_test;
 #[cfg(feature = "mcap")]
 pub mod log;
 pub mod paper;

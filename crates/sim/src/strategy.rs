@@ -51,19 +51,29 @@ pub fn build_strategy(
         Method::Adaptive => Strategy::Adaptive(Adaptive::new(
             params,
             model,
-            adaptive_config(cfg, calibration),
+            adaptive_config(cfg, calibration, f_d),
         )?),
     })
 }
 
-/// What the adaptive strategy is told: the load cell's rate, filter and delay (the integrator
-/// knows its sensor chain) and its noise; the mortar batch's relaxation from the hold test of
-/// `calibration`; activation and abort debounced over one and a half samples, so a single wild
-/// sample neither activates nor aborts.
-pub fn adaptive_config(cfg: &SimConfig, calibration: &Calibration) -> AdaptiveConfig<f64> {
+/// What the adaptive strategy aiming at `f_d` (N) is told: the load cell's rate, filter and
+/// delay (the integrator knows its sensor chain) and its noise; the mortar batch's relaxation
+/// from the hold test of `calibration` and its stiffening from the loading test; activation and
+/// abort debounced over one and a half samples, so a single wild sample neither activates nor
+/// aborts.
+pub fn adaptive_config(
+    cfg: &SimConfig,
+    calibration: &Calibration,
+    f_d: f64,
+) -> AdaptiveConfig<f64> {
     let sensor = cfg.belief();
     let relaxation = calibration.relaxation;
+    let model = cfg.mortar().model;
+    let stiffening = calibration.loading.map_or(0.0, |l| {
+        l.stiffening(model.a(), model.b(), cfg.press().f_activation, f_d)
+    });
     AdaptiveConfig {
+        stiffening,
         noise: sensor.noise.max(0.01),
         sensor_delay: sensor.delay,
         sensor_filter_hz: sensor.filter_hz.unwrap_or(0.0),

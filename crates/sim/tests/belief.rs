@@ -5,26 +5,16 @@
 
 use std::ops::ControlFlow;
 use trowel_sim::anti_alias::FilterKind;
-use trowel_sim::{run_campaign, CampaignSpec, CellStats, Method, PlantKind, Scenario};
+use trowel_sim::{
+    run_campaign, CampaignResult, CampaignSpec, CellStats, Method, PlantKind, Scenario,
+};
 
 fn quiet(_: usize, _: usize) -> ControlFlow<()> {
     ControlFlow::Continue(())
 }
 
 fn cells(s: &Scenario, methods: &[Method], forces_n: &[f64]) -> Vec<CellStats> {
-    let spec = CampaignSpec {
-        methods: methods.to_vec(),
-        forces_n: forces_n.to_vec(),
-        runs: 24,
-    };
-    run_campaign(
-        &s.to_si().unwrap(),
-        &spec,
-        &trowel_sim::RunOptions::ORACLE,
-        &quiet,
-    )
-    .unwrap()
-    .cells
+    campaign(s, methods, forces_n, 24).cells
 }
 
 /// The twin on the axis plant, on seed 7 (not the README's).
@@ -75,6 +65,36 @@ fn unnamed_beliefs_are_the_truth_and_a_named_one_reaches_only_the_controller() {
     assert!(e.contains("controller.sensor_filter_hz"), "{e}");
 }
 
+/// `runs` bricks of `s` pressed by `methods` at `forces_n`, with the oracle reach diagnostic.
+fn campaign(s: &Scenario, methods: &[Method], forces_n: &[f64], runs: usize) -> CampaignResult {
+    let spec = CampaignSpec {
+        methods: methods.to_vec(),
+        forces_n: forces_n.to_vec(),
+        runs,
+    };
+    run_campaign(
+        &s.to_si().unwrap(),
+        &spec,
+        &trowel_sim::RunOptions::ORACLE,
+        &quiet,
+    )
+    .unwrap()
+}
+
+/// F_max of `method`'s presses at `f_d` on the bricks the oracle finds F_d in reach of.
+fn in_reach(result: &CampaignResult, method: Method, f_d: f64) -> Vec<f64> {
+    result
+        .presses
+        .iter()
+        .filter(|p| p.summary.f_d_n == f_d && p.summary.method == method)
+        .filter(|p| {
+            p.oracle_reach
+                .is_some_and(|r| r.low <= f_d && f_d <= r.high)
+        })
+        .map(|p| p.summary.f_max_n)
+        .collect()
+}
+
 /// Issue 19's bounds for the adaptive strategy at 6 and 7 N, judged on the bricks the oracle
 /// diagnostic (a press on the brick's true mortar) finds in reach: on seed 7 one brick per cell
 /// is too thick to be pressed down to 6 N at all, and every brick counted it alone puts the
@@ -90,29 +110,9 @@ fn holds_on(s: &Scenario, what: &str, runs: usize) {
 
 /// [`holds_on`] at the forces `forces_n`.
 fn holds_at(s: &Scenario, what: &str, runs: usize, forces_n: &[f64]) {
-    let spec = CampaignSpec {
-        methods: vec![Method::Adaptive],
-        forces_n: forces_n.to_vec(),
-        runs,
-    };
-    let result = run_campaign(
-        &s.to_si().unwrap(),
-        &spec,
-        &trowel_sim::RunOptions::ORACLE,
-        &quiet,
-    )
-    .unwrap();
+    let result = campaign(s, &[Method::Adaptive], forces_n, runs);
     for &f_d in forces_n {
-        let f: Vec<f64> = result
-            .presses
-            .iter()
-            .filter(|p| p.summary.f_d_n == f_d)
-            .filter(|p| {
-                p.oracle_reach
-                    .is_some_and(|r| r.low <= f_d && f_d <= r.high)
-            })
-            .map(|p| p.summary.f_max_n)
-            .collect();
+        let f = in_reach(&result, Method::Adaptive, f_d);
         let n = f.len() as f64;
         let mean = f.iter().sum::<f64>() / n;
         let std = (f.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
@@ -211,4 +211,38 @@ fn adaptive_meets_the_bounds_on_a_hunt_crossley_plant_of_exponent_1() {
     s.mortar.plant = trowel_sim::scenario::PlantMortarKind::HuntCrossley;
     s.mortar.hunt_crossley_exponent = 1.0;
     holds_at(&s, "Hunt-Crossley n = 1", 48, &[8.0, 9.0]);
+}
+
+#[test]
+fn adaptive_comes_within_half_a_percent_on_a_hunt_crossley_plant_of_exponent_1_5() {
+    // Issue 19's case: the mortar stiffens as p^1.5. The loading test of the calibration brick
+    // finds n and gives the estimator its prior stiffening; without it the adaptive press lands
+    // 16 % over at 8 N here, and feedback 10-11 % over. On seed 7's 48 bricks 6 and 12 are in reach
+    // at 8 and 9 N: on them the mean must be within 0.5 % of F_d and the spread no wider than
+    // feedback's.
+    let mut s = twin_seed_7();
+    s.mortar.plant = trowel_sim::scenario::PlantMortarKind::HuntCrossley;
+    s.mortar.hunt_crossley_exponent = 1.5;
+    let forces = [8.0, 9.0];
+    let result = campaign(&s, &[Method::Feedback, Method::Adaptive], &forces, 48);
+    for f_d in forces {
+        let stats = |f: &[f64]| {
+            let n = f.len() as f64;
+            let mean = f.iter().sum::<f64>() / n;
+            let std = (f.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
+            (mean, std)
+        };
+        let (adaptive, feedback) = (
+            in_reach(&result, Method::Adaptive, f_d),
+            in_reach(&result, Method::Feedback, f_d),
+        );
+        assert!(adaptive.len() >= 5, "{f_d} N: {} in reach", adaptive.len());
+        let ((mean, std), (_, std_fb)) = (stats(&adaptive), stats(&feedback));
+        let bias = (mean - f_d).abs() / f_d * 100.0;
+        assert!(bias <= 0.5, "{f_d} N: bias {bias:.2} %");
+        assert!(
+            std <= std_fb,
+            "{f_d} N: spread {std:.3} N, feedback {std_fb:.3} N"
+        );
+    }
 }

@@ -1,6 +1,7 @@
 //! The cell's calibration experiments against the truth the scenario gave the plant: the hold
 //! test must find the relaxing mortar's own τ and ρ from noisy, quantised readings, find no
-//! relaxation in a mortar that has none, and run only for the methods that use it.
+//! relaxation in a mortar that has none, and run only for the methods that use it; the loading
+//! test must find a Hunt-Crossley mortar's exponent and no stiffening where there is none.
 
 use trowel_sim::plant::PlantMortar;
 use trowel_sim::scenario::PlantMortarKind;
@@ -40,6 +41,43 @@ fn the_hold_test_finds_the_plant_mortars_relaxation() {
             (r.equilibrium - share).abs() < 0.03,
             "ρ {rho}: found {} for {share}",
             r.equilibrium
+        );
+    }
+}
+
+#[test]
+fn the_loading_test_finds_the_hunt_crossley_exponent_and_no_stiffening_elsewhere() {
+    // The plant's n is the scenario's; the fit sees the load cell, with the contact unknown.
+    for n in [1.15, 1.3, 1.6] {
+        let mut s = Scenario::named("twin").unwrap();
+        s.mortar.plant = PlantMortarKind::HuntCrossley;
+        s.mortar.hunt_crossley_exponent = n;
+        let l = Calibration::run(&s.to_si().unwrap())
+            .unwrap()
+            .loading
+            .unwrap();
+        assert!((l.exponent - n).abs() < 0.03, "n {n}: found {}", l.exponent);
+        assert!(l.stiffens(), "n {n}");
+    }
+    // The identified law (the twin's creeping one, straight at 1 mm/s), a Hunt-Crossley mortar
+    // of exponent 1 and a relaxing one (whose loading curve bends down) do not stiffen.
+    let mut hc1 = Scenario::named("twin").unwrap();
+    hc1.mortar.plant = PlantMortarKind::HuntCrossley;
+    hc1.mortar.hunt_crossley_exponent = 1.0;
+    for (what, s) in [
+        ("twin", Scenario::named("twin").unwrap()),
+        ("Hunt-Crossley n = 1", hc1),
+        ("relaxing", relaxing(2.0, 0.6)),
+    ] {
+        let l = Calibration::run(&s.to_si().unwrap())
+            .unwrap()
+            .loading
+            .unwrap();
+        assert!(
+            !l.stiffens(),
+            "{what}: n {} ± {}",
+            l.exponent,
+            l.exponent_sigma
         );
     }
 }

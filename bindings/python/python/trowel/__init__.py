@@ -118,7 +118,8 @@ def simulate_press(method: Method = "feedback", force: float = PAPER["f_d"], thi
 
 def calibrate_cell(config: Optional[str] = None, **scenario) -> Calibration:
     """The cell's calibration experiments on the scenario (the mortar batch's hold test, 30
-    simulated seconds), to pass to `simulate_press` or `PressController` so they run once."""
+    simulated seconds, and the loading test of the same press), to pass to `simulate_press` or
+    `PressController` so they run once."""
     return _trowel.calibrate_cell(config, **scenario)
 
 

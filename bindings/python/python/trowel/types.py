@@ -93,10 +93,21 @@ class Relaxation(TypedDict):
     equilibrium: float
 
 
+class Loading(TypedDict):
+    """What the loading test found: F = k (x - x0)^exponent at ``speed`` (m/s), with the fit's
+    standard error of the exponent."""
+
+    exponent: float
+    exponent_sigma: float
+    k: float
+    speed: float
+
+
 class Calibration(TypedDict):
     """The results of the cell's calibration experiments a controller may be given."""
 
     relaxation: Optional[Relaxation]
+    loading: Optional[Loading]
 
 
 class PressRun(TypedDict):
