@@ -6,7 +6,9 @@
 //!   fitted integral law runs ahead of a delayed, filtered, quantised, noisy reading, so a
 //!   100 Hz load cell behind a filter and a bus does not make the press late.
 //! * The remaining profile is integrated with the estimated a and b, not the identified ones:
-//!   mortar that differs from the model does not bias F_hat.
+//!   mortar that differs from the model does not bias F_hat. When the batch's loading test
+//!   found it stiffening, the estimated stiffening too: the rise left at the end of a press is
+//!   not judged by the stiffness at its start.
 //! * F_hat is peak-aware: never below the press's estimated peak so far, so a relaxing mortar
 //!   whose force falls while the brick creeps is not read as room to push again.
 //! * Case 1 may speed up at A_m, not only A_r, when F_hat is below F_d: the range it can reach
@@ -159,7 +161,7 @@ impl<T: Real> Adaptive<T> {
     /// A controller with validated `params`, the identified `prior` it starts from, and `cfg`,
     /// validated here: positive memory, spread, noise, gate and sensor rate; bound above 1; a
     /// delay of at most 15 control periods; a filter cut-off of 0 (none) or below half the
-    /// control rate.
+    /// control rate; a stiffening and its spread of at least 0.
     pub fn new(
         params: PressParams<T>,
         prior: Identified<T>,
@@ -295,7 +297,8 @@ impl<T: Real> Adaptive<T> {
     }
 
     /// Whether F_d lies in what the A_m trapezoid from the activation state reaches by the
-    /// prior law with the batch's relaxation (Eq. 10 with this strategy's prediction).
+    /// prior law with the batch's relaxation and stiffening (Eq. 10 with this strategy's
+    /// prediction).
     fn reach(&self, state: &PressState<T>, m: &Measurement<T>) -> Option<Unreachable<T>> {
         let (limits, travel) = from_activation(&self.params, state, m);
         let [a, b_e, b_m, q] = self.estimator.prior;
