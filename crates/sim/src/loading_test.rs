@@ -63,9 +63,10 @@ impl Loading {
     }
 }
 
-/// Presses `cfg`'s calibration brick (the hold test's, [`crate::hold_test::CALIBRATION_BRICK`]) at the baseline
-/// speed to the nominal travel, reads the load cell on its own noise stream, and fits the
-/// loading curve; `None` when too few readings rise above [`LOAD_MIN_N`] to fit.
+/// Presses `cfg`'s calibration brick (the hold test's,
+/// [`crate::hold_test::CALIBRATION_BRICK`]) at the baseline speed to the nominal travel, reads
+/// the load cell on its own noise stream, and fits the loading curve; `None` when too few
+/// readings rise above [`LOAD_MIN_N`] to fit.
 pub fn loading_test(cfg: &SimConfig) -> Result<Option<Loading>, SimError> {
     let mut press = CalibrationPress::new(cfg)?;
     let (v, dt) = (press.v, press.dt);
@@ -109,16 +110,17 @@ pub fn fit_power_law(x: &[f64], y: &[f64]) -> Option<(f64, f64, f64)> {
         return None;
     }
     let x_first = x.iter().copied().fold(f64::INFINITY, f64::min);
+    let n_pts = x.len() as f64;
+    let w: Vec<f64> = y.iter().map(|&yi| yi.ln()).collect();
+    let w_mean = w.iter().sum::<f64>() / n_pts;
     let mut best: Option<(f64, f64, f64, f64)> = None;
     for g in 0..=X0_STEPS {
         let x0 = -X0_SPAN + 2.0 * X0_SPAN * g as f64 / X0_STEPS as f64;
         if x0 >= x_first {
             break;
         }
-        let n_pts = x.len() as f64;
         let u: Vec<f64> = x.iter().map(|&xi| (xi - x0).ln()).collect();
-        let w: Vec<f64> = y.iter().map(|&yi| yi.ln()).collect();
-        let (u_mean, w_mean) = (u.iter().sum::<f64>() / n_pts, w.iter().sum::<f64>() / n_pts);
+        let u_mean = u.iter().sum::<f64>() / n_pts;
         let (mut suu, mut suw) = (0.0, 0.0);
         for (&ui, &wi) in u.iter().zip(&w) {
             suu += (ui - u_mean) * (ui - u_mean);
