@@ -211,7 +211,7 @@ typedef struct TrowelAdaptiveConfig {
   // Relative standard deviation of the prior a and b (0.3; b's shares: see `AdaptiveConfig`).
   double prior_spread;
   // a stays within [prior / bound, prior · bound], each share of b below the whole prior b
-  // · bound (3).
+  // · bound, and the stiffening below q₀ · bound (3).
   double bound;
   // Relaxation time τ of the mortar batch from a hold test, s (0: none).
   double relaxation_time;

@@ -68,12 +68,14 @@ impl Opaque for TrowelParams {
 
 impl Opaque for TrowelController {
     type Value = Controller;
-    const TAG: u64 = 0x7472_6f77_4354_4c31; // "trowCTL1"
+    // 2: the adaptive estimator's stiffening (2026-12-18) changed the controller's layout.
+    const TAG: u64 = 0x7472_6f77_4354_4c32; // "trowCTL2"
 }
 
 impl Opaque for TrowelState {
     type Value = ControllerState;
-    const TAG: u64 = 0x7472_6f77_5354_4131; // "trowSTA1"
+    // 2: the adaptive estimator's fifth parameter (2026-12-18) changed the state's layout.
+    const TAG: u64 = 0x7472_6f77_5354_4132; // "trowSTA2"
 }
 
 /// Writes `value` into the caller's storage `out` (which may hold anything before).

@@ -234,7 +234,7 @@ pub struct TrowelAdaptiveConfig {
     /// Relative standard deviation of the prior a and b (0.3; b's shares: see `AdaptiveConfig`).
     pub prior_spread: f64,
     /// a stays within [prior / bound, prior · bound], each share of b below the whole prior b
-    /// · bound (3).
+    /// · bound, and the stiffening below q₀ · bound (3).
     pub bound: f64,
     /// Relaxation time τ of the mortar batch from a hold test, s (0: none).
     pub relaxation_time: f64,

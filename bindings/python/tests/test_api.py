@@ -178,7 +178,8 @@ def test_the_loading_test_finds_a_stiffening_mortar_and_the_controller_uses_it()
     assert abs(trowel.calibrate_cell(plant="axis")["loading"]["exponent"] - 1.0) < 0.03
     given = trowel.simulate_press("adaptive", 8.0, calibration=cal, **stiff)["summary"]
     blind = trowel.simulate_press("adaptive", 8.0, calibration={"relaxation": None}, **stiff)["summary"]
-    assert blind["f_max_n"] != given["f_max_n"]
+    # Told nothing of the stiffening, the press predicts too little of the rise and overshoots.
+    assert abs(given["f_max_n"] - 8.0) < abs(blind["f_max_n"] - 8.0)
 
 
 def test_a_flat_scenario_file_still_reads_with_a_deprecation_warning(tmp_path):

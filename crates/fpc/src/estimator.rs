@@ -41,9 +41,12 @@ const RING: usize = DELAY_TICKS_MAX + 1;
 /// Parameters: c₀, a, b_e, b_m, q.
 const N: usize = packed::N;
 /// Regressors passed through the filter and the delay line: Ψ₁, Δp, Ψ₂. The stiffening's
-/// regressor is the square of the aligned Δp: the filtered square and the square of the filtered
-/// value differ by (v τ_f)², about 10⁻³ of Δp² for a 5 ms group delay at 5 mm/s, and squaring
-/// keeps the delay line and the filter states one regressor shorter.
+/// regressor is the square of the aligned Δp. A delay commutes with squaring. At a constant
+/// speed so does the second-order Butterworth, up to its discretisation: the filtered square
+/// exceeds the square of the filtered Δp by v² (m₂ − m₁²), and for ω² / (s² + √2 ω s + ω²) the
+/// impulse response's moments are m₁ = √2 / ω and m₂ = 2 / ω². The two differ only while the
+/// brick accelerates, and squaring keeps the delay line and the filter states one regressor
+/// shorter.
 const R: usize = 3;
 /// Consecutive outliers after which a residual counts as a change of the mortar, not a spike.
 const OUTLIER_STREAK: u8 = 3;

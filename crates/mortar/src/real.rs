@@ -17,10 +17,10 @@ pub trait Real: Float + Debug + Display + Default + Send + Sync + 'static {
     fn tan_first_quadrant(self) -> Self;
 }
 
-/// tan(x) for 0 ≤ x < π/2 in `f32` arithmetic alone, within a few ulp: x above π/4 is reflected
-/// (tan x = 1 / tan(π/2 − x), the subtraction exact by Sterbenz's lemma and π/2 carried in two
-/// parts), and sin and cos on [0, π/4] are their Taylor series to z⁹ and z¹⁰ (the next terms are below
-/// 2e-9).
+/// tan(x) for 0 ≤ x < π/2 in `f32` arithmetic alone, within a few ulp. x above π/4 is reflected:
+/// tan x = 1 / tan(π/2 − x), the subtraction exact by Sterbenz's lemma and π/2 carried in two
+/// parts. sin and cos on [0, π/4] are their Taylor series to z⁹ and z¹⁰; the next terms are below
+/// 2e-9.
 pub fn tan_first_quadrant_f32(x: f32) -> f32 {
     const PIO2_HI: f32 = 1.570_796_4;
     // π/2 − PIO2_HI, so that a cut-off just under Nyquist keeps its relative accuracy.

@@ -103,10 +103,14 @@ class Loading(TypedDict):
     speed: float
 
 
-class Calibration(TypedDict):
-    """The results of the cell's calibration experiments a controller may be given."""
-
+class _CalibrationRequired(TypedDict):
     relaxation: Optional[Relaxation]
+
+
+class Calibration(_CalibrationRequired, total=False):
+    """The results of the cell's calibration experiments a controller may be given (``loading``
+    may be left out: no loading test, no stiffening)."""
+
     loading: Optional[Loading]
 
 
