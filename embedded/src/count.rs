@@ -50,17 +50,14 @@ pub fn count_step<S: PressStrategy<f32>, C: Counter>(
     m: &Measurement<f32>,
 ) -> (Output<f32>, u32) {
     let mut scratch = *state;
-    let n = counter.count(&mut || {
-        let out = strategy.step(&mut scratch, black_box(m));
-        black_box(&out);
-    });
+    let (_, n) = count_step_in_place(counter, strategy, &mut scratch, m);
     (step_once(strategy, state, m), n)
 }
 
 /// Counts one tick made on `state` itself and returns the stage it leaves the state in: for
 /// callers that throw the state away after the tick (the hostile draws, each on its own copy of
-/// a pool state), so no second copy of a large state sits on the stack. The counted window is
-/// [`count_step`]'s.
+/// a pool state), so no second copy of a large state sits on the stack. [`count_step`] counts
+/// through it, on a scratch copy.
 #[inline(always)]
 pub fn count_step_in_place<S: PressStrategy<f32>, C: Counter>(
     counter: &C,

@@ -301,14 +301,7 @@ impl<T: Real> Adaptive<T> {
     /// prediction).
     fn reach(&self, state: &PressState<T>, m: &Measurement<T>) -> Option<Unreachable<T>> {
         let (limits, travel) = from_activation(&self.params, state, m);
-        let [a, b_e, b_m, q] = self.estimator.prior;
-        let law = SolidLaw {
-            a,
-            b_e,
-            b_m,
-            q,
-            relax_rate: self.estimator.relax_rate,
-        };
+        let law = SolidLaw::new(self.estimator.prior, self.estimator.relax_rate);
         let start = (m.f_c, T::zero(), T::zero());
         let peak = |profile: &TrapezoidProfile<T>| {
             let mut f = start;
@@ -407,26 +400,20 @@ impl<T: Real> PressStrategy<T> for Adaptive<T> {
             out.unreachable = s.press.unreachable;
             return out;
         }
-        s.estimator
+        let (parts, peak) = s
+            .estimator
             .tick(&self.estimator, m.x - s.x_prev, m.dt, m.f_c);
         s.x_prev = m.x;
         // The brick's own equilibrium and relaxing stiffnesses, so its own ρ (b_m is exactly 0
-        // without relaxation: its prior and prior variance are 0).
-        let (a, b_e, b_m) = s.estimator.stiffness();
-        let law = SolidLaw {
-            a,
-            b_e,
-            b_m,
-            q: s.estimator.stiffening(),
-            relax_rate: self.estimator.relax_rate,
-        };
+        // without relaxation: its prior and prior variance are 0), and its stiffening.
+        let law = s.estimator.law(&self.estimator);
         let wish = regulate(
             &self.params,
             &mut s.press,
             m,
             &Estimate {
-                force: s.estimator.parts(),
-                peak: Some(s.estimator.peak()),
+                force: parts,
+                peak: Some(peak),
                 predict: &law,
                 speed_up: cfg.a_m,
                 inv_k_f: self.inv_k_f,
@@ -441,52 +428,40 @@ mod tests {
     use super::*;
     use crate::PressConfig;
 
-    fn relaxing(tau: f64, rho: f64) -> Adaptive<f64> {
+    /// The strategy on the paper's settings with the adaptive configuration `edit` makes.
+    fn strategy(edit: impl FnOnce(&mut AdaptiveConfig<f64>)) -> Adaptive<f64> {
         let params = PressParams::new(PressConfig::paper()).unwrap();
-        let cfg = AdaptiveConfig {
-            relaxation_time: tau,
-            relaxation_equilibrium: rho,
-            ..AdaptiveConfig::for_period(params.config().dt)
-        };
+        let mut cfg = AdaptiveConfig::for_period(params.config().dt);
+        edit(&mut cfg);
         Adaptive::new(params, Identified::paper(), cfg).unwrap()
     }
 
+    fn relaxing(tau: f64, rho: f64) -> Adaptive<f64> {
+        strategy(|c| {
+            c.relaxation_time = tau;
+            c.relaxation_equilibrium = rho;
+        })
+    }
+
+    /// A strategy without relaxation whose loading test found the stiffening `q0`.
+    fn stiffening(q0: f64) -> Adaptive<f64> {
+        strategy(|c| c.stiffening = q0)
+    }
+
     /// 1 mm/s for `ticks` ms from activation at 0.6 N, the readings the prior law's own
-    /// (0.6 N + b Δp + a v Δp, no relaxation within the ramp's 0.3 s to speak of).
-    fn ramp(ad: &Adaptive<f64>, ticks: usize) -> (MortarEstimator<f64>, f64) {
+    /// (0.6 N + b Δp + a v Δp, no relaxation within the ramp's 0.3 s to speak of) on a mortar
+    /// that stiffens by `q` (N/m²): plus q Δp².
+    fn ramp(ad: &Adaptive<f64>, ticks: usize, q: f64) -> (MortarEstimator<f64>, f64) {
         let s = &ad.estimator;
         let mut e = MortarEstimator::start(s, 0.6, s.noise_var);
         let (dx, dt) = (1e-6, 1e-3);
         let mut f = 0.6;
         for k in 1..=ticks {
             let dp = k as f64 * dx;
-            f = 0.6 + (ad.prior.b() + ad.prior.a() * 1e-3) * dp;
+            f = 0.6 + (ad.prior.b() + ad.prior.a() * 1e-3) * dp + q * dp * dp;
             e.tick(s, dx, dt, f);
         }
         (e, f)
-    }
-
-    /// A strategy without relaxation whose loading test found the stiffening `q0`.
-    fn stiffening(q0: f64) -> Adaptive<f64> {
-        let params = PressParams::new(PressConfig::paper()).unwrap();
-        let cfg = AdaptiveConfig {
-            stiffening: q0,
-            ..AdaptiveConfig::for_period(params.config().dt)
-        };
-        Adaptive::new(params, Identified::paper(), cfg).unwrap()
-    }
-
-    /// 1 mm/s for 1.5 mm from activation at 0.6 N on a mortar that stiffens by `q` (N/m²):
-    /// F = 0.6 + (b + a v) Δp + q Δp².
-    fn stiff_ramp(ad: &Adaptive<f64>, q: f64) -> MortarEstimator<f64> {
-        let s = &ad.estimator;
-        let mut e = MortarEstimator::start(s, 0.6, s.noise_var);
-        for k in 1..=1500 {
-            let dp = k as f64 * 1e-6;
-            let f = 0.6 + (ad.prior.b() + ad.prior.a() * 1e-3) * dp + q * dp * dp;
-            e.tick(s, 1e-6, 1e-3, f);
-        }
-        e
     }
 
     #[test]
@@ -496,14 +471,12 @@ mod tests {
         // truth, and the force now follows the readings.
         let q = 1.2e6;
         let ad = stiffening(0.5 * q);
-        let e = stiff_ramp(&ad, q);
+        let (e, truth) = ramp(&ad, 1500, q);
         assert!(
             (e.stiffening() - q).abs() < 0.25 * q,
             "q {} against {q}",
             e.stiffening()
         );
-        let dp: f64 = 1.5e-3;
-        let truth = 0.6 + (ad.prior.b() + ad.prior.a() * 1e-3) * dp + q * dp * dp;
         assert!(
             (e.force() - truth).abs() < 0.05,
             "{} against {truth}",
@@ -515,7 +488,7 @@ mod tests {
     fn without_a_stiffening_batch_the_stiffening_stays_exactly_zero() {
         // A straight loading curve gives q₀ = 0: however the readings bend, q is not estimated.
         let ad = stiffening(0.0);
-        let e = stiff_ramp(&ad, 1.2e6);
+        let (e, _) = ramp(&ad, 1500, 1.2e6);
         assert_eq!(e.stiffening(), 0.0);
     }
 
@@ -526,7 +499,7 @@ mod tests {
         // to predict what it predicted before, so the force now stays near the last good one
         // (a restart at c₀ = 0 lands 0.6 N low, one at the last reading far off).
         let ad = relaxing(2.0, 0.8);
-        let (mut e, f_good) = ramp(&ad, 300);
+        let (mut e, f_good) = ramp(&ad, 300, 0.0);
         let before = e.force();
         assert!((before - f_good).abs() < 0.1, "{before} against {f_good}");
         for _ in 0..4 {
@@ -544,7 +517,7 @@ mod tests {
     fn without_relaxation_the_relaxing_stiffness_stays_exactly_zero_whatever_rho_is_named() {
         // τ = 0 is no relaxation: Ψ₂ would equal Δp, so a named ρ < 1 must not open b_m.
         let ad = relaxing(0.0, 0.5);
-        let (e, _) = ramp(&ad, 300);
+        let (e, _) = ramp(&ad, 300, 0.0);
         let (_, b_e, b_m) = e.stiffness();
         assert_eq!(b_m, 0.0);
         assert!((b_e - ad.prior.b()).abs() < 0.05 * ad.prior.b(), "{b_e}");

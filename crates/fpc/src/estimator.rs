@@ -28,11 +28,13 @@
 //!
 //! Safeguards: the covariance never grows past the prior's, a sample updates only when the
 //! brick has moved since the last update (excitation) and when its residual is within the gate
-//! (outliers), and a, b_e and b_m stay within bounds around the prior.
+//! (outliers), and a, b_e, b_m and q stay within bounds around the prior.
 
 use crate::filter::Butterworth2;
 use crate::packed::{self, Packed, DIAGONAL};
+use crate::predict::SolidLaw;
 use crate::Real;
+use trowel_mortar::identify::rls_prediction;
 
 /// Capacity of the regressor delay line: the longest sensor delay the estimator can align, in
 /// control ticks.
@@ -183,6 +185,13 @@ impl<T: Real> MortarEstimator<T> {
         self.theta[4]
     }
 
+    /// The estimated law the regulator predicts with: a, b_e, b_m and q, with the batch's
+    /// relaxation rate.
+    pub(crate) fn law(&self, s: &EstimatorSettings<T>) -> SolidLaw<T> {
+        let [_, a, b_e, b_m, q] = self.theta;
+        SolidLaw::new([a, b_e, b_m, q], s.relax_rate)
+    }
+
     /// The estimated force now, N, in parts: (equilibrium, relaxing, and the Δp since
     /// activation, m, that the stiffening's prediction goes on from).
     pub fn parts(&self) -> (T, T, T) {
@@ -199,11 +208,7 @@ impl<T: Real> MortarEstimator<T> {
 
     /// The highest force so far in this press by the latest estimate, N.
     pub fn peak(&self) -> T {
-        self.theta[0]
-            + self.theta[1] * self.peak_at[0]
-            + self.theta[2] * self.peak_at[1]
-            + self.theta[3] * self.peak_at[2]
-            + self.theta[4] * self.peak_at[1] * self.peak_at[1]
+        rls_prediction(&self.theta, &phi(&self.peak_at))
     }
 
     /// The reading's noise variance this press assumes, N².
@@ -217,8 +222,16 @@ impl<T: Real> MortarEstimator<T> {
     }
 
     /// One control tick: the brick moved `dx` (m) in `dt` (s) and the load cell reads `f_c` (N).
-    /// Fixed work: one filter step per regressor, one RLS step at most.
-    pub(crate) fn tick(&mut self, s: &EstimatorSettings<T>, dx: T, dt: T, f_c: T) {
+    /// Fixed work: one filter step per regressor, one RLS step at most. Returns what the
+    /// regulator needs of the estimate after it, [`Self::parts`] and [`Self::peak`], which the
+    /// tick computes anyway.
+    pub(crate) fn tick(
+        &mut self,
+        s: &EstimatorSettings<T>,
+        dx: T,
+        dt: T,
+        f_c: T,
+    ) -> ((T, T, T), T) {
         self.age = self.age + dt;
         if dx.abs() <= s.max_step {
             // Exact for a constant speed over the tick: Ψ ← Ψ e^{−δt/τ} + rate τ (1 − e^{−δt/τ}),
@@ -263,12 +276,8 @@ impl<T: Real> MortarEstimator<T> {
         }
         let moved = (past[1] - self.last_update_dp).abs() >= s.min_excitation;
         if fresh && moved && self.age >= s.settle {
-            let phi = [T::one(), past[0], past[1], past[2], past[1] * past[1]];
-            let predicted = self.theta[0]
-                + self.theta[1] * phi[1]
-                + self.theta[2] * phi[2]
-                + self.theta[3] * phi[3]
-                + self.theta[4] * phi[4];
+            let phi = phi(&past);
+            let predicted = rls_prediction(&self.theta, &phi);
             // The gate widens with what the estimate does not know yet (φᵀ P φ) and gives way
             // to a residual that persists: one wild reading is dropped, a real change is not.
             // P φ and the residual serve the gate and the update.
@@ -301,8 +310,13 @@ impl<T: Real> MortarEstimator<T> {
                 self.streak += 1;
             }
         }
-        if self.force() > self.peak() {
+        let parts = self.parts();
+        let peak = self.peak();
+        if parts.0 + parts.1 > peak {
             self.peak_at = regressors;
+            (parts, self.peak())
+        } else {
+            (parts, peak)
         }
     }
 
@@ -312,8 +326,8 @@ impl<T: Real> MortarEstimator<T> {
     #[cold]
     #[inline(never)]
     fn restart(&mut self, s: &EstimatorSettings<T>, predicted: T, phi: &[T; N]) {
-        let prior =
-            s.prior[0] * phi[1] + s.prior[1] * phi[2] + s.prior[2] * phi[3] + s.prior[3] * phi[4];
+        let [a, b_e, b_m, q] = s.prior;
+        let prior = rls_prediction(&[T::zero(), a, b_e, b_m, q], phi);
         let c0 = predicted - prior;
         self.reset_to_prior(s, if c0.is_finite() { c0 } else { T::zero() });
     }
@@ -350,6 +364,13 @@ impl<T: Real> MortarEstimator<T> {
         }
         theta.iter().all(|x| x.is_finite()) && p.iter().all(|x| x.is_finite())
     }
+}
+
+/// The sample of the fitted law at the aligned regressors `r` = [Ψ₁, Δp, Ψ₂]: [1, Ψ₁, Δp, Ψ₂, Δp²],
+/// for θ = [c₀, a, b_e, b_m, q].
+#[inline]
+fn phi<T: Real>(r: &[T; R]) -> [T; N] {
+    [T::one(), r[0], r[1], r[2], r[1] * r[1]]
 }
 
 /// `x` held to [`low`, `high`] by compares and selects: on the Cortex-M4F `fmaxf` and `fminf` are

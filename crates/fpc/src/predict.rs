@@ -52,6 +52,19 @@ pub(crate) struct SolidLaw<T> {
     pub relax_rate: T,
 }
 
+impl<T> SolidLaw<T> {
+    /// The law [a, b_e, b_m, q] with relaxation rate `relax_rate` (1/s, 0: none).
+    pub fn new([a, b_e, b_m, q]: [T; 4], relax_rate: T) -> Self {
+        Self {
+            a,
+            b_e,
+            b_m,
+            q,
+            relax_rate,
+        }
+    }
+}
+
 impl<T: Real> Predict<T> for SolidLaw<T> {
     type Force = (T, T, T);
     #[inline]

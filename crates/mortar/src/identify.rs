@@ -270,14 +270,20 @@ pub fn rls_theta_update<T: Real, const N: usize>(
     inv_denom
 }
 
-/// The residual y − φᵀθ, summed in the order [`rls_theta_update`]'s callers rely on.
+/// The prediction φᵀθ, summed in the order [`rls_residual`] and its callers rely on.
 #[inline]
-pub fn rls_residual<T: Real, const N: usize>(theta: &[T; N], phi: &[T; N], y: T) -> T {
+pub fn rls_prediction<T: Real, const N: usize>(theta: &[T; N], phi: &[T; N]) -> T {
     let mut pred = T::zero();
     for i in 0..N {
         pred = pred + phi[i] * theta[i];
     }
-    y - pred
+    pred
+}
+
+/// The residual y − φᵀθ, summed in the order [`rls_theta_update`]'s callers rely on.
+#[inline]
+pub fn rls_residual<T: Real, const N: usize>(theta: &[T; N], phi: &[T; N], y: T) -> T {
+    y - rls_prediction(theta, phi)
 }
 
 /// [`rls_step`] with λ, 1/λ and `pphi` = P φ ([`p_phi`]) given, so a hot loop pays neither

@@ -95,6 +95,14 @@ fn in_reach(result: &CampaignResult, method: Method, f_d: f64) -> Vec<f64> {
         .collect()
 }
 
+/// The mean and the sample standard deviation of `f`.
+fn mean_std(f: &[f64]) -> (f64, f64) {
+    let n = f.len() as f64;
+    let mean = f.iter().sum::<f64>() / n;
+    let std = (f.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
+    (mean, std)
+}
+
 /// Issue 19's bounds for the adaptive strategy at 6 and 7 N, judged on the bricks the oracle
 /// diagnostic (a press on the brick's true mortar) finds in reach: on seed 7 one brick per cell
 /// is too thick to be pressed down to 6 N at all, and every brick counted it alone puts the
@@ -114,8 +122,7 @@ fn holds_at(s: &Scenario, what: &str, runs: usize, forces_n: &[f64]) {
     for &f_d in forces_n {
         let f = in_reach(&result, Method::Adaptive, f_d);
         let n = f.len() as f64;
-        let mean = f.iter().sum::<f64>() / n;
-        let std = (f.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
+        let (mean, std) = mean_std(&f);
         let bias = (mean - f_d).abs() / f_d * 100.0;
         assert!(
             n >= 20.0 && bias <= 0.5 && std <= 0.05,
@@ -226,18 +233,12 @@ fn adaptive_comes_within_half_a_percent_on_a_hunt_crossley_plant_of_exponent_1_5
     let forces = [8.0, 9.0];
     let result = campaign(&s, &[Method::Feedback, Method::Adaptive], &forces, 48);
     for f_d in forces {
-        let stats = |f: &[f64]| {
-            let n = f.len() as f64;
-            let mean = f.iter().sum::<f64>() / n;
-            let std = (f.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
-            (mean, std)
-        };
         let (adaptive, feedback) = (
             in_reach(&result, Method::Adaptive, f_d),
             in_reach(&result, Method::Feedback, f_d),
         );
         assert!(adaptive.len() >= 5, "{f_d} N: {} in reach", adaptive.len());
-        let ((mean, std), (_, std_fb)) = (stats(&adaptive), stats(&feedback));
+        let ((mean, std), (_, std_fb)) = (mean_std(&adaptive), mean_std(&feedback));
         let bias = (mean - f_d).abs() / f_d * 100.0;
         assert!(bias <= 0.5, "{f_d} N: bias {bias:.2} %");
         assert!(
