@@ -84,6 +84,11 @@ int main(void) {
       break;
     }
   }
+  TrowelVerdict verdict;
+  if (trowel_controller_verdict(&ctrl, &state, &verdict) != TROWEL_STATUS_OK) {
+    fprintf(stderr, "error: verdict refused its arguments\n");
+    return 1;
+  }
   const double position_error = x - cfg.x_d;
   printf("reach_low_n %.17g 0x%016" PRIx64 "\n", reach.low, bits(reach.low));
   printf("reach_high_n %.17g 0x%016" PRIx64 "\n", reach.high, bits(reach.high));
@@ -92,5 +97,6 @@ int main(void) {
   printf("position_error_m %.17g 0x%016" PRIx64 "\n", position_error, bits(position_error));
   printf("ticks %" PRIu32 "\n", ticks);
   printf("stage %s\n", out.stage == TROWEL_STAGE_DONE ? "done" : "not-done");
+  printf("unreachable %s\n", verdict.unreachable ? "yes" : "no");
   return 0;
 }

@@ -298,6 +298,16 @@ typedef struct TrowelOutput {
   double unreachable_high;
 } TrowelOutput;
 
+// Whether F_d was out of reach, from [`trowel_controller_verdict`].
+typedef struct TrowelVerdict {
+  // F_d lies outside the reachable range, Eq. (7).
+  bool unreachable;
+  // Lowest reachable peak force, N (NaN unless `unreachable`).
+  double low;
+  // Highest reachable peak force, N (NaN unless `unreachable`).
+  double high;
+} TrowelVerdict;
+
 // The reachable range of peak force, Eq. (7), (10).
 typedef struct TrowelReach {
   // Lowest reachable peak force F_low = h_f(v_min), N.
@@ -453,6 +463,16 @@ enum TrowelStatus trowel_controller_step(const struct TrowelController *ctrl,
                                          struct TrowelState *state,
                                          const struct TrowelMeasurement *m,
                                          struct TrowelOutput *out);
+
+// Whether F_d was out of reach (Eq. 7, 10), asked after the press, outside the control loop:
+// the adaptive strategy judges again by the law its press identified, once it landed; every
+// other strategy gives its activation report. Writes the verdict to `out`.
+//
+// # Safety
+// `ctrl` and `state` are NULL or valid for reads, `out` NULL or valid for writes; all aligned.
+enum TrowelStatus trowel_controller_verdict(const struct TrowelController *ctrl,
+                                            const struct TrowelState *state,
+                                            struct TrowelVerdict *out);
 
 // The reachable range of peak force F_R = [F_low, F_high] (Eq. 6, 7, 10) for `travel` under
 // `limits` with the identified `mortar`: h_f is non-decreasing in v_s, so the ends are the

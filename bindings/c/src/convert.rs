@@ -4,9 +4,9 @@
 use crate::errors::{from_model, from_profile, TrowelError};
 use crate::types::{
     TrowelAdaptiveConfig, TrowelFault, TrowelLimits, TrowelMortar, TrowelOutput, TrowelPressConfig,
-    TrowelReach, TrowelStage, TrowelTravel,
+    TrowelReach, TrowelStage, TrowelTravel, TrowelVerdict,
 };
-use trowel_fpc::{AdaptiveConfig, Case, Fault, Output, PressConfig, Signal, Stage};
+use trowel_fpc::{AdaptiveConfig, Case, Fault, Output, PressConfig, Signal, Stage, Unreachable};
 use trowel_mortar::Identified;
 use trowel_profile::{PressLimits, Travel};
 
@@ -136,6 +136,15 @@ pub(crate) fn stage_to_c(s: Stage) -> TrowelStage {
         Stage::Regulating(Case::Case2) => TrowelStage::Case2,
         Stage::Done => TrowelStage::Done,
         Stage::SafeStop => TrowelStage::SafeStop,
+    }
+}
+
+/// C's verdict of the core's: the range, NaN when F_d was in reach.
+pub(crate) fn verdict_to_c(v: Option<Unreachable<f64>>) -> TrowelVerdict {
+    TrowelVerdict {
+        unreachable: v.is_some(),
+        low: v.map_or(f64::NAN, |u| u.low),
+        high: v.map_or(f64::NAN, |u| u.high),
     }
 }
 

@@ -74,8 +74,9 @@ impl Opaque for TrowelController {
 
 impl Opaque for TrowelState {
     type Value = ControllerState;
-    // 2: the adaptive estimator's fifth parameter (2026-12-18) changed the state's layout.
-    const TAG: u64 = 0x7472_6f77_5354_4132; // "trowSTA2"
+    // 2: the adaptive estimator's fifth parameter (2026-12-18) changed the state's layout; 3:
+    // the adaptive state keeps its speed at activation for the verdict (2026-12-18).
+    const TAG: u64 = 0x7472_6f77_5354_4133; // "trowSTA3"
 }
 
 /// Writes `value` into the caller's storage `out` (which may hold anything before).

@@ -224,6 +224,18 @@ pub struct TrowelOutput {
     pub unreachable_high: f64,
 }
 
+/// Whether F_d was out of reach, from [`trowel_controller_verdict`].
+#[repr(C)]
+#[derive(Debug, Clone, Copy)]
+pub struct TrowelVerdict {
+    /// F_d lies outside the reachable range, Eq. (7).
+    pub unreachable: bool,
+    /// Lowest reachable peak force, N (NaN unless `unreachable`).
+    pub low: f64,
+    /// Highest reachable peak force, N (NaN unless `unreachable`).
+    pub high: f64,
+}
+
 /// How the adaptive strategy learns and what it is told about its load cell (SI units);
 /// defaults from [`trowel_adaptive_config_for_period`].
 #[repr(C)]

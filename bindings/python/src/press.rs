@@ -215,6 +215,13 @@ impl PressController {
     fn stage(&self) -> &'static str {
         self.state.as_ref().stage.name()
     }
+    /// F_d out of reach, as the reachable range (low, high) in N, or None: the strategy's
+    /// verdict, after the press by the adaptive strategy's identified law, else the activation
+    /// report.
+    #[getter]
+    fn verdict(&self) -> Option<(f64, f64)> {
+        self.strategy.verdict(&self.state).map(|u| (u.low, u.high))
+    }
     /// Rebuilds a controller, and the state of its running press, from a pickle.
     #[staticmethod]
     fn _from_state(

@@ -122,14 +122,15 @@ def test_controller_steps_like_the_fig9_press():
     assert peak == pytest.approx(8.0, rel=0.01)
 
 
-def _axis_press(controller, ticks, x=-2.0e-3, f=0.0):
-    """Steps `controller` on a Python rate-form axis plant (Eq. 30) for `ticks` ticks."""
+def _axis_press(controller, ticks, x=-2.0e-3, f=0.0, stiffness=1.0):
+    """Steps `controller` on a Python rate-form axis plant (Eq. 30) for `ticks` ticks, its
+    mortar the paper's times `stiffness`."""
     x_contact, outs = -1.8e-3, []
     for _ in range(ticks):
         out = controller.step(x, f, 1e-3)
         x_new = out["x_ref"]
         if x_new > x_contact:
-            f += (PAPER_A * out["v_ref"] + PAPER_B) * (x_new - max(x, x_contact))
+            f += stiffness * (PAPER_A * out["v_ref"] + PAPER_B) * (x_new - max(x, x_contact))
         x = x_new
         outs.append(out)
     return outs, x, f
@@ -149,6 +150,24 @@ def test_pickles_continue_the_running_press_and_estimate():
     back = pickle.loads(pickle.dumps(rls))
     assert (back.a, back.b, back.covariance) == (rls.a, rls.b, rls.covariance)
     assert back.update(3e-4, 1e-3, 1.0) == rls.update(3e-4, 1e-3, 1.0)
+
+
+def test_the_adaptive_verdict_after_the_press_corrects_its_activation_report():
+    # A mortar 40 % softer than the controller's prior: 5 N is below the prior's range at
+    # 2.3 mm (5.96-9.73 N, Sec. 3.4.2) but inside the plant's (about 3.6-5.8 N).
+    soft = trowel.IdentifiedMortar(0.6 * PAPER_A, 0.6 * PAPER_B)
+    plant_range = trowel.reachability(mortar=soft)
+    assert plant_range[0] < 5.0 < plant_range[1]
+    c = trowel.PressController("adaptive", 5.0, plant="axis")
+    outs, _, f = _axis_press(c, 4000, stiffness=0.6)
+    reported = [o["unreachable"] for o in outs if o["unreachable"] is not None]
+    assert len(reported) == 1 and reported[0][0] > 5.0
+    assert c.stage == "done" and abs(f - 5.0) < 0.1
+    assert c.verdict is None
+    # Feedback has no better judgement after the press: its verdict is its activation report.
+    fb = trowel.PressController("feedback", 5.0, plant="axis")
+    outs, _, _ = _axis_press(fb, 4000, stiffness=0.6)
+    assert fb.verdict == next(o["unreachable"] for o in outs if o["unreachable"] is not None)
 
 
 def test_the_cells_calibration_runs_once_and_travels_with_the_controller():

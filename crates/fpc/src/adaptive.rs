@@ -20,7 +20,7 @@
 //!   datasheet noise that is too low does not make it trust its readings too much.
 
 use crate::estimator::{EstimatorSettings, MortarEstimator, DELAY_TICKS_MAX};
-use crate::feedback::{from_activation, place, regulate, Estimate};
+use crate::feedback::{activation_range, from_activation, place, regulate, Estimate};
 use crate::filter::Butterworth2;
 use crate::guard::Wish;
 use crate::noise::NoiseMeter;
@@ -30,7 +30,7 @@ use crate::{
     Stage, Unreachable,
 };
 use trowel_mortar::Identified;
-use trowel_profile::{reachability_by, TrapezoidProfile};
+use trowel_profile::{reachability_by, PressLimits, TrapezoidProfile, Travel};
 
 /// The most the measured noise σ may exceed the told one by: a fault in the approach (a spike,
 /// a glitch) cannot make the estimator ignore its readings.
@@ -130,6 +130,10 @@ pub struct AdaptiveState<T> {
     x_prev: T,
     above_activation: T,
     above_abort: T,
+    /// The commanded speed at activation, m/s: where [`PressStrategy::verdict`] starts its
+    /// profiles from.
+    #[cfg_attr(feature = "serde", serde(default))]
+    v_act: T,
 }
 
 impl<T> AsRef<PressState<T>> for AdaptiveState<T> {
@@ -302,7 +306,30 @@ impl<T: Real> Adaptive<T> {
     fn reach(&self, state: &PressState<T>, m: &Measurement<T>) -> Option<Unreachable<T>> {
         let (limits, travel) = from_activation(&self.params, state, m);
         let law = SolidLaw::new(self.estimator.prior, self.estimator.relax_rate);
-        let start = (m.f_c, T::zero(), T::zero());
+        self.reach_by(&law, m.f_c, &limits, &travel)
+    }
+
+    /// The verdict again after the press, by the law it identified, over the same profiles as
+    /// at activation (the speed, placement and position kept then), from the fitted force at
+    /// activation c₀.
+    fn revised_reach(&self, s: &AdaptiveState<T>) -> Option<Unreachable<T>> {
+        let c0 = s.estimator.intercept();
+        let (limits, travel) =
+            activation_range(&self.params, s.v_act, s.press.p_act, s.press.x_act, c0);
+        let law = s.estimator.law(&self.estimator);
+        self.reach_by(&law, c0, &limits, &travel)
+    }
+
+    /// Eq. 10 by `law` from the force `f_start` (N): the peak of the slowest and the fastest
+    /// profile over `travel`.
+    fn reach_by(
+        &self,
+        law: &SolidLaw<T>,
+        f_start: T,
+        limits: &PressLimits<T>,
+        travel: &Travel<T>,
+    ) -> Option<Unreachable<T>> {
+        let start = (f_start, T::zero(), T::zero());
         let peak = |profile: &TrapezoidProfile<T>| {
             let mut f = start;
             let mut top = law.total(&f);
@@ -321,7 +348,7 @@ impl<T: Real> Adaptive<T> {
         };
         Unreachable::verdict(
             self.params.config().f_d,
-            reachability_by(&limits, &travel, peak),
+            reachability_by(limits, travel, peak),
         )
     }
 }
@@ -337,6 +364,7 @@ impl<T: Real> PressStrategy<T> for Adaptive<T> {
             x_prev: T::nan(),
             above_activation: T::zero(),
             above_abort: T::zero(),
+            v_act: T::zero(),
         }
     }
 
@@ -382,6 +410,7 @@ impl<T: Real> PressStrategy<T> for Adaptive<T> {
             // estimator; regulation starts on the next tick. Its reachability check uses its
             // own law (the prior with the batch's relaxation), not the rate form.
             place(&self.prior, &mut s.press, m);
+            s.v_act = s.press.v;
             s.press.unreachable = self.reach(&s.press, m);
             s.estimator = MortarEstimator::start(
                 &self.estimator,
@@ -420,6 +449,16 @@ impl<T: Real> PressStrategy<T> for Adaptive<T> {
             },
         );
         self.params.finish(&mut s.press, m, wish)
+    }
+
+    /// After a press that landed, F_d judged again by the law the press identified (Eq. 10 with
+    /// the fitted a, b_e, b_m and q, from the activation state); otherwise the activation report.
+    fn verdict(&self, s: &AdaptiveState<T>) -> Option<Unreachable<T>> {
+        if s.press.stage == Stage::Done && s.estimator.counts().0 > 0 {
+            self.revised_reach(s)
+        } else {
+            s.press.unreachable
+        }
     }
 }
 

@@ -6,7 +6,7 @@ use crate::adaptive::{Adaptive, AdaptiveState};
 use crate::constant::ConstantVelocity;
 use crate::feedback::Feedback;
 use crate::feedforward::FeedforwardPlayback;
-use crate::io::{Measurement, Output, PressState};
+use crate::io::{Measurement, Output, PressState, Unreachable};
 use crate::params::PressParams;
 use crate::PressStrategy;
 use trowel_mortar::{Identified, Real};
@@ -142,6 +142,19 @@ impl<T: Real> AnyStrategy<T> {
             _ => None,
         }
     }
+
+    /// [`PressStrategy::verdict`] on `state`, or `None` when `state` is another strategy's
+    /// kind, as [`Self::try_step`] reports it.
+    pub fn try_verdict(&self, state: &AnyState<T>) -> Option<Option<Unreachable<T>>> {
+        match (self, state) {
+            (AnyStrategy::Adaptive(_), AnyState::Adaptive(_))
+            | (
+                AnyStrategy::Constant(_) | AnyStrategy::Feedforward(_) | AnyStrategy::Feedback(_),
+                AnyState::Press(_),
+            ) => Some(self.verdict(state)),
+            _ => None,
+        }
+    }
 }
 
 impl<T: Real> PressStrategy<T> for AnyStrategy<T> {
@@ -194,6 +207,14 @@ impl<T: Real> PressStrategy<T> for AnyStrategy<T> {
             AnyStrategy::Feedforward(s) => s.params(),
             AnyStrategy::Feedback(s) => s.params(),
             AnyStrategy::Adaptive(s) => s.params(),
+        }
+    }
+    /// The adaptive strategy's verdict for its own state; every other pairing, the report the
+    /// state holds.
+    fn verdict(&self, state: &AnyState<T>) -> Option<Unreachable<T>> {
+        match (self, state) {
+            (AnyStrategy::Adaptive(s), AnyState::Adaptive(st)) => s.verdict(st),
+            _ => state.as_ref().unreachable,
         }
     }
 }

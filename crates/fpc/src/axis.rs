@@ -69,7 +69,8 @@ pub struct PressSummary<T> {
     pub stage: Stage,
     /// The fault that stopped the press, if any.
     pub fault: Option<Fault>,
-    /// The reachability report made at activation, if F_d was outside the range.
+    /// Whether F_d was out of reach, by the strategy's verdict after the press
+    /// ([`PressStrategy::verdict`]).
     pub unreachable: Option<Unreachable<T>>,
 }
 
@@ -134,6 +135,6 @@ where
         ticks,
         stage,
         fault: state.as_ref().fault,
-        unreachable: state.as_ref().unreachable,
+        unreachable: strategy.verdict(&state),
     }
 }

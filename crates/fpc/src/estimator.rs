@@ -200,6 +200,11 @@ impl<T: Real> MortarEstimator<T> {
         (c0 + (b_e + q * dp) * dp, a * psi1 + b_m * psi2, dp)
     }
 
+    /// The fitted force at activation c₀, N.
+    pub(crate) fn intercept(&self) -> T {
+        self.theta[0]
+    }
+
     /// The estimated force now, N: the fitted law at the current regressors.
     pub fn force(&self) -> T {
         let (eq, m, _) = self.parts();

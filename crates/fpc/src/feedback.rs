@@ -53,14 +53,26 @@ pub(crate) fn from_activation<T: Real>(
     state: &PressState<T>,
     m: &Measurement<T>,
 ) -> (PressLimits<T>, Travel<T>) {
+    activation_range(params, state.v, state.p_act, m.x, m.f_c)
+}
+
+/// [`from_activation`] from its parts: the speed `v` (m/s), the placed penetration `p_act` and
+/// position `x` (m) and the force `f` (N) at activation.
+pub(crate) fn activation_range<T: Real>(
+    params: &PressParams<T>,
+    v: T,
+    p_act: T,
+    x: T,
+    f: T,
+) -> (PressLimits<T>, Travel<T>) {
     let limits = PressLimits {
-        v0: state.v.max(T::min_positive_value()),
+        v0: v.max(T::min_positive_value()),
         ..params.limits()
     };
     let travel = Travel {
-        p_start: state.p_act,
-        distance: (params.config().x_d - m.x).max(T::zero()),
-        f_start: m.f_c,
+        p_start: p_act,
+        distance: (params.config().x_d - x).max(T::zero()),
+        f_start: f,
     };
     (limits, travel)
 }

@@ -71,4 +71,10 @@ pub trait PressStrategy<T: Real> {
     fn step(&self, state: &mut Self::State, m: &Measurement<T>) -> Output<T>;
     /// The validated parameters (target x_d, limits, period) this strategy runs with.
     fn params(&self) -> &PressParams<T>;
+    /// Whether F_d was out of reach (Eq. 10), asked after the press, outside the control loop:
+    /// the report made at activation, unless the strategy has learned better since (the
+    /// adaptive one judges again by the law its press identified).
+    fn verdict(&self, state: &Self::State) -> Option<Unreachable<T>> {
+        state.as_ref().unreachable
+    }
 }

@@ -90,7 +90,9 @@ pub struct PressSummary {
     pub duration_s: f64,
     /// Faults that stopped the press.
     pub faults: Vec<crate::fault::PressFault>,
-    /// The reachable range [low, high] at activation when F_d was outside it, N.
+    /// The reachable range [low, high] when F_d was outside it, N: the strategy's verdict after
+    /// the press (the adaptive strategy's by the law its press identified; the others' is the
+    /// activation report).
     pub unreachable: Option<(f64, f64)>,
     /// Whether the press ended at the target (Done).
     pub completed: bool,
@@ -238,6 +240,7 @@ pub fn run_press_with(
         }
     }
     let mut faults = Vec::new();
+    let verdict = strategy.verdict(&state);
     let state = *state.as_ref();
     if let Some(f) = state.fault {
         faults.push(f.into());
@@ -259,7 +262,7 @@ pub fn run_press_with(
             final_velocity_mm_s: end.v * 1e3,
             duration_s: t_end.unwrap_or(t) - t_contact.unwrap_or(0.0),
             faults,
-            unreachable: state.unreachable.map(|u| (u.low, u.high)),
+            unreachable: verdict.map(|u| (u.low, u.high)),
             completed: state.stage == Stage::Done,
         },
         trace,

@@ -212,8 +212,8 @@ fn adaptive_meets_the_bounds_on_a_hunt_crossley_plant_of_exponent_1() {
     // form (F = c₀ + a ∫ v dp + b Δp) does not contain: the twin's thick bricks put 6-7 N out
     // of most presses' reach (k p is matched to the identified law at the nominal 2.3 mm), so it
     // is held at 8 and 9 N (21 and 32 of the 48 bricks in reach). Feedback spreads 0.085 and
-    // 0.144 N on them; from n = 1.15 adaptive misses on the bricks in reach too, 5-6 % over
-    // (README).
+    // 0.144 N on them. From n = 1.15 the mortar stiffens, and the loading test's stiffening
+    // term carries the bias (the n = 1.5 test below).
     let mut s = twin_seed_7();
     s.mortar.plant = trowel_sim::scenario::PlantMortarKind::HuntCrossley;
     s.mortar.hunt_crossley_exponent = 1.0;

@@ -1,11 +1,13 @@
 //! The entry points that build a controller of each strategy, give its initial state and step it.
 
-use crate::convert::{adaptive_from_c, mortar_from_c, output_to_c};
+use crate::convert::{adaptive_from_c, mortar_from_c, output_to_c, verdict_to_c};
 use crate::errors::{bare, from_param, TrowelError, TrowelStatus};
 use crate::pointers::{finish, read, write};
 use crate::storage::{load, load_mut, store, TrowelController, TrowelParams, TrowelState};
 use crate::strategy::Controller;
-use crate::types::{TrowelAdaptiveConfig, TrowelMeasurement, TrowelMortar, TrowelOutput};
+use crate::types::{
+    TrowelAdaptiveConfig, TrowelMeasurement, TrowelMortar, TrowelOutput, TrowelVerdict,
+};
 use trowel_fpc::{
     Adaptive, ConstantVelocity, Feedback, FeedforwardPlayback, Measurement, PressStrategy,
 };
@@ -190,6 +192,34 @@ pub unsafe extern "C" fn trowel_controller_step(
     }
 }
 
+/// Whether F_d was out of reach (Eq. 7, 10), asked after the press, outside the control loop:
+/// the adaptive strategy judges again by the law its press identified, once it landed; every
+/// other strategy gives its activation report. Writes the verdict to `out`.
+///
+/// # Safety
+/// `ctrl` and `state` are NULL or valid for reads, `out` NULL or valid for writes; all aligned.
+#[no_mangle]
+#[cfg_attr(feature = "no-panic", no_panic)]
+pub unsafe extern "C" fn trowel_controller_verdict(
+    ctrl: *const TrowelController,
+    state: *const TrowelState,
+    out: *mut TrowelVerdict,
+) -> TrowelStatus {
+    if out.is_null() {
+        return TrowelStatus::NullArgument;
+    }
+    // SAFETY: forwarded contract for both pointers.
+    let (c, s) = match unsafe { (load(ctrl), load(state)) } {
+        (Ok(c), Ok(s)) => (c, s),
+        (Err(e), _) | (_, Err(e)) => return e,
+    };
+    match c.try_verdict(s) {
+        // SAFETY: non-null (checked), valid and aligned (caller).
+        Some(v) => unsafe { write(out, verdict_to_c(v)) },
+        None => TrowelStatus::Uninitialized,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -278,5 +308,14 @@ mod tests {
         assert_eq!(s, TrowelStatus::Uninitialized);
         let s = unsafe { trowel_controller_step(&fb, &mut state, &m, &mut out) };
         assert_eq!(s, TrowelStatus::Ok);
+        let mut verdict = unsafe { core::mem::zeroed::<TrowelVerdict>() };
+        let s = unsafe { trowel_controller_verdict(&ad, &state, &mut verdict) };
+        assert_eq!(s, TrowelStatus::Uninitialized);
+        let s = unsafe { trowel_controller_verdict(&fb, &state, &mut verdict) };
+        assert_eq!(s, TrowelStatus::Ok);
+        // Not yet activated: nothing reported.
+        assert!(!verdict.unreachable && verdict.low.is_nan() && verdict.high.is_nan());
+        let s = unsafe { trowel_controller_verdict(&fb, &state, null_mut()) };
+        assert_eq!(s, TrowelStatus::NullArgument);
     }
 }

@@ -77,5 +77,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             "not-done"
         }
     );
+    println!(
+        "unreachable {}",
+        if s.unreachable.is_some() { "yes" } else { "no" }
+    );
     Ok(())
 }

@@ -175,7 +175,7 @@ pub fn campaign(r: &CampaignReport, as_json: bool) {
         );
     }
     println!(
-        "every brick counts; unreach = the controller's own report at activation; bias = |mean - F_d| / F_d (Table 3's metric), mae = mean |F - F_d| / F_d"
+        "every brick counts; unreach = the controller's own verdict (adaptive's after the press, by the law it identified; the others' at activation); bias = |mean - F_d| / F_d (Table 3's metric), mae = mean |F - F_d| / F_d"
     );
     if r.cells.iter().any(|c| c.method == Method::Constant) {
         let (mean, std) = trowel_sim::paper::PAPER_CONSTANT_BASELINE;
