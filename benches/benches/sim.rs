@@ -5,7 +5,6 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
-use std::ops::ControlFlow;
 use std::time::Duration;
 use trowel_fpc::{Feedback, Measurement, PressStrategy};
 use trowel_sim::plant::{target_pose, ArmPlant};
@@ -117,7 +116,7 @@ fn presses(c: &mut Criterion) {
                 black_box(&arm),
                 &spec,
                 &trowel_sim::RunOptions::SUMMARIES,
-                &|_, _| ControlFlow::Continue(()),
+                &trowel_sim::silent,
             )
             .map(|r| r.cells.len())
         })

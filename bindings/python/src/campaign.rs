@@ -134,7 +134,7 @@ pub fn campaign_chunk<'py>(
                 &spec,
                 bricks,
                 &options,
-                &|_, _| ControlFlow::Continue(()),
+                &trowel_sim::silent,
                 &mut |p| {
                     presses.push(p);
                     Ok(())

@@ -76,8 +76,10 @@ pub struct CellStats {
     pub f_d_n: f64,
     /// Bricks pressed, every one of them in the statistics.
     pub runs: usize,
-    /// Presses whose controller reported F_d outside its reach at activation, by its own
-    /// runtime check (Eq. 7, 10 on its model); they are pressed as close as the limits allow.
+    /// Presses whose controller reported F_d outside its reach by its own check (Eq. 7, 10):
+    /// its verdict after the press (`PressStrategy::verdict`: the adaptive strategy's by the law
+    /// its press identified, the others' made at activation on their model); they are pressed
+    /// as close as the limits allow.
     pub unreach: usize,
     /// Diagnostic only, when asked for (`RunOptions::oracle_reach`): presses whose F_d lies
     /// outside the reach measured by pressing the brick's true mortar on an ideal sensor, which

@@ -54,7 +54,7 @@ pub use error::SimError;
 pub use fault::PressFault;
 pub use press::{run_press, run_press_at, PressRun, PressSummary, TraceRow};
 pub use runner::{
-    run_campaign, stream_campaign, stream_campaign_bricks, stream_campaign_bricks_with,
+    run_campaign, silent, stream_campaign, stream_campaign_bricks, stream_campaign_bricks_with,
     CampaignOutcome, RunOptions,
 };
 pub use scenario::Scenario;

@@ -5,7 +5,7 @@
 //! aims as low and as high as its parameters allow, on the axis plant with an ideal load cell.
 //! That is an oracle no work cell has (it presses the brick's *true* mortar), so it is only a
 //! diagnostic: campaigns report it as `oracle_unreach`, and no statistic is filtered by it. What
-//! a press counts as out of reach is what its controller reported at activation.
+//! a press counts as out of reach is what its controller reported (its verdict after the press).
 
 use crate::calibration::Calibration;
 use crate::config::{BrickSpec, PlantKind, SensorBelief, SensorConfig, SimConfig};

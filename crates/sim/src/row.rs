@@ -159,7 +159,7 @@ press_row! {
     position_error_mm: f64,
     /// Time from first contact to the end of the press, s.
     duration_s: f64,
-    /// Whether the controller reported F_d outside its reach at activation (its own check).
+    /// Whether the controller reported F_d outside its reach (its own verdict after the press).
     unreach: bool,
     /// The range the controller reported when it did, low end, N (null otherwise).
     unreach_low_n: Option<f64>,

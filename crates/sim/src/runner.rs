@@ -26,6 +26,11 @@ const WAVE_BRICKS_TRACED: u64 = 4;
 /// What one (brick, method) job gives: its presses, an error, or None when a stop cut it short.
 type JobResult = Option<Result<Vec<CampaignPress>, SimError>>;
 
+/// A campaign's `progress` that reports nothing and never stops it.
+pub fn silent(_done: usize, _total: usize) -> ControlFlow<()> {
+    ControlFlow::Continue(())
+}
+
 /// How a streamed campaign runs.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct RunOptions {

@@ -85,9 +85,8 @@ fn campaign_cells_at_one_millisecond_match_the_reference() {
         forces_n: vec![7.0, 8.0],
         runs: 8,
     };
-    let quiet = |_: usize, _: usize| std::ops::ControlFlow::Continue(());
     let cells = |cfg: &SimConfig| {
-        run_campaign(cfg, &spec, &RunOptions::SUMMARIES, &quiet)
+        run_campaign(cfg, &spec, &RunOptions::SUMMARIES, &trowel_sim::silent)
             .unwrap()
             .cells
     };

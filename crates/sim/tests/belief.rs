@@ -3,15 +3,10 @@
 //! meets issue 19's bounds (bias ≤ 0.5 %, spread ≤ 0.05 N) on the twin at 6 and 7 N, on the
 //! bricks in reach, when the truth is off its belief.
 
-use std::ops::ControlFlow;
 use trowel_sim::anti_alias::FilterKind;
 use trowel_sim::{
     run_campaign, CampaignResult, CampaignSpec, CellStats, Method, PlantKind, Scenario,
 };
-
-fn quiet(_: usize, _: usize) -> ControlFlow<()> {
-    ControlFlow::Continue(())
-}
 
 fn cells(s: &Scenario, methods: &[Method], forces_n: &[f64]) -> Vec<CellStats> {
     campaign(s, methods, forces_n, 24).cells
@@ -76,7 +71,7 @@ fn campaign(s: &Scenario, methods: &[Method], forces_n: &[f64], runs: usize) -> 
         &s.to_si().unwrap(),
         &spec,
         &trowel_sim::RunOptions::ORACLE,
-        &quiet,
+        &trowel_sim::silent,
     )
     .unwrap()
 }

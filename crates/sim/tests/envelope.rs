@@ -7,10 +7,6 @@ use std::ops::ControlFlow;
 use trowel_sim::envelope::{run_envelope, Envelope, EnvelopeAxis};
 use trowel_sim::{run_campaign, CampaignSpec, Method, PlantKind, Scenario};
 
-fn quiet(_: usize, _: usize) -> ControlFlow<()> {
-    ControlFlow::Continue(())
-}
-
 fn envelope(axes: Vec<(&str, Vec<serde_json::Value>)>) -> Envelope {
     Envelope {
         axes: axes
@@ -51,7 +47,7 @@ fn each_point_is_the_campaign_with_its_keys_set() {
         "the last axis fastest"
     );
     assert_eq!(points[3], vec![json!(0.2), json!(0.0)]);
-    let rows = run_envelope(&base(), &env, &quiet).unwrap();
+    let rows = run_envelope(&base(), &env, &trowel_sim::silent).unwrap();
     assert_eq!(rows.len(), 6);
     let mut s = base();
     s.mortar.mismatch = 0.2;
@@ -60,7 +56,7 @@ fn each_point_is_the_campaign_with_its_keys_set() {
         &s.to_si().unwrap(),
         &env.campaign,
         &trowel_sim::RunOptions::SUMMARIES,
-        &quiet,
+        &trowel_sim::silent,
     )
     .unwrap();
     assert_eq!(rows[5].point, vec![json!(0.2), json!(4.0)]);
@@ -85,18 +81,18 @@ fn a_bad_point_is_refused_before_anything_runs() {
     let e = run_envelope(
         &base(),
         &envelope(vec![("no_such_key", vec![json!(1)])]),
-        &quiet,
+        &trowel_sim::silent,
     )
     .unwrap_err()
     .to_string();
     assert!(e.contains("no_such_key"), "{e}");
-    let e = run_envelope(&base(), &envelope(vec![]), &quiet)
+    let e = run_envelope(&base(), &envelope(vec![]), &trowel_sim::silent)
         .unwrap_err()
         .to_string();
     assert!(e.contains("--grid"), "{e}");
     // The report names one plant: a grid over it is refused.
     let plants = envelope(vec![("plant", vec![json!("axis"), json!("arm")])]);
-    let e = run_envelope(&base(), &plants, &quiet)
+    let e = run_envelope(&base(), &plants, &trowel_sim::silent)
         .unwrap_err()
         .to_string();
     assert!(e.contains("--plant"), "{e}");

@@ -4,12 +4,7 @@
 //! this adds is that the README cannot drift from them, and that the claims they support (the
 //! sensor chain does not make feedback land low; adaptive errs and spreads less) stay true.
 
-use std::ops::ControlFlow;
 use trowel_sim::{run_campaign, CampaignSpec, CellStats, Method, PlantKind, Scenario};
-
-fn quiet(_: usize, _: usize) -> ControlFlow<()> {
-    ControlFlow::Continue(())
-}
 
 fn cell(s: Scenario, method: Method) -> CellStats {
     let spec = CampaignSpec {
@@ -18,10 +13,15 @@ fn cell(s: Scenario, method: Method) -> CellStats {
         runs: 20,
     };
     let cfg = s.to_si().unwrap();
-    run_campaign(&cfg, &spec, &trowel_sim::RunOptions::SUMMARIES, &quiet)
-        .unwrap()
-        .cells
-        .remove(0)
+    run_campaign(
+        &cfg,
+        &spec,
+        &trowel_sim::RunOptions::SUMMARIES,
+        &trowel_sim::silent,
+    )
+    .unwrap()
+    .cells
+    .remove(0)
 }
 
 /// realistic.toml without mismatch.

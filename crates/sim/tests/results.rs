@@ -2,7 +2,6 @@
 //! with sensor noise the Table 3 comparison (feedback within 1 % and 0.1 N std, the other two
 //! several times more spread, all within 0.02 mm of x_d).
 
-use std::ops::ControlFlow;
 use trowel_sim::{
     run_campaign, run_press, BrickSpec, Calibration, CampaignSpec, Method, PlantKind, Scenario,
     SimConfig,
@@ -20,10 +19,6 @@ fn brick(cfg: &SimConfig, mm: f64) -> BrickSpec {
         thickness: mm * 1e-3,
         ..cfg.brick(3).unwrap()
     }
-}
-
-fn quiet(_: usize, _: usize) -> ControlFlow<()> {
-    ControlFlow::Continue(())
 }
 
 #[test]
@@ -64,9 +59,14 @@ fn arm_campaign_reproduces_table_3() {
         forces_n: vec![7.5, 9.0],
         runs: 8,
     };
-    let cells = run_campaign(&s, &spec, &trowel_sim::RunOptions::ORACLE, &quiet)
-        .unwrap()
-        .cells;
+    let cells = run_campaign(
+        &s,
+        &spec,
+        &trowel_sim::RunOptions::ORACLE,
+        &trowel_sim::silent,
+    )
+    .unwrap()
+    .cells;
     let get = |m: Method, f: f64| {
         cells
             .iter()
@@ -113,7 +113,13 @@ fn a_brick_outside_its_own_reach_is_counted_and_averaged() {
         forces_n: vec![7.0, 8.0],
         runs: 3,
     };
-    let r = run_campaign(&s, &spec, &trowel_sim::RunOptions::ORACLE, &quiet).unwrap();
+    let r = run_campaign(
+        &s,
+        &spec,
+        &trowel_sim::RunOptions::ORACLE,
+        &trowel_sim::silent,
+    )
+    .unwrap();
     let (cells, presses) = (r.cells, r.presses);
     // The controller's own check and the oracle agree here, and every brick is in the mean,
     // pressed as softly as the limits allow: above F_d, so the bias is what it costs.
@@ -154,7 +160,7 @@ fn campaigns_are_bit_identical_whatever_the_thread_count() {
                     &s.to_si().unwrap(),
                     &spec,
                     &trowel_sim::RunOptions::ORACLE,
-                    &quiet,
+                    &trowel_sim::silent,
                 )
             })
             .unwrap()
@@ -168,7 +174,7 @@ fn campaigns_are_bit_identical_whatever_the_thread_count() {
         &other_seed.to_si().unwrap(),
         &spec,
         &trowel_sim::RunOptions::ORACLE,
-        &quiet,
+        &trowel_sim::silent,
     )
     .unwrap()
     .cells;
@@ -284,9 +290,14 @@ fn a_faulty_load_cell_ends_in_its_named_fault_and_the_campaign_counts_it() {
         forces_n: vec![8.0],
         runs: 3,
     };
-    for cell in run_campaign(&dead, &spec, &trowel_sim::RunOptions::ORACLE, &quiet)
-        .unwrap()
-        .cells
+    for cell in run_campaign(
+        &dead,
+        &spec,
+        &trowel_sim::RunOptions::ORACLE,
+        &trowel_sim::silent,
+    )
+    .unwrap()
+    .cells
     {
         assert_eq!(cell.faults, cell.runs, "{:?}", cell.method);
     }

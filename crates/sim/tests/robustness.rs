@@ -3,12 +3,7 @@
 //! bounds are the goals and the paper's Table 3, not this code's output. The axis
 //! plant keeps them fast; the arm runs the same scenario in the README's main job.
 
-use std::ops::ControlFlow;
 use trowel_sim::{run_campaign, CampaignSpec, CellStats, Method, PlantKind, Scenario};
-
-fn quiet(_: usize, _: usize) -> ControlFlow<()> {
-    ControlFlow::Continue(())
-}
 
 fn cells(s: &Scenario, methods: &[Method], forces_n: &[f64], runs: usize) -> Vec<CellStats> {
     let spec = CampaignSpec {
@@ -20,7 +15,7 @@ fn cells(s: &Scenario, methods: &[Method], forces_n: &[f64], runs: usize) -> Vec
         &s.to_si().unwrap(),
         &spec,
         &trowel_sim::RunOptions::ORACLE,
-        &quiet,
+        &trowel_sim::silent,
     )
     .unwrap()
     .cells
@@ -74,7 +69,7 @@ fn on_realistic_mortar_every_brick_counted_adaptive_beats_feedback() {
         &s.to_si().unwrap(),
         &spec,
         &trowel_sim::RunOptions::ORACLE,
-        &quiet,
+        &trowel_sim::silent,
     )
     .unwrap();
     for f in forces {
@@ -142,7 +137,7 @@ fn a_force_out_of_some_bricks_reach_is_counted_and_the_rest_run() {
         &s.to_si().unwrap(),
         &spec,
         &trowel_sim::RunOptions::ORACLE,
-        &quiet,
+        &trowel_sim::silent,
     )
     .unwrap();
     for c in &r.cells {

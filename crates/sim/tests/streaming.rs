@@ -7,10 +7,6 @@ use trowel_sim::{
     run_campaign, stream_campaign, CampaignSpec, Method, PlantKind, RunOptions, Scenario,
 };
 
-fn quiet(_: usize, _: usize) -> ControlFlow<()> {
-    ControlFlow::Continue(())
-}
-
 fn scenario() -> trowel_sim::SimConfig {
     let mut s = Scenario::default();
     s.run.plant = PlantKind::Axis;
@@ -31,7 +27,7 @@ fn a_time_limited_campaign_is_the_campaign_of_the_bricks_it_finished() {
         max_seconds: Some(0.5),
         ..RunOptions::default()
     };
-    let outcome = stream_campaign(&cfg, &spec, &limits, &quiet, &mut |p| {
+    let outcome = stream_campaign(&cfg, &spec, &limits, &trowel_sim::silent, &mut |p| {
         seen.push((p.brick, p.summary.method, p.summary.f_d_n));
         Ok(())
     })
@@ -52,7 +48,13 @@ fn a_time_limited_campaign_is_the_campaign_of_the_bricks_it_finished() {
         runs: outcome.bricks as usize,
         ..spec.clone()
     };
-    let whole = run_campaign(&cfg, &prefix, &trowel_sim::RunOptions::SUMMARIES, &quiet).unwrap();
+    let whole = run_campaign(
+        &cfg,
+        &prefix,
+        &trowel_sim::RunOptions::SUMMARIES,
+        &trowel_sim::silent,
+    )
+    .unwrap();
     assert_eq!(
         serde_json::to_string(&outcome.cells).unwrap(),
         serde_json::to_string(&whole.cells).unwrap()
@@ -87,7 +89,7 @@ fn a_stop_from_progress_ends_partial_and_a_bad_limit_is_refused() {
         max_seconds: Some(-1.0),
         ..RunOptions::default()
     };
-    assert!(stream_campaign(&cfg, &spec, &bad, &quiet, &mut |_| Ok(())).is_err());
+    assert!(stream_campaign(&cfg, &spec, &bad, &trowel_sim::silent, &mut |_| Ok(())).is_err());
 }
 
 #[test]
@@ -98,7 +100,13 @@ fn the_quantiles_agree_with_the_exact_order_statistics() {
         forces_n: vec![8.0],
         runs: 300,
     };
-    let r = run_campaign(&cfg, &spec, &trowel_sim::RunOptions::SUMMARIES, &quiet).unwrap();
+    let r = run_campaign(
+        &cfg,
+        &spec,
+        &trowel_sim::RunOptions::SUMMARIES,
+        &trowel_sim::silent,
+    )
+    .unwrap();
     let mut f: Vec<f64> = r.presses.iter().map(|p| p.summary.f_max_n).collect();
     f.sort_by(f64::total_cmp);
     let exact = |q: f64| f[(q * (f.len() - 1) as f64).floor() as usize];
@@ -152,12 +160,17 @@ fn a_shared_setup_is_built_once_per_configuration_and_presses_the_same() {
                 &spec,
                 5..9,
                 &RunOptions::SUMMARIES,
-                &quiet,
+                &trowel_sim::silent,
                 &mut sink,
             ),
-            None => {
-                stream_campaign_bricks(&cfg, &spec, 5..9, &RunOptions::SUMMARIES, &quiet, &mut sink)
-            }
+            None => stream_campaign_bricks(
+                &cfg,
+                &spec,
+                5..9,
+                &RunOptions::SUMMARIES,
+                &trowel_sim::silent,
+                &mut sink,
+            ),
         }
         .unwrap();
         rows

@@ -4,7 +4,6 @@
 //! 0.6-1.6× the paper's and a mean within 2 σ/√n of it, n = 10 presses per figure assumed.
 //! What the twin misses is pinned as a miss, so the README's residual table cannot drift.
 
-use std::ops::ControlFlow;
 use std::path::Path;
 use trowel_sim::plant_fit::{self, FitSettings, Residual, Targets};
 use trowel_sim::{run_campaign, CampaignSpec, Method, PlantKind, Scenario};
@@ -141,7 +140,6 @@ fn the_twin_predicts_the_closed_loop_spreads_at_6_and_7_n_and_the_open_loop_wall
 /// The adaptive goals on the twin, every brick counted, on seeds other than the README's.
 #[test]
 fn adaptive_on_the_twin_meets_its_goals_on_the_bricks_in_reach() {
-    let quiet = |_: usize, _: usize| ControlFlow::Continue(());
     for seed in [11, 12] {
         let mut s = twin();
         s.run.seed = seed;
@@ -154,7 +152,7 @@ fn adaptive_on_the_twin_meets_its_goals_on_the_bricks_in_reach() {
             &s.to_si().unwrap(),
             &spec,
             &trowel_sim::RunOptions::ORACLE,
-            &quiet,
+            &trowel_sim::silent,
         )
         .unwrap();
         for c in &result.cells {

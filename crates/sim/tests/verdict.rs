@@ -3,13 +3,8 @@
 //! sensor), on plants outside the estimator's family: the twin's creeping mortar, a
 //! Hunt-Crossley mortar and relaxation drawn per brick. Seed 7, not the README's.
 
-use std::ops::ControlFlow;
 use trowel_sim::scenario::PlantMortarKind;
 use trowel_sim::{run_campaign, CampaignSpec, Method, PlantKind, Scenario};
-
-fn quiet(_: usize, _: usize) -> ControlFlow<()> {
-    ControlFlow::Continue(())
-}
 
 /// The share of adaptive presses at 6-9 N whose verdict (F_d out of reach or not) is the
 /// oracle's, over 30 bricks of the twin as `edit` leaves it.
@@ -27,7 +22,7 @@ fn agreement(edit: impl FnOnce(&mut Scenario)) -> (f64, usize) {
         &s.to_si().unwrap(),
         &spec,
         &trowel_sim::RunOptions::ORACLE,
-        &quiet,
+        &trowel_sim::silent,
     )
     .unwrap();
     let agree = result

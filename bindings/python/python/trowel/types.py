@@ -145,7 +145,8 @@ class StepOutput(TypedDict):
 
 class CellStats(TypedDict):
     """One (method, force) row of a campaign: the Table 3 statistics over every brick pressed.
-    ``unreach`` counts the presses whose controller reported F_d out of its reach at activation;
+    ``unreach`` counts the presses whose controller reported F_d out of its reach (its verdict
+    after the press: adaptive's by the law the press identified, the others' at activation);
     ``oracle_unreach`` is a diagnostic from the bricks' true mortar that filters nothing, None
     unless the campaign ran with ``oracle_reach=True`` (and for open-loop methods).
     ``bias_pct`` is |mean - F_d| / F_d (Table 3's metric), ``mae_pct`` mean |F - F_d| / F_d."""

@@ -86,7 +86,7 @@ pub enum EventKind {
     Stage,
     /// A fault stopped the press (detail: the fault).
     Fault,
-    /// F_d was outside the reachable range at activation (detail: the range).
+    /// F_d was outside the reachable range by the controller's verdict (detail: the range).
     Unreachable,
 }
 

@@ -16,7 +16,6 @@ use crate::scenario::Scenario;
 use crate::strategy::Method;
 use crate::SimError;
 use serde::Serialize;
-use std::ops::ControlFlow;
 pub use targets::{cells_of, peaks_of, PressFile, RecordedPeak, TargetCell, Targets};
 
 /// What to fit and how hard.
@@ -200,7 +199,6 @@ fn predict_on(
         }
     }
     let mut out = vec![(f64::NAN, f64::NAN); cells.len()];
-    let quiet = |_: usize, _: usize| ControlFlow::Continue(());
     for m in methods {
         let forces: Vec<f64> = cells
             .iter()
@@ -212,7 +210,7 @@ fn predict_on(
             forces_n: forces,
             runs,
         };
-        let result = run_campaign(cfg, &spec, &crate::RunOptions::SUMMARIES, &quiet)?;
+        let result = run_campaign(cfg, &spec, &crate::RunOptions::SUMMARIES, &crate::silent)?;
         for (i, c) in cells.iter().enumerate().filter(|(_, c)| c.method == m) {
             if let Some(cell) = result
                 .cells
