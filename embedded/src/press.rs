@@ -131,7 +131,7 @@ pub struct PressRecord {
     pub stage: Stage,
     /// Whether a fault stopped the press.
     pub faulted: bool,
-    /// Whether F_d was reported unreachable at activation.
+    /// Whether F_d was reported unreachable: the strategy's verdict after the press.
     pub unreachable: bool,
     /// Most instructions one tick's `step` took (0 where nothing counts).
     pub tick_max: u32,

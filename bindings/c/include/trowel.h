@@ -290,7 +290,8 @@ typedef struct TrowelOutput {
   double fault_value;
   // The fault's limit or expectation (see [`TrowelFault`]), NaN otherwise.
   double fault_limit;
-  // Set on the activation tick when F_d is outside the reachable range, Eq. (7).
+  // Set on the activation tick when F_d is outside the reachable range, Eq. (7), by the
+  // strategy's judgement then; after the press, ask [`trowel_controller_verdict`].
   bool unreachable;
   // Lowest reachable peak force from the activation state, N (NaN unless `unreachable`).
   double unreachable_low;
@@ -302,9 +303,10 @@ typedef struct TrowelOutput {
 typedef struct TrowelVerdict {
   // F_d lies outside the reachable range, Eq. (7).
   bool unreachable;
-  // Lowest reachable peak force, N (NaN unless `unreachable`).
+  // Lowest reachable peak force, N (NaN unless `unreachable`, and NaN too when no range
+  // exists: the press could not stop in the travel left).
   double low;
-  // Highest reachable peak force, N (NaN unless `unreachable`).
+  // Highest reachable peak force, N (NaN as `low` is).
   double high;
 } TrowelVerdict;
 

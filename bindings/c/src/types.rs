@@ -216,7 +216,8 @@ pub struct TrowelOutput {
     pub fault_value: f64,
     /// The fault's limit or expectation (see [`TrowelFault`]), NaN otherwise.
     pub fault_limit: f64,
-    /// Set on the activation tick when F_d is outside the reachable range, Eq. (7).
+    /// Set on the activation tick when F_d is outside the reachable range, Eq. (7), by the
+    /// strategy's judgement then; after the press, ask [`trowel_controller_verdict`].
     pub unreachable: bool,
     /// Lowest reachable peak force from the activation state, N (NaN unless `unreachable`).
     pub unreachable_low: f64,
@@ -230,9 +231,10 @@ pub struct TrowelOutput {
 pub struct TrowelVerdict {
     /// F_d lies outside the reachable range, Eq. (7).
     pub unreachable: bool,
-    /// Lowest reachable peak force, N (NaN unless `unreachable`).
+    /// Lowest reachable peak force, N (NaN unless `unreachable`, and NaN too when no range
+    /// exists: the press could not stop in the travel left).
     pub low: f64,
-    /// Highest reachable peak force, N (NaN unless `unreachable`).
+    /// Highest reachable peak force, N (NaN as `low` is).
     pub high: f64,
 }
 

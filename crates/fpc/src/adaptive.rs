@@ -131,9 +131,22 @@ pub struct AdaptiveState<T> {
     above_activation: T,
     above_abort: T,
     /// The commanded speed at activation, m/s: where [`PressStrategy::verdict`] starts its
-    /// profiles from.
-    #[cfg_attr(feature = "serde", serde(default))]
+    /// profiles from. NaN in a state saved before it was kept: the verdict is then the
+    /// activation report.
+    #[cfg_attr(
+        feature = "serde",
+        serde(
+            default = "nan",
+            bound(deserialize = "T: serde::Deserialize<'de> + Real")
+        )
+    )]
     v_act: T,
+}
+
+/// NaN, serde's default for a field a saved state may lack.
+#[cfg(feature = "serde")]
+fn nan<T: Real>() -> T {
+    T::nan()
 }
 
 impl<T> AsRef<PressState<T>> for AdaptiveState<T> {
@@ -336,9 +349,9 @@ impl<T: Real> Adaptive<T> {
             for phase in profile.phases() {
                 f = law.advance(phase, f);
                 // A compare and select, not `max`: on the Cortex-M4F `fmaxf` costs 25
-                // instructions, and this runs six times in the dearest tick. f_c passed the
-                // activation test, so `top` is never NaN; a NaN total is passed over, as
-                // `max` would.
+                // instructions, and this runs six times in the dearest tick. The start (the
+                // reading that passed the activation test, or a finite fitted c₀) is never
+                // NaN, so `top` is not; a NaN total is passed over, as `max` would.
                 let total = law.total(&f);
                 if total > top {
                     top = total;
@@ -364,7 +377,7 @@ impl<T: Real> PressStrategy<T> for Adaptive<T> {
             x_prev: T::nan(),
             above_activation: T::zero(),
             above_abort: T::zero(),
-            v_act: T::zero(),
+            v_act: T::nan(),
         }
     }
 
@@ -452,9 +465,16 @@ impl<T: Real> PressStrategy<T> for Adaptive<T> {
     }
 
     /// After a press that landed, F_d judged again by the law the press identified (Eq. 10 with
-    /// the fitted a, b_e, b_m and q, from the activation state); otherwise the activation report.
+    /// the fitted a, b_e, b_m and q, from the activation state); otherwise the activation report
+    /// (a safe stop, a press without an update, or a state restored from before `v_act` was
+    /// kept). One update already moves c₀ and the law; the fewer there were, the nearer the
+    /// law is its prior and the verdict the activation report.
     fn verdict(&self, s: &AdaptiveState<T>) -> Option<Unreachable<T>> {
-        if s.press.stage == Stage::Done && s.estimator.counts().0 > 0 {
+        if s.press.stage == Stage::Done
+            && s.estimator.counts().0 > 0
+            && s.v_act.is_finite()
+            && s.estimator.intercept().is_finite()
+        {
             self.revised_reach(s)
         } else {
             s.press.unreachable
@@ -473,6 +493,51 @@ mod tests {
         let mut cfg = AdaptiveConfig::for_period(params.config().dt);
         edit(&mut cfg);
         Adaptive::new(params, Identified::paper(), cfg).unwrap()
+    }
+
+    #[test]
+    fn a_state_saved_before_the_activation_speed_was_kept_keeps_its_activation_report() {
+        // A landed press on a mortar 40 % softer than the prior, at 5 N (below the prior's
+        // range): its verdict is reachable; without v_act (NaN, as serde restores an older
+        // state) it is the activation report.
+        let params = PressParams::new(PressConfig {
+            f_d: 5.0,
+            ..PressConfig::paper()
+        })
+        .unwrap();
+        let ad = Adaptive::new(
+            params,
+            Identified::paper(),
+            AdaptiveConfig::for_period(params.config().dt),
+        )
+        .unwrap();
+        let soft = Identified::new(0.6 * 0.305e6, 0.6 * 3.25e3).unwrap();
+        let mut plant = trowel_mortar::plant::Rate::new(soft);
+        let x_contact = params.config().x_d - 1.8e-3;
+        let mut s = ad.initial_state();
+        let (mut x, mut f) = (x_contact - 0.2e-3, 0.0);
+        for _ in 0..30_000 {
+            let m = Measurement {
+                x,
+                f_c: f,
+                dt: 1e-3,
+            };
+            let out = ad.step(&mut s, &m);
+            x = out.command.x_ref;
+            f = trowel_mortar::plant::MortarPlant::step(
+                &mut plant,
+                x - x_contact,
+                out.command.v_ref,
+                1e-3,
+            );
+            if out.stage == Stage::Done && out.command.v_ref == 0.0 {
+                break;
+            }
+        }
+        assert!(s.press.unreachable.is_some());
+        assert_eq!(ad.verdict(&s), None);
+        s.v_act = f64::NAN;
+        assert_eq!(ad.verdict(&s), s.press.unreachable);
     }
 
     fn relaxing(tau: f64, rho: f64) -> Adaptive<f64> {

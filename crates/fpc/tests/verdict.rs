@@ -3,7 +3,8 @@
 //! activation report judges by the prior, the verdict by what the press identified.
 
 use trowel_fpc::{
-    Adaptive, AdaptiveConfig, PressConfig, PressParams, PressStrategy, Stage, Unreachable,
+    Adaptive, AdaptiveConfig, AdaptiveState, PressConfig, PressParams, PressStrategy, Stage,
+    Unreachable,
 };
 use trowel_mortar::plant::{MortarPlant, Rate};
 use trowel_mortar::Identified;
@@ -28,6 +29,8 @@ struct Pressed {
     /// Eq. 10 on the plant's law from where the press activated: its true penetration and
     /// force there and the travel left.
     truth: Reach<f64>,
+    strategy: Adaptive<f64>,
+    state: AdaptiveState<f64>,
 }
 
 /// One press of the paper's 2.3 mm brick at `f_d` on the soft plant, read through 0.08 N
@@ -83,6 +86,8 @@ fn press(f_d: f64) -> Pressed {
         at_activation,
         verdict: ad.verdict(&state),
         truth: truth.expect("the press activated"),
+        strategy: ad,
+        state,
     }
 }
 
@@ -129,23 +134,14 @@ fn a_force_out_of_the_plants_reach_stays_out_with_the_plants_range() {
 
 #[test]
 fn a_press_that_did_not_land_keeps_its_activation_report() {
-    let params = PressParams::new(PressConfig {
-        f_d: 3.0,
-        ..PressConfig::paper()
-    })
-    .unwrap();
-    let ad = Adaptive::new(
-        params,
-        Identified::paper(),
-        AdaptiveConfig::for_period(params.config().dt),
-    )
-    .unwrap();
-    let mut state = ad.initial_state();
-    state.press.stage = Stage::SafeStop;
-    state.press.unreachable = Some(Unreachable {
-        desired: 3.0,
-        low: 5.9,
-        high: 9.7,
-    });
-    assert_eq!(ad.verdict(&state), state.press.unreachable);
+    // The 5 N press of the first test, which learned enough to judge 5 N reachable, with its
+    // end made a safe stop instead: its fit is then not trusted, and the activation report
+    // (5 N below the prior's range) stands.
+    let r = press(5.0);
+    assert_eq!(r.verdict, None);
+    assert!(r.state.estimator.counts().0 > 0);
+    let mut stopped = r.state;
+    stopped.press.stage = Stage::SafeStop;
+    assert_eq!(r.strategy.verdict(&stopped), r.at_activation);
+    assert!(r.at_activation.is_some());
 }

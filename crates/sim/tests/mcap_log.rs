@@ -3,7 +3,6 @@
 //! and a killed run's `.partial` file whose finished chunks are still readable.
 
 use std::collections::BTreeMap;
-use std::ops::ControlFlow;
 use trowel_sim::log::messages::PressForce;
 use trowel_sim::log::{LogRate, McapLog};
 use trowel_sim::row::PressRow;
@@ -23,9 +22,12 @@ fn a_campaign_log_reads_back_complete() {
         forces_n: vec![8.0],
         runs: 2,
     };
-    let presses = run_campaign(&cfg, &spec, &trowel_sim::RunOptions::TRACED, &|_, _| {
-        ControlFlow::Continue(())
-    })
+    let presses = run_campaign(
+        &cfg,
+        &spec,
+        &trowel_sim::RunOptions::TRACED,
+        &trowel_sim::silent,
+    )
     .unwrap()
     .presses;
     let path = tmp("campaign.mcap");

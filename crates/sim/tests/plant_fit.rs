@@ -2,7 +2,6 @@
 //! are the measurements, and the fit, starting elsewhere and pressing other bricks, must recover
 //! the keys within its own stated uncertainty, from summary cells and from recorded presses.
 
-use std::ops::ControlFlow;
 use trowel_sim::plant_fit::{self, FitSettings, TargetCell, Targets};
 use trowel_sim::scenario::ThicknessDistribution;
 use trowel_sim::{run_campaign, CampaignSpec, Method, PlantKind, Scenario};
@@ -32,9 +31,12 @@ fn measured(n: usize) -> trowel_sim::CampaignResult {
         forces_n: vec![6.0, 8.0],
         runs: n,
     };
-    run_campaign(&truth, &spec, &trowel_sim::RunOptions::TRACED, &|_, _| {
-        ControlFlow::Continue(())
-    })
+    run_campaign(
+        &truth,
+        &spec,
+        &trowel_sim::RunOptions::TRACED,
+        &trowel_sim::silent,
+    )
     .unwrap()
 }
 

@@ -56,8 +56,8 @@ fn on_realistic_mortar_every_brick_counted_adaptive_beats_feedback() {
     // realistic.toml is a stress scenario the paper's data rejects (see the README), so the
     // claim is comparative: every brick counted, the adaptive regulator's mean absolute error and
     // spread are no larger than the paper's feedback's at every F_d. (The bricks it did not
-    // report out of reach do not all land within 0.5 %: its check at activation uses the prior,
-    // and a brick found out of reach mid-press is not reported. See the README.)
+    // report out of reach do not all land within 0.5 %: its verdict after the press judges by the
+    // law it identified, which can be off on this plant. See the README.)
     let s = on_axis(Scenario::realistic());
     let forces = [6.0, 7.0, 8.0, 9.0];
     let spec = CampaignSpec {
@@ -149,7 +149,7 @@ fn a_force_out_of_some_bricks_reach_is_counted_and_the_rest_run() {
             .collect();
         assert_eq!(presses.len(), 12);
         // The oracle's diagnostic is exactly the bricks whose own reach excludes F_d, and
-        // `unreach` exactly the presses whose controller said so at activation...
+        // `unreach` exactly the presses whose controller said so (its verdict after the press)...
         let outside = |p: &&&trowel_sim::CampaignPress| !p.oracle_reach.unwrap().contains(9.0);
         let out = presses.iter().filter(outside).count();
         assert_eq!(c.oracle_unreach, Some(out), "{:?}", c.method);

@@ -7,10 +7,11 @@
 use trowel_sim::scenario::PlantMortarKind;
 use trowel_sim::{run_campaign, CampaignSpec, Method, PlantKind, Scenario};
 
-/// The share of adaptive presses at 6-9 N whose verdict (F_d out of reach or not) is the
-/// oracle's, over 30 bricks of the twin as `edit` leaves it; the presses; and the largest
-/// overshoot of F_d, %, among those it reports reachable.
-fn agreement(edit: impl FnOnce(&mut Scenario)) -> (f64, usize, f64) {
+/// Over 30 bricks of the twin as `edit` leaves it, adaptive at 6-9 N: the presses the oracle
+/// finds out of reach, those of them the verdict calls reachable, those the oracle finds in
+/// reach that the verdict calls unreachable, and the largest overshoot of F_d, %, among the
+/// presses the verdict calls reachable.
+fn verdicts(edit: impl FnOnce(&mut Scenario)) -> Verdicts {
     let mut s = Scenario::named("twin").unwrap();
     s.run.plant = PlantKind::Axis;
     s.run.seed = 7;
@@ -27,53 +28,68 @@ fn agreement(edit: impl FnOnce(&mut Scenario)) -> (f64, usize, f64) {
         &trowel_sim::silent,
     )
     .unwrap();
-    let agree = result
-        .presses
-        .iter()
-        .filter(|p| {
-            let f_d = p.summary.f_d_n;
-            let oracle = p.oracle_reach.expect("the oracle ran");
-            oracle.contains(f_d) == p.summary.unreachable.is_none()
-        })
-        .count();
-    let n = result.presses.len();
-    let overshoot = result
-        .presses
-        .iter()
-        .filter(|p| p.summary.unreachable.is_none())
-        .map(|p| (p.summary.f_max_n / p.summary.f_d_n - 1.0) * 100.0)
-        .fold(f64::NEG_INFINITY, f64::max);
-    (agree as f64 / n as f64, n, overshoot)
+    assert_eq!(result.presses.len(), 120);
+    let mut v = Verdicts {
+        oracle_out: 0,
+        called_reachable: 0,
+        called_unreachable: 0,
+        overshoot_pct: f64::NEG_INFINITY,
+    };
+    for p in &result.presses {
+        let f_d = p.summary.f_d_n;
+        let in_reach = p.oracle_reach.expect("the oracle ran").contains(f_d);
+        let reported_reachable = p.summary.unreachable.is_none();
+        v.oracle_out += usize::from(!in_reach);
+        v.called_reachable += usize::from(!in_reach && reported_reachable);
+        v.called_unreachable += usize::from(in_reach && !reported_reachable);
+        if reported_reachable {
+            v.overshoot_pct = v.overshoot_pct.max((p.summary.f_max_n / f_d - 1.0) * 100.0);
+        }
+    }
+    v
+}
+
+#[derive(Debug)]
+struct Verdicts {
+    oracle_out: usize,
+    called_reachable: usize,
+    called_unreachable: usize,
+    overshoot_pct: f64,
+}
+
+/// At most 3 of the 120 presses misjudged each way (both plain answers, always reachable and
+/// never reachable, misjudge every press of one kind: at least 5 here), and issue 19's rule.
+fn holds(v: &Verdicts) {
+    assert!(v.oracle_out >= 5 && 120 - v.oracle_out >= 5, "{v:?}");
+    assert!(
+        v.called_reachable <= 3 && v.called_unreachable <= 3,
+        "{v:?}"
+    );
+    assert!(v.overshoot_pct <= 1.0, "{v:?}");
 }
 
 #[test]
 fn the_verdict_after_the_press_is_the_oracles_on_the_twin() {
-    // The activation report, by the prior alone, called 68 of 120 of these presses on seed 3
-    // out of reach where the oracle found 11.
-    let (share, n, overshoot) = agreement(|_| {});
-    assert!(n == 120 && share >= 0.95, "{share} of {n}");
-    assert!(overshoot <= 1.0, "{overshoot} %");
+    // Seed 7's oracle finds 7 of the 120 presses out of reach. (On seed 3 the activation
+    // report, by the prior alone, called 68 of 120 out of reach where the oracle found 11.)
+    holds(&verdicts(|_| {}));
 }
 
 #[test]
 fn the_verdict_after_the_press_is_the_oracles_on_a_hunt_crossley_mortar() {
-    let (share, n, overshoot) = agreement(|s| {
+    holds(&verdicts(|s| {
         s.mortar.plant = PlantMortarKind::HuntCrossley;
         s.mortar.hunt_crossley_exponent = 1.3;
-    });
-    assert!(n == 120 && share >= 0.95, "{share} of {n}");
-    assert!(overshoot <= 1.0, "{overshoot} %");
+    }));
 }
 
 #[test]
 fn the_verdict_after_the_press_is_the_oracles_with_relaxation_drawn_per_brick() {
-    let (share, n, overshoot) = agreement(|s| {
+    holds(&verdicts(|s| {
         s.mortar.plant = PlantMortarKind::Relaxing;
         s.mortar.relaxation_time_s = 2.0;
         s.mortar.relaxation_time_spread = 0.5;
         s.mortar.relaxation_equilibrium = 0.65;
         s.mortar.relaxation_equilibrium_spread = 0.385;
-    });
-    assert!(n == 120 && share >= 0.95, "{share} of {n}");
-    assert!(overshoot <= 1.0, "{overshoot} %");
+    }));
 }

@@ -261,6 +261,71 @@ mod tests {
     }
 
     #[test]
+    fn the_adaptive_verdict_after_a_press_is_the_cores() {
+        // 5 N on a mortar 40 % softer than the prior: out of the prior's range at activation,
+        // reached, and judged reachable after the press, through the ABI as in the core.
+        let mut cfg = unsafe { core::mem::zeroed::<TrowelPressConfig>() };
+        let mut params = TrowelParams {
+            opaque: [0; TROWEL_PARAMS_WORDS],
+        };
+        let mut mortar = unsafe { core::mem::zeroed::<TrowelMortar>() };
+        let mut adaptive = unsafe { core::mem::zeroed::<TrowelAdaptiveConfig>() };
+        let mut ad = TrowelController {
+            opaque: [0; TROWEL_CONTROLLER_WORDS],
+        };
+        let mut state = TrowelState {
+            opaque: [0; TROWEL_STATE_WORDS],
+        };
+        unsafe {
+            trowel_press_config_paper(&mut cfg);
+            cfg.f_d = 5.0;
+            trowel_mortar_paper(&mut mortar);
+            trowel_adaptive_config_for_period(cfg.dt, &mut adaptive);
+            assert_eq!(
+                trowel_params_new(&cfg, &mut params, null_mut()),
+                TrowelStatus::Ok
+            );
+            assert_eq!(
+                trowel_controller_adaptive(&params, &mortar, &adaptive, &mut ad, null_mut()),
+                TrowelStatus::Ok
+            );
+            assert_eq!(
+                trowel_controller_initial_state(&ad, &mut state),
+                TrowelStatus::Ok
+            );
+        }
+        let (a, b) = (0.6 * mortar.a, 0.6 * mortar.b);
+        let x_contact = cfg.x_d - 1.8e-3;
+        let (mut x, mut f, mut reported) = (x_contact - 0.2e-3, 0.0, false);
+        let mut out = unsafe { core::mem::zeroed::<TrowelOutput>() };
+        for _ in 0..30_000 {
+            let m = TrowelMeasurement {
+                x,
+                f_c: f,
+                dt: cfg.dt,
+            };
+            assert_eq!(
+                unsafe { trowel_controller_step(&ad, &mut state, &m, &mut out) },
+                TrowelStatus::Ok
+            );
+            reported |= out.unreachable;
+            let p0 = (x - x_contact).max(0.0);
+            x = out.x_ref;
+            f += (a * out.v_ref + b) * ((x - x_contact).max(0.0) - p0);
+            if out.stage == crate::types::TrowelStage::Done && out.v_ref == 0.0 {
+                break;
+            }
+        }
+        assert!(reported && out.stage == crate::types::TrowelStage::Done);
+        let mut verdict = unsafe { core::mem::zeroed::<TrowelVerdict>() };
+        let s = unsafe { trowel_controller_verdict(&ad, &state, &mut verdict) };
+        assert_eq!(s, TrowelStatus::Ok);
+        assert!(!verdict.unreachable && verdict.low.is_nan(), "{verdict:?}");
+        let (c, st) = unsafe { (load(&ad).unwrap(), load(&state).unwrap()) };
+        assert_eq!(c.try_verdict(st), Some(None));
+    }
+
+    #[test]
     fn a_state_of_another_strategy_is_refused() {
         let mut cfg = unsafe { core::mem::zeroed::<TrowelPressConfig>() };
         let mut params = TrowelParams {

@@ -14,8 +14,8 @@ pub struct WallSummary {
     pub method: Method,
     /// Bricks laid.
     pub bricks: usize,
-    /// Bricks whose press reported F_d outside its reach (by the strategy's own check at
-    /// activation); they are pressed as close as the limits allow and stay in the statistics,
+    /// Bricks whose press reported F_d outside its reach (by the strategy's own verdict after
+    /// the press, `PressStrategy::verdict`); they are pressed as close as the limits allow and stay in the statistics,
     /// as every brick does in the paper's Table 6.
     pub unreach: usize,
     /// Largest deviation of a brick corner from the design, mm.
