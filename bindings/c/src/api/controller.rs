@@ -231,6 +231,59 @@ mod tests {
     use crate::types::TrowelPressConfig;
     use core::ptr::{null, null_mut};
 
+    /// The paper's settings aiming at `f_d` (N), through the ABI: the configuration, the
+    /// paper's mortar, a feedback and an adaptive controller, and a feedback state.
+    struct Cell {
+        cfg: TrowelPressConfig,
+        mortar: TrowelMortar,
+        fb: TrowelController,
+        ad: TrowelController,
+        state: TrowelState,
+    }
+
+    fn cell(f_d: f64) -> Cell {
+        let mut c = Cell {
+            cfg: unsafe { core::mem::zeroed::<TrowelPressConfig>() },
+            mortar: unsafe { core::mem::zeroed::<TrowelMortar>() },
+            fb: TrowelController {
+                opaque: [0; TROWEL_CONTROLLER_WORDS],
+            },
+            ad: TrowelController {
+                opaque: [0; TROWEL_CONTROLLER_WORDS],
+            },
+            state: TrowelState {
+                opaque: [0; TROWEL_STATE_WORDS],
+            },
+        };
+        let mut params = TrowelParams {
+            opaque: [0; TROWEL_PARAMS_WORDS],
+        };
+        let mut adaptive = unsafe { core::mem::zeroed::<TrowelAdaptiveConfig>() };
+        unsafe {
+            trowel_press_config_paper(&mut c.cfg);
+            c.cfg.f_d = f_d;
+            trowel_mortar_paper(&mut c.mortar);
+            trowel_adaptive_config_for_period(c.cfg.dt, &mut adaptive);
+            assert_eq!(
+                trowel_params_new(&c.cfg, &mut params, null_mut()),
+                TrowelStatus::Ok
+            );
+            assert_eq!(
+                trowel_controller_feedback(&params, &c.mortar, &mut c.fb, null_mut()),
+                TrowelStatus::Ok
+            );
+            assert_eq!(
+                trowel_controller_adaptive(&params, &c.mortar, &adaptive, &mut c.ad, null_mut()),
+                TrowelStatus::Ok
+            );
+            assert_eq!(
+                trowel_controller_initial_state(&c.fb, &mut c.state),
+                TrowelStatus::Ok
+            );
+        }
+        c
+    }
+
     #[test]
     fn null_and_unfilled_storage_are_refused_not_read() {
         let params = TrowelParams {
@@ -264,36 +317,17 @@ mod tests {
     fn the_adaptive_verdict_after_a_press_is_the_cores() {
         // 5 N on a mortar 40 % softer than the prior: out of the prior's range at activation,
         // reached, and judged reachable after the press, through the ABI as in the core.
-        let mut cfg = unsafe { core::mem::zeroed::<TrowelPressConfig>() };
-        let mut params = TrowelParams {
-            opaque: [0; TROWEL_PARAMS_WORDS],
-        };
-        let mut mortar = unsafe { core::mem::zeroed::<TrowelMortar>() };
-        let mut adaptive = unsafe { core::mem::zeroed::<TrowelAdaptiveConfig>() };
-        let mut ad = TrowelController {
-            opaque: [0; TROWEL_CONTROLLER_WORDS],
-        };
-        let mut state = TrowelState {
-            opaque: [0; TROWEL_STATE_WORDS],
-        };
-        unsafe {
-            trowel_press_config_paper(&mut cfg);
-            cfg.f_d = 5.0;
-            trowel_mortar_paper(&mut mortar);
-            trowel_adaptive_config_for_period(cfg.dt, &mut adaptive);
-            assert_eq!(
-                trowel_params_new(&cfg, &mut params, null_mut()),
-                TrowelStatus::Ok
-            );
-            assert_eq!(
-                trowel_controller_adaptive(&params, &mortar, &adaptive, &mut ad, null_mut()),
-                TrowelStatus::Ok
-            );
-            assert_eq!(
-                trowel_controller_initial_state(&ad, &mut state),
-                TrowelStatus::Ok
-            );
-        }
+        let Cell {
+            cfg,
+            mortar,
+            ad,
+            mut state,
+            ..
+        } = cell(5.0);
+        assert_eq!(
+            unsafe { trowel_controller_initial_state(&ad, &mut state) },
+            TrowelStatus::Ok
+        );
         let (a, b) = (0.6 * mortar.a, 0.6 * mortar.b);
         let x_contact = cfg.x_d - 1.8e-3;
         let (mut x, mut f, mut reported) = (x_contact - 0.2e-3, 0.0, false);
@@ -327,42 +361,9 @@ mod tests {
 
     #[test]
     fn a_state_of_another_strategy_is_refused() {
-        let mut cfg = unsafe { core::mem::zeroed::<TrowelPressConfig>() };
-        let mut params = TrowelParams {
-            opaque: [0; TROWEL_PARAMS_WORDS],
-        };
-        let mut mortar = unsafe { core::mem::zeroed::<TrowelMortar>() };
-        let mut adaptive = unsafe { core::mem::zeroed::<TrowelAdaptiveConfig>() };
-        let mut fb = TrowelController {
-            opaque: [0; TROWEL_CONTROLLER_WORDS],
-        };
-        let mut ad = TrowelController {
-            opaque: [0; TROWEL_CONTROLLER_WORDS],
-        };
-        let mut state = TrowelState {
-            opaque: [0; TROWEL_STATE_WORDS],
-        };
-        unsafe {
-            trowel_press_config_paper(&mut cfg);
-            trowel_mortar_paper(&mut mortar);
-            trowel_adaptive_config_for_period(cfg.dt, &mut adaptive);
-            assert_eq!(
-                trowel_params_new(&cfg, &mut params, null_mut()),
-                TrowelStatus::Ok
-            );
-            assert_eq!(
-                trowel_controller_feedback(&params, &mortar, &mut fb, null_mut()),
-                TrowelStatus::Ok
-            );
-            assert_eq!(
-                trowel_controller_adaptive(&params, &mortar, &adaptive, &mut ad, null_mut()),
-                TrowelStatus::Ok
-            );
-            assert_eq!(
-                trowel_controller_initial_state(&fb, &mut state),
-                TrowelStatus::Ok
-            );
-        }
+        let Cell {
+            fb, ad, mut state, ..
+        } = cell(8.0);
         let m = TrowelMeasurement {
             x: -2e-3,
             f_c: 0.0,
