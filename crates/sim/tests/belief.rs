@@ -3,13 +3,14 @@
 //! meets issue 19's bounds (bias ≤ 0.5 %, spread ≤ 0.05 N) on the twin at 6 and 7 N, on the
 //! bricks in reach, when the truth is off its belief.
 
+mod common;
+
+use common::{mean_std, oracle_campaign};
 use trowel_sim::anti_alias::FilterKind;
-use trowel_sim::{
-    run_campaign, CampaignResult, CampaignSpec, CellStats, Method, PlantKind, Scenario,
-};
+use trowel_sim::{CampaignResult, CellStats, Method, PlantKind, Scenario};
 
 fn cells(s: &Scenario, methods: &[Method], forces_n: &[f64]) -> Vec<CellStats> {
-    campaign(s, methods, forces_n, 24).cells
+    oracle_campaign(s, methods, forces_n, 24).cells
 }
 
 /// The twin on the axis plant, on seed 7 (not the README's).
@@ -60,22 +61,6 @@ fn unnamed_beliefs_are_the_truth_and_a_named_one_reaches_only_the_controller() {
     assert!(e.contains("controller.sensor_filter_hz"), "{e}");
 }
 
-/// `runs` bricks of `s` pressed by `methods` at `forces_n`, with the oracle reach diagnostic.
-fn campaign(s: &Scenario, methods: &[Method], forces_n: &[f64], runs: usize) -> CampaignResult {
-    let spec = CampaignSpec {
-        methods: methods.to_vec(),
-        forces_n: forces_n.to_vec(),
-        runs,
-    };
-    run_campaign(
-        &s.to_si().unwrap(),
-        &spec,
-        &trowel_sim::RunOptions::ORACLE,
-        &trowel_sim::silent,
-    )
-    .unwrap()
-}
-
 /// F_max of `method`'s presses at `f_d` on the bricks the oracle finds F_d in reach of.
 fn in_reach(result: &CampaignResult, method: Method, f_d: f64) -> Vec<f64> {
     result
@@ -88,14 +73,6 @@ fn in_reach(result: &CampaignResult, method: Method, f_d: f64) -> Vec<f64> {
         })
         .map(|p| p.summary.f_max_n)
         .collect()
-}
-
-/// The mean and the sample standard deviation of `f`.
-fn mean_std(f: &[f64]) -> (f64, f64) {
-    let n = f.len() as f64;
-    let mean = f.iter().sum::<f64>() / n;
-    let std = (f.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
-    (mean, std)
 }
 
 /// Issue 19's bounds for the adaptive strategy at 6 and 7 N, judged on the bricks the oracle
@@ -113,7 +90,7 @@ fn holds_on(s: &Scenario, what: &str, runs: usize) {
 
 /// [`holds_on`] at the forces `forces_n`.
 fn holds_at(s: &Scenario, what: &str, runs: usize, forces_n: &[f64]) {
-    let result = campaign(s, &[Method::Adaptive], forces_n, runs);
+    let result = oracle_campaign(s, &[Method::Adaptive], forces_n, runs);
     for &f_d in forces_n {
         let f = in_reach(&result, Method::Adaptive, f_d);
         let n = f.len() as f64;
@@ -226,7 +203,7 @@ fn adaptive_comes_within_half_a_percent_on_a_hunt_crossley_plant_of_exponent_1_5
     s.mortar.plant = trowel_sim::scenario::PlantMortarKind::HuntCrossley;
     s.mortar.hunt_crossley_exponent = 1.5;
     let forces = [8.0, 9.0];
-    let result = campaign(&s, &[Method::Feedback, Method::Adaptive], &forces, 48);
+    let result = oracle_campaign(&s, &[Method::Feedback, Method::Adaptive], &forces, 48);
     for f_d in forces {
         let (adaptive, feedback) = (
             in_reach(&result, Method::Adaptive, f_d),

@@ -3,22 +3,13 @@
 //! bounds are the goals and the paper's Table 3, not this code's output. The axis
 //! plant keeps them fast; the arm runs the same scenario in the README's main job.
 
-use trowel_sim::{run_campaign, CampaignSpec, CellStats, Method, PlantKind, Scenario};
+mod common;
+
+use common::oracle_campaign;
+use trowel_sim::{CellStats, Method, PlantKind, Scenario};
 
 fn cells(s: &Scenario, methods: &[Method], forces_n: &[f64], runs: usize) -> Vec<CellStats> {
-    let spec = CampaignSpec {
-        methods: methods.to_vec(),
-        forces_n: forces_n.to_vec(),
-        runs,
-    };
-    run_campaign(
-        &s.to_si().unwrap(),
-        &spec,
-        &trowel_sim::RunOptions::ORACLE,
-        &trowel_sim::silent,
-    )
-    .unwrap()
-    .cells
+    oracle_campaign(s, methods, forces_n, runs).cells
 }
 
 fn cell(cells: &[CellStats], m: Method, f_d: f64) -> &CellStats {
@@ -60,18 +51,7 @@ fn on_realistic_mortar_every_brick_counted_adaptive_beats_feedback() {
     // law it identified, which can be off on this plant. See the README.)
     let s = on_axis(Scenario::realistic());
     let forces = [6.0, 7.0, 8.0, 9.0];
-    let spec = CampaignSpec {
-        methods: vec![Method::Feedback, Method::Adaptive],
-        forces_n: forces.to_vec(),
-        runs: 20,
-    };
-    let r = run_campaign(
-        &s.to_si().unwrap(),
-        &spec,
-        &trowel_sim::RunOptions::ORACLE,
-        &trowel_sim::silent,
-    )
-    .unwrap();
+    let r = oracle_campaign(&s, &[Method::Feedback, Method::Adaptive], &forces, 20);
     for f in forces {
         let (fb, ad) = (
             cell(&r.cells, Method::Feedback, f),
@@ -128,18 +108,7 @@ fn a_force_out_of_some_bricks_reach_is_counted_and_the_rest_run() {
     // The paper's experiment settings pressed at 9 N (Table 3): beyond the reach of the
     // stiffer-looking bricks, which used to abort the whole campaign.
     let s = on_axis(Scenario::named("paper_experiment").unwrap());
-    let spec = CampaignSpec {
-        methods: vec![Method::Feedback, Method::Adaptive],
-        forces_n: vec![9.0],
-        runs: 12,
-    };
-    let r = run_campaign(
-        &s.to_si().unwrap(),
-        &spec,
-        &trowel_sim::RunOptions::ORACLE,
-        &trowel_sim::silent,
-    )
-    .unwrap();
+    let r = oracle_campaign(&s, &[Method::Feedback, Method::Adaptive], &[9.0], 12);
     for c in &r.cells {
         assert_eq!(c.runs, 12);
         let presses: Vec<_> = r

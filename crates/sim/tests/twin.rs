@@ -4,9 +4,12 @@
 //! 0.6-1.6× the paper's and a mean within 2 σ/√n of it, n = 10 presses per figure assumed.
 //! What the twin misses is pinned as a miss, so the README's residual table cannot drift.
 
+mod common;
+
+use common::{mean_std, oracle_campaign};
 use std::path::Path;
 use trowel_sim::plant_fit::{self, FitSettings, Residual, Targets};
-use trowel_sim::{run_campaign, CampaignSpec, Method, PlantKind, Scenario};
+use trowel_sim::{Method, PlantKind, Scenario};
 
 fn targets(name: &str) -> Targets {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/targets");
@@ -143,18 +146,7 @@ fn adaptive_on_the_twin_meets_its_goals_on_the_bricks_in_reach() {
     for seed in [11, 12] {
         let mut s = twin();
         s.run.seed = seed;
-        let spec = CampaignSpec {
-            methods: vec![Method::Adaptive],
-            forces_n: vec![6.0, 7.0, 8.0, 9.0],
-            runs: 30,
-        };
-        let result = run_campaign(
-            &s.to_si().unwrap(),
-            &spec,
-            &trowel_sim::RunOptions::ORACLE,
-            &trowel_sim::silent,
-        )
-        .unwrap();
+        let result = oracle_campaign(&s, &[Method::Adaptive], &[6.0, 7.0, 8.0, 9.0], 30);
         for c in &result.cells {
             let at = format!("seed {seed}, {} N: {c:?}", c.f_d_n);
             assert_eq!(c.runs, 30, "every brick counts");
@@ -182,8 +174,7 @@ fn adaptive_on_the_twin_meets_its_goals_on_the_bricks_in_reach() {
                 .map(|p| p.summary.f_max_n)
                 .collect();
             let n = f.len() as f64;
-            let mean = f.iter().sum::<f64>() / n;
-            let std = (f.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
+            let (mean, std) = mean_std(&f);
             let bias = (mean - c.f_d_n).abs() / c.f_d_n * 100.0;
             // At 9 N the goal's 0.3 % is met or missed by a hair (0.20 and 0.32 % on seeds 11
             // and 12 since the approach measures the noise; 0.26 and 0.30 % before): bricks near

@@ -4,8 +4,11 @@
 //! Hunt-Crossley mortar and relaxation drawn per brick. Seed 7, not the README's. On the presses
 //! it reports reachable, issue 19's rule holds too: none overshoots F_d by more than 1 %.
 
+mod common;
+
+use common::oracle_campaign;
 use trowel_sim::scenario::PlantMortarKind;
-use trowel_sim::{run_campaign, CampaignSpec, Method, PlantKind, Scenario};
+use trowel_sim::{Method, PlantKind, Scenario};
 
 /// Over 30 bricks of the twin as `edit` leaves it, adaptive at 6-9 N: the presses the oracle
 /// finds out of reach, those of them the verdict calls reachable, those the oracle finds in
@@ -16,18 +19,7 @@ fn verdicts(edit: impl FnOnce(&mut Scenario)) -> Verdicts {
     s.run.plant = PlantKind::Axis;
     s.run.seed = 7;
     edit(&mut s);
-    let spec = CampaignSpec {
-        methods: vec![Method::Adaptive],
-        forces_n: vec![6.0, 7.0, 8.0, 9.0],
-        runs: 30,
-    };
-    let result = run_campaign(
-        &s.to_si().unwrap(),
-        &spec,
-        &trowel_sim::RunOptions::ORACLE,
-        &trowel_sim::silent,
-    )
-    .unwrap();
+    let result = oracle_campaign(&s, &[Method::Adaptive], &[6.0, 7.0, 8.0, 9.0], 30);
     assert_eq!(result.presses.len(), 120);
     let mut v = Verdicts {
         oracle_out: 0,

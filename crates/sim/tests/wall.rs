@@ -4,6 +4,9 @@
 //! error against what the injected gripping and basket errors give in closed form, the peak
 //! forces against independent bricks and Table 6, the travel time against the joint limits.
 
+mod common;
+
+use common::mean_std;
 use std::sync::OnceLock;
 use trowel_robot::arm;
 use trowel_sim::report::ReachReport;
@@ -101,13 +104,6 @@ fn rmse_band_mm(sigma: f64, n: usize) -> (f64, f64) {
         ms(CHI2_48.0).sqrt(),
         (ms(CHI2_48.1) + PAPER_POSITION_ERROR_MM.powi(2)).sqrt(),
     )
-}
-
-fn mean_std(x: &[f64]) -> (f64, f64) {
-    let n = x.len() as f64;
-    let mean = x.iter().sum::<f64>() / n;
-    let var = x.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0);
-    (mean, var.sqrt())
 }
 
 /// The smallest k with P(K ≤ k) ≥ p for K ~ Binomial(n, p_success).

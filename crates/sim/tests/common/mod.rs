@@ -1,0 +1,35 @@
+//! What the campaign tests share: a campaign with the oracle reach diagnostic, and the
+//! statistics they hold it to. Each test crate uses part of it.
+#![allow(dead_code)]
+
+use trowel_sim::{run_campaign, CampaignResult, CampaignSpec, Method, Scenario};
+
+/// `runs` bricks of `s` pressed by `methods` at `forces_n`, every press kept, with the oracle
+/// reach diagnostic (each brick's true mortar pressed at both ends of its reach).
+pub fn oracle_campaign(
+    s: &Scenario,
+    methods: &[Method],
+    forces_n: &[f64],
+    runs: usize,
+) -> CampaignResult {
+    let spec = CampaignSpec {
+        methods: methods.to_vec(),
+        forces_n: forces_n.to_vec(),
+        runs,
+    };
+    run_campaign(
+        &s.to_si().unwrap(),
+        &spec,
+        &trowel_sim::RunOptions::ORACLE,
+        &trowel_sim::silent,
+    )
+    .unwrap()
+}
+
+/// The mean and the sample standard deviation of `f`.
+pub fn mean_std(f: &[f64]) -> (f64, f64) {
+    let n = f.len() as f64;
+    let mean = f.iter().sum::<f64>() / n;
+    let std = (f.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
+    (mean, std)
+}
