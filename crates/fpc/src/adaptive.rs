@@ -319,30 +319,32 @@ impl<T: Real> Adaptive<T> {
     fn reach(&self, state: &PressState<T>, m: &Measurement<T>) -> Option<Unreachable<T>> {
         let (limits, travel) = from_activation(&self.params, state, m);
         let law = SolidLaw::new(self.estimator.prior, self.estimator.relax_rate);
-        self.reach_by(&law, m.f_c, &limits, &travel)
+        self.reach_by(&law, &limits, &travel)
     }
 
     /// The verdict again after the press, by the law it identified, over the same profiles as
     /// at activation (the speed, placement and position kept then), from the fitted force at
     /// activation c₀.
     fn revised_reach(&self, s: &AdaptiveState<T>) -> Option<Unreachable<T>> {
-        let c0 = s.estimator.intercept();
-        let (limits, travel) =
-            activation_range(&self.params, s.v_act, s.press.p_act, s.press.x_act, c0);
-        let law = s.estimator.law(&self.estimator);
-        self.reach_by(&law, c0, &limits, &travel)
+        let (limits, travel) = activation_range(
+            &self.params,
+            s.v_act,
+            s.press.p_act,
+            s.press.x_act,
+            s.estimator.intercept(),
+        );
+        self.reach_by(&s.estimator.law(&self.estimator), &limits, &travel)
     }
 
-    /// Eq. 10 by `law` from the force `f_start` (N): the peak of the slowest and the fastest
-    /// profile over `travel`.
+    /// Eq. 10 by `law`: the peak of the slowest and the fastest profile over `travel`, from its
+    /// force at the start.
     fn reach_by(
         &self,
         law: &SolidLaw<T>,
-        f_start: T,
         limits: &PressLimits<T>,
         travel: &Travel<T>,
     ) -> Option<Unreachable<T>> {
-        let start = (f_start, T::zero(), T::zero());
+        let start = (travel.f_start, T::zero(), T::zero());
         let peak = |profile: &TrapezoidProfile<T>| {
             let mut f = start;
             let mut top = law.total(&f);

@@ -58,6 +58,23 @@ impl CalibrationPress {
             dt: cfg.dt(),
         })
     }
+
+    /// The cell that reads this press on `stream`, zeroed unloaded for [`ZERO_S`] first, as
+    /// before every press; the zeroing ends at time `at` (s) of the cell's clock.
+    pub fn zeroed_cell(
+        &self,
+        cfg: &SimConfig,
+        stream: crate::config::BrickStream,
+        at: f64,
+    ) -> LoadCell {
+        let mut cell = LoadCell::new(&cfg.sensor, self.brick.stream(stream), self.dt);
+        let zero_ticks = (ZERO_S / self.dt).round() as usize;
+        for k in 0..zero_ticks {
+            let r = cell.read((k as f64 - zero_ticks as f64) * self.dt + at, 0.0);
+            cell.calibrate_zero(r);
+        }
+        cell
+    }
 }
 
 /// Runs the hold test on `cfg`'s calibration brick ([`CALIBRATION_BRICK`]: the scenario's law,
@@ -65,32 +82,20 @@ impl CalibrationPress {
 /// force does not measurably relax. Its τ and ρ may be off, as a real hold test's are: one
 /// brick's mortar, the cell's errors, and ρ read against the identified b.
 pub fn hold_test(cfg: &SimConfig) -> Result<Option<Relaxation>, SimError> {
-    let CalibrationPress {
-        brick,
-        mut contact,
-        travel,
-        v,
-        dt,
-    } = CalibrationPress::new(cfg)?;
+    let mut press = CalibrationPress::new(cfg)?;
+    let (travel, v, dt) = (press.travel, press.v, press.dt);
     let press_ticks = (travel / v / dt).round() as usize;
     // The force when the press stops, before it relaxes: a sanity check of the test.
     let mut f0 = 0.0;
     for k in 1..=press_ticks {
-        f0 = contact.step(v * dt * k as f64, dt);
+        f0 = press.contact.step(v * dt * k as f64, dt);
     }
-    let stream = brick.stream(crate::config::BrickStream::Calibration);
-    let mut cell = LoadCell::new(&cfg.sensor, stream, dt);
-    // Zeroed unloaded first, as before every press.
-    let zero_ticks = (ZERO_S / dt).round() as usize;
-    for k in 0..zero_ticks {
-        let r = cell.read((k as f64 - zero_ticks as f64) * dt - HOLD_S, 0.0);
-        cell.calibrate_zero(r);
-    }
+    let mut cell = press.zeroed_cell(cfg, crate::config::BrickStream::Calibration, -HOLD_S);
     let (mut t, mut y) = (Vec::new(), Vec::new());
     let hold_ticks = (HOLD_S / dt).round() as usize;
     let mut last = f64::NAN;
     for k in 0..hold_ticks {
-        let f = contact.step(travel, dt);
+        let f = press.contact.step(travel, dt);
         let raw = cell.read(k as f64 * dt, f);
         let r = cell.contact_force(raw, 0.0, 0.0);
         if r.is_finite() && r != last {

@@ -8,13 +8,10 @@
 
 use crate::config::{BrickStream, SimConfig};
 use crate::hold_test::CalibrationPress;
-use crate::sensor::LoadCell;
 use crate::SimError;
 
 /// Readings below this are left out of the fit, N: near contact the noise dominates them.
 const LOAD_MIN_N: f64 = 0.5;
-/// How long the unloaded cell is read to zero it, s.
-const ZERO_S: f64 = 0.5;
 /// The contacts x₀ tried, m: ±0.5 mm about first contact, in 5 µm steps.
 const X0_SPAN: f64 = 5e-4;
 const X0_STEPS: usize = 200;
@@ -70,12 +67,7 @@ impl Loading {
 pub fn loading_test(cfg: &SimConfig) -> Result<Option<Loading>, SimError> {
     let mut press = CalibrationPress::new(cfg)?;
     let (v, dt) = (press.v, press.dt);
-    let mut cell = LoadCell::new(&cfg.sensor, press.brick.stream(BrickStream::Loading), dt);
-    let zero_ticks = (ZERO_S / dt).round() as usize;
-    for k in 0..zero_ticks {
-        let r = cell.read((k as f64 - zero_ticks as f64) * dt, 0.0);
-        cell.calibrate_zero(r);
-    }
+    let mut cell = press.zeroed_cell(cfg, BrickStream::Loading, 0.0);
     let press_ticks = (press.travel / v / dt).round() as usize;
     let (mut x, mut y) = (Vec::new(), Vec::new());
     let mut last = f64::NAN;

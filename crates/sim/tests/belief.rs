@@ -5,9 +5,9 @@
 
 mod common;
 
-use common::{mean_std, oracle_campaign};
+use common::{in_reach, mean_std, oracle_campaign};
 use trowel_sim::anti_alias::FilterKind;
-use trowel_sim::{CampaignResult, CellStats, Method, PlantKind, Scenario};
+use trowel_sim::{CellStats, Method, PlantKind, Scenario};
 
 fn cells(s: &Scenario, methods: &[Method], forces_n: &[f64]) -> Vec<CellStats> {
     oracle_campaign(s, methods, forces_n, 24).cells
@@ -59,20 +59,6 @@ fn unnamed_beliefs_are_the_truth_and_a_named_one_reaches_only_the_controller() {
     told.controller.sensor_filter_hz = Some(900.0);
     let e = told.to_si().unwrap_err().to_string();
     assert!(e.contains("controller.sensor_filter_hz"), "{e}");
-}
-
-/// F_max of `method`'s presses at `f_d` on the bricks the oracle finds F_d in reach of.
-fn in_reach(result: &CampaignResult, method: Method, f_d: f64) -> Vec<f64> {
-    result
-        .presses
-        .iter()
-        .filter(|p| p.summary.f_d_n == f_d && p.summary.method == method)
-        .filter(|p| {
-            p.oracle_reach
-                .is_some_and(|r| r.low <= f_d && f_d <= r.high)
-        })
-        .map(|p| p.summary.f_max_n)
-        .collect()
 }
 
 /// Issue 19's bounds for the adaptive strategy at 6 and 7 N, judged on the bricks the oracle

@@ -6,7 +6,7 @@
 
 mod common;
 
-use common::{mean_std, oracle_campaign};
+use common::{in_reach, mean_std, oracle_campaign};
 use std::path::Path;
 use trowel_sim::plant_fit::{self, FitSettings, Residual, Targets};
 use trowel_sim::{Method, PlantKind, Scenario};
@@ -163,16 +163,7 @@ fn adaptive_on_the_twin_meets_its_goals_on_the_bricks_in_reach() {
         // on the brick's true mortar, a diagnostic) finds in reach, each cell meets the goal,
         // and no brick at all overshoots F_d by more than 1 %.
         for c in &result.cells {
-            let f: Vec<f64> = result
-                .presses
-                .iter()
-                .filter(|p| p.summary.f_d_n == c.f_d_n)
-                .filter(|p| {
-                    p.oracle_reach
-                        .is_some_and(|r| r.low <= c.f_d_n && c.f_d_n <= r.high)
-                })
-                .map(|p| p.summary.f_max_n)
-                .collect();
+            let f = in_reach(&result, Method::Adaptive, c.f_d_n);
             let n = f.len() as f64;
             let (mean, std) = mean_std(&f);
             let bias = (mean - c.f_d_n).abs() / c.f_d_n * 100.0;

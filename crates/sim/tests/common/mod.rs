@@ -26,6 +26,17 @@ pub fn oracle_campaign(
     .unwrap()
 }
 
+/// F_max of `method`'s presses at `f_d` on the bricks the oracle finds F_d in reach of.
+pub fn in_reach(result: &CampaignResult, method: Method, f_d: f64) -> Vec<f64> {
+    result
+        .presses
+        .iter()
+        .filter(|p| p.summary.f_d_n == f_d && p.summary.method == method)
+        .filter(|p| p.oracle_reach.is_some_and(|r| r.contains(f_d)))
+        .map(|p| p.summary.f_max_n)
+        .collect()
+}
+
 /// The mean and the sample standard deviation of `f`.
 pub fn mean_std(f: &[f64]) -> (f64, f64) {
     let n = f.len() as f64;
