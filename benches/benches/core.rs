@@ -1,10 +1,11 @@
-//! Control-core latency: one feedback and one adaptive step per input class, F_hat, reachability, the
-//! feedforward solve, and a whole press on the axis plant; each in f32 and f64.
+//! Control-core latency: one feedback and one adaptive step per input class (the adaptive one also
+//! with a power-shaped stiffening), F_hat, reachability, the feedforward solve, and a whole press on
+//! the axis plant; each in f32 and f64 (the shaped adaptive step in f64).
 //! Run: `cargo bench -p trowel-benches --bench core`.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use std::hint::black_box;
-use trowel_benches::{adaptive, feedback, step_classes};
+use trowel_benches::{adaptive, adaptive_shaped, feedback, step_classes};
 use trowel_fpc::axis::{run_axis_press, AxisScenario};
 use trowel_fpc::{
     ConstantVelocity, Feedback, FeedforwardPlayback, PressConfig, PressParams, PressStrategy, Real,
@@ -97,6 +98,7 @@ fn all(c: &mut Criterion) {
     controller_step(c, "controller_step/f32", &feedback::<f32>());
     controller_step(c, "adaptive_step/f64", &adaptive::<f64>());
     controller_step(c, "adaptive_step/f32", &adaptive::<f32>());
+    controller_step(c, "adaptive_shaped_step/f64", &adaptive_shaped::<f64>());
     profile_kernels::<f64>(c, "f64");
     profile_kernels::<f32>(c, "f32");
     axis_press::<f64>(c, "f64");

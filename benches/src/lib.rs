@@ -29,6 +29,19 @@ pub fn adaptive<T: Real>() -> Adaptive<T> {
     Adaptive::new(params, Identified::paper(), cfg).expect("default settings are valid")
 }
 
+/// The adaptive controller told of a batch stiffening as p^1.5 from 0.22 mm (a loading test's
+/// power shape, `trowel_fpc`'s `power.rs`): the dearer configuration of its step.
+pub fn adaptive_shaped<T: Real>() -> Adaptive<T> {
+    let params = PressParams::new(PressConfig::<T>::paper()).expect("paper settings are valid");
+    let cfg = AdaptiveConfig {
+        stiffening: T::lit(1.5e6),
+        stiffening_exponent: T::lit(1.5),
+        stiffening_origin: T::lit(2.2e-4),
+        ..AdaptiveConfig::for_period(params.config().dt)
+    };
+    Adaptive::new(params, Identified::paper(), cfg).expect("a valid power shape")
+}
+
 /// A tick of each input class of a press at 2.5 mm on the axis plant whose mortar is 15 %
 /// stiffer than the controller's model (so the adaptive estimator has something to learn):
 /// approach, activation (which also computes reachability), Case 1, Case 2, landing, and a

@@ -240,6 +240,10 @@ typedef struct TrowelAdaptiveConfig {
   double stiffening;
   // Relative standard deviation of q₀ (0.5).
   double stiffening_spread;
+  // Exponent n of the loading test's power law F = K pⁿ, 1 < n ≤ 3 (2); used with an origin.
+  double stiffening_exponent;
+  // Penetration at activation by that law, m (0: no power shape, the stiffening is q Δp²).
+  double stiffening_origin;
 } TrowelAdaptiveConfig;
 
 // A press strategy with its parameters, opaque (caller-allocated; fill with one of the

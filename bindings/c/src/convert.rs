@@ -87,6 +87,8 @@ pub(crate) fn adaptive_from_c(c: &TrowelAdaptiveConfig) -> AdaptiveConfig<f64> {
         debounce: c.debounce,
         stiffening: c.stiffening,
         stiffening_spread: c.stiffening_spread,
+        stiffening_exponent: c.stiffening_exponent,
+        stiffening_origin: c.stiffening_origin,
     }
 }
 
@@ -109,6 +111,8 @@ pub(crate) fn adaptive_to_c(c: &AdaptiveConfig<f64>) -> TrowelAdaptiveConfig {
         debounce: c.debounce,
         stiffening: c.stiffening,
         stiffening_spread: c.stiffening_spread,
+        stiffening_exponent: c.stiffening_exponent,
+        stiffening_origin: c.stiffening_origin,
     }
 }
 

@@ -68,15 +68,17 @@ impl Opaque for TrowelParams {
 
 impl Opaque for TrowelController {
     type Value = Controller;
-    // 2: the adaptive estimator's stiffening (2026-12-18) changed the controller's layout.
-    const TAG: u64 = 0x7472_6f77_4354_4c32; // "trowCTL2"
+    // 2: the adaptive estimator's stiffening (2026-12-18) changed the controller's layout; 3:
+    // its power shape (2026-12-22).
+    const TAG: u64 = 0x7472_6f77_4354_4c33; // "trowCTL3"
 }
 
 impl Opaque for TrowelState {
     type Value = ControllerState;
     // 2: the adaptive estimator's fifth parameter (2026-12-18) changed the state's layout; 3:
-    // the adaptive state keeps its speed at activation for the verdict (2026-12-18).
-    const TAG: u64 = 0x7472_6f77_5354_4133; // "trowSTA3"
+    // the adaptive state keeps its speed at activation for the verdict (2026-12-18); 4: the
+    // estimator keeps the power shape's weight and regressor (2026-12-22).
+    const TAG: u64 = 0x7472_6f77_5354_4134; // "trowSTA4"
 }
 
 /// Writes `value` into the caller's storage `out` (which may hold anything before).

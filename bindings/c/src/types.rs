@@ -277,4 +277,8 @@ pub struct TrowelAdaptiveConfig {
     pub stiffening: f64,
     /// Relative standard deviation of q₀ (0.5).
     pub stiffening_spread: f64,
+    /// Exponent n of the loading test's power law F = K pⁿ, 1 < n ≤ 3 (2); used with an origin.
+    pub stiffening_exponent: f64,
+    /// Penetration at activation by that law, m (0: no power shape, the stiffening is q Δp²).
+    pub stiffening_origin: f64,
 }

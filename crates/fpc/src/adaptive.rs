@@ -24,12 +24,13 @@ use crate::feedback::{activation_range, from_activation, place, regulate, Estima
 use crate::filter::Butterworth2;
 use crate::guard::Wish;
 use crate::noise::NoiseMeter;
-use crate::predict::{Predict, SolidLaw};
+use crate::power::PowerShape;
+use crate::predict::{Predict, SolidForce, SolidLaw};
 use crate::{
     Case, Fault, Measurement, Output, ParamError, PressParams, PressState, PressStrategy, Real,
     Stage, Unreachable,
 };
-use trowel_mortar::Identified;
+use trowel_mortar::{Identified, ModelError};
 use trowel_profile::{reachability_by, PressLimits, TrapezoidProfile, Travel};
 
 /// The most the measured noise σ may exceed the told one by: a fault in the approach (a spike,
@@ -71,12 +72,19 @@ pub struct AdaptiveConfig<T> {
     pub sensor_rate_hz: T,
     /// Time after activation before samples are learned from, s (default 20 ms).
     pub settle: T,
-    /// The prior stiffening q₀, N/m²: the equilibrium stiffness grows as b_e + 2 q Δp. From a
-    /// loading test of the mortar batch (default 0: the identified law's straight stiffness,
-    /// and q is not estimated).
+    /// The prior stiffening q₀, N/m²: the equilibrium stiffness grows as b_e + 2 q Δp, or by
+    /// the power shape's g'(Δp) with a `stiffening_origin`. From a loading test of the mortar
+    /// batch (default 0: the identified law's straight stiffness, and q is not estimated).
     pub stiffening: T,
     /// Relative standard deviation of the prior q₀ (default 0.5); q stays in [0, q₀ · bound].
     pub stiffening_spread: T,
+    /// The exponent n of the loading test's power law F = K pⁿ, 1 < n ≤ 3 (default 2): with a
+    /// `stiffening_origin`, the stiffening follows that law's shape (`power.rs`) and q₀ is its
+    /// half-curvature at activation.
+    pub stiffening_exponent: T,
+    /// The penetration at activation p_a by the loading test's law, m (default 0: no power
+    /// shape, the stiffening is q Δp² and the viscous part unweighted).
+    pub stiffening_origin: T,
     /// How long a reading must stay past the activation or abort threshold, s (default 2 ms).
     pub debounce: T,
 }
@@ -101,6 +109,8 @@ impl<T: Real> AdaptiveConfig<T> {
             settle: T::lit(0.02),
             stiffening: T::zero(),
             stiffening_spread: T::lit(0.5),
+            stiffening_exponent: T::lit(2.0),
+            stiffening_origin: T::zero(),
             debounce: T::lit(2e-3),
         }
     }
@@ -178,7 +188,8 @@ impl<T: Real> Adaptive<T> {
     /// A controller with validated `params`, the identified `prior` it starts from, and `cfg`,
     /// validated here: positive memory, spread, noise, gate and sensor rate; bound above 1; a
     /// delay of at most 15 control periods; a filter cut-off of 0 (none) or below half the
-    /// control rate; a stiffening and its spread of at least 0.
+    /// control rate; a stiffening, its spread and its origin of at least 0; with an origin, an
+    /// exponent in (1, 3].
     pub fn new(
         params: PressParams<T>,
         prior: Identified<T>,
@@ -219,6 +230,28 @@ impl<T: Real> Adaptive<T> {
             cfg.stiffening_spread,
             cfg.stiffening_spread >= zero,
         )?;
+        let origin = field(
+            "stiffening_origin",
+            cfg.stiffening_origin,
+            cfg.stiffening_origin >= zero,
+        )?;
+        let exponent = cfg.stiffening_exponent;
+        if !exponent.is_finite() {
+            return Err(ParamError::NonFinite("stiffening_exponent"));
+        }
+        if origin > zero && !(exponent > T::one() && exponent <= T::lit(3.0)) {
+            return Err(ParamError::Model(ModelError::OutOfRange {
+                field: "stiffening_exponent",
+                value: exponent.to_f64_lossless(),
+                low: 1.0,
+                high: 3.0,
+            }));
+        }
+        let shape = if origin > zero && q0 > zero {
+            Some(PowerShape::new(exponent, origin))
+        } else {
+            None
+        };
         field("debounce", cfg.debounce, cfg.debounce >= zero)?;
         let rate = field(
             "sensor_rate_hz",
@@ -301,6 +334,7 @@ impl<T: Real> Adaptive<T> {
                 relax_rate,
                 decay: (-dt * relax_rate).exp(),
                 dt,
+                shape,
             },
             debounce: cfg.debounce,
             inv_k_f: T::one() / k_f,
@@ -318,7 +352,11 @@ impl<T: Real> Adaptive<T> {
     /// prediction).
     fn reach(&self, state: &PressState<T>, m: &Measurement<T>) -> Option<Unreachable<T>> {
         let (limits, travel) = from_activation(&self.params, state, m);
-        let law = SolidLaw::new(self.estimator.prior, self.estimator.relax_rate);
+        let law = SolidLaw::new(
+            self.estimator.prior,
+            self.estimator.relax_rate,
+            self.estimator.shape.as_ref(),
+        );
         self.reach_by(&law, &limits, &travel)
     }
 
@@ -344,7 +382,12 @@ impl<T: Real> Adaptive<T> {
         limits: &PressLimits<T>,
         travel: &Travel<T>,
     ) -> Option<Unreachable<T>> {
-        let start = (travel.f_start, T::zero(), T::zero());
+        let start = SolidForce {
+            eq: travel.f_start,
+            relaxing: T::zero(),
+            dp: T::zero(),
+            w: T::one(),
+        };
         let peak = |profile: &TrapezoidProfile<T>| {
             let mut f = start;
             let mut top = law.total(&f);
@@ -583,11 +626,8 @@ mod tests {
             "q {} against {q}",
             e.stiffening()
         );
-        assert!(
-            (e.force() - truth).abs() < 0.05,
-            "{} against {truth}",
-            e.force()
-        );
+        let force = e.force(&ad.estimator);
+        assert!((force - truth).abs() < 0.05, "{force} against {truth}");
     }
 
     #[test]
@@ -606,12 +646,12 @@ mod tests {
         // (a restart at c₀ = 0 lands 0.6 N low, one at the last reading far off).
         let ad = relaxing(2.0, 0.8);
         let (mut e, f_good) = ramp(&ad, 300, 0.0);
-        let before = e.force();
+        let before = e.force(&ad.estimator);
         assert!((before - f_good).abs() < 0.1, "{before} against {f_good}");
         for _ in 0..4 {
             e.tick(&ad.estimator, 1e-6, 1e-3, f64::INFINITY);
         }
-        let after = e.force();
+        let after = e.force(&ad.estimator);
         assert!(
             after.is_finite() && (after - before).abs() < 0.1,
             "{after} against {before}"

@@ -18,7 +18,10 @@
 //! Its prior q₀ comes from the batch's loading test. A straight loading curve gives q₀ = 0, and
 //! then q is neither estimated nor predicted with. A stiffening one lets the prediction of the
 //! remaining rise know from activation on that the mortar is stiffer at the end of the press
-//! than at its start, which a straight stiffness fitted to the press so far cannot. Without
+//! than at its start, which a straight stiffness fitted to the press so far cannot. When the
+//! loading test's power law is given (`power.rs`), Δp² becomes that law's shape g(Δp) beyond
+//! its tangent at activation, and Ψ₁ weighs the motion by w(Δp) = (1 + Δp / p_a)ⁿ⁻¹
+//! (dΨ₁ = v w dp − Ψ₁ / τ dt): the curvature falls along the press as the law's does. Without
 //! relaxation and stiffening (τ = ∞, ρ = 1, b_m = q = 0) this is the rate form of Eq. (30):
 //! F = c₀ + a ∫ v dp + b Δp. The force is
 //! never differentiated: the regressors are integrals of the measured motion. A reading left
@@ -32,7 +35,8 @@
 
 use crate::filter::Butterworth2;
 use crate::packed::{self, Packed, DIAGONAL};
-use crate::predict::SolidLaw;
+use crate::power::PowerShape;
+use crate::predict::{SolidForce, SolidLaw};
 use crate::Real;
 use trowel_mortar::identify::rls_prediction;
 
@@ -43,7 +47,7 @@ const RING: usize = DELAY_TICKS_MAX + 1;
 /// Parameters: c₀, a, b_e, b_m, q.
 const N: usize = packed::N;
 /// Regressors passed through the filter and the delay line: Ψ₁, Δp, Ψ₂. The stiffening's
-/// regressor is the square of the aligned Δp. A delay commutes with squaring. At a constant
+/// regressor is the square of the aligned Δp (or the power shape's g of it, as near a square). A delay commutes with squaring. At a constant
 /// speed so does the second-order Butterworth, up to its discretisation: the filtered square
 /// exceeds the square of the filtered Δp by v² (m₂ − m₁²), and for ω² / (s² + √2 ω s + ω²) the
 /// impulse response's moments are m₁ = √2 / ω and m₂ = 2 / ω². The two differ only while the
@@ -94,6 +98,9 @@ pub(crate) struct EstimatorSettings<T> {
     /// e^{−δt/τ} at the nominal period δt.
     pub decay: T,
     pub dt: T,
+    /// The stiffening's power shape (`power.rs`), when the loading test found one: g(Δp) and a
+    /// weighted Ψ₁ replace Δp² and the plain one.
+    pub shape: Option<PowerShape<T>>,
 }
 
 /// The running estimate.
@@ -117,6 +124,21 @@ pub struct MortarEstimator<T> {
     /// The regressors where the estimated force was highest, so the peak is re-evaluated with
     /// the latest a and b instead of ratcheting up on estimation noise.
     peak_at: [T; R],
+    /// The stiffening's regressor there (Δp² without a power shape).
+    #[cfg_attr(feature = "serde", serde(default))]
+    peak_g: T,
+    /// The power shape's viscous weight w and regressor g at the current Δp (1 and 0 without
+    /// one, and unused).
+    #[cfg_attr(
+        feature = "serde",
+        serde(
+            default = "one",
+            bound(deserialize = "T: serde::Deserialize<'de> + Real")
+        )
+    )]
+    w: T,
+    #[cfg_attr(feature = "serde", serde(default))]
+    g: T,
     /// The reading's noise variance this press assumes, N² (see [`Self::start`]).
     noise_var: T,
     updates: u32,
@@ -139,6 +161,9 @@ impl<T: Real> MortarEstimator<T> {
             last_update_dp: T::zero(),
             age: T::zero(),
             peak_at: [T::zero(); R],
+            peak_g: T::zero(),
+            w: T::one(),
+            g: T::zero(),
             noise_var: T::one(),
             updates: 0,
             rejected: 0,
@@ -180,24 +205,34 @@ impl<T: Real> MortarEstimator<T> {
         (self.theta[1], self.theta[2], self.theta[3])
     }
 
-    /// The estimated stiffening q, N/m²: the equilibrium stiffness at Δp is b_e + 2 q Δp.
+    /// The estimated stiffening q, N/m²: the equilibrium stiffness at Δp is b_e + q g'(Δp),
+    /// b_e + 2 q Δp without a power shape.
     pub fn stiffening(&self) -> T {
         self.theta[4]
     }
 
     /// The estimated law the regulator predicts with: a, b_e, b_m and q, with the batch's
     /// relaxation rate.
-    pub(crate) fn law(&self, s: &EstimatorSettings<T>) -> SolidLaw<T> {
+    pub(crate) fn law<'a>(&self, s: &'a EstimatorSettings<T>) -> SolidLaw<'a, T> {
         let [_, a, b_e, b_m, q] = self.theta;
-        SolidLaw::new([a, b_e, b_m, q], s.relax_rate)
+        SolidLaw::new([a, b_e, b_m, q], s.relax_rate, s.shape.as_ref())
     }
 
-    /// The estimated force now, N, in parts: (equilibrium, relaxing, and the Δp since
-    /// activation, m, that the stiffening's prediction goes on from).
-    pub fn parts(&self) -> (T, T, T) {
+    /// The estimated force now, in parts: equilibrium and relaxing (N), and the Δp since
+    /// activation (m) and the power shape's weight there, that the prediction goes on from.
+    pub(crate) fn parts(&self, s: &EstimatorSettings<T>) -> SolidForce<T> {
         let [c0, a, b_e, b_m, q] = self.theta;
         let [psi1, psi2, dp] = self.psi;
-        (c0 + (b_e + q * dp) * dp, a * psi1 + b_m * psi2, dp)
+        SolidForce {
+            eq: if s.shape.is_some() {
+                c0 + b_e * dp + q * self.g
+            } else {
+                c0 + (b_e + q * dp) * dp
+            },
+            relaxing: a * psi1 + b_m * psi2,
+            dp,
+            w: self.w,
+        }
     }
 
     /// The fitted force at activation c₀, N.
@@ -206,14 +241,15 @@ impl<T: Real> MortarEstimator<T> {
     }
 
     /// The estimated force now, N: the fitted law at the current regressors.
-    pub fn force(&self) -> T {
-        let (eq, m, _) = self.parts();
-        eq + m
+    #[cfg(test)]
+    pub(crate) fn force(&self, s: &EstimatorSettings<T>) -> T {
+        let f = self.parts(s);
+        f.eq + f.relaxing
     }
 
     /// The highest force so far in this press by the latest estimate, N.
     pub fn peak(&self) -> T {
-        rls_prediction(&self.theta, &phi(&self.peak_at))
+        rls_prediction(&self.theta, &phi(&self.peak_at, self.peak_g))
     }
 
     /// The reading's noise variance this press assumes, N².
@@ -236,7 +272,7 @@ impl<T: Real> MortarEstimator<T> {
         dx: T,
         dt: T,
         f_c: T,
-    ) -> ((T, T, T), T) {
+    ) -> (SolidForce<T>, T) {
         self.age = self.age + dt;
         if dx.abs() <= s.max_step {
             // Exact for a constant speed over the tick: Ψ ← Ψ e^{−δt/τ} + rate τ (1 − e^{−δt/τ}),
@@ -252,9 +288,14 @@ impl<T: Real> MortarEstimator<T> {
                 (T::one(), dt)
             };
             let v = dx / dt;
-            self.psi[0] = self.psi[0] * keep + v * v * gain;
-            self.psi[1] = self.psi[1] * keep + v * gain;
             self.psi[2] = self.psi[2] + dx;
+            let v2_gain = if let Some(shape) = &s.shape {
+                v * v * gain * self.advance_shape(shape)
+            } else {
+                v * v * gain
+            };
+            self.psi[0] = self.psi[0] * keep + v2_gain;
+            self.psi[1] = self.psi[1] * keep + v * gain;
         }
         let regressors = [self.psi[0], self.psi[2], self.psi[1]];
         let mut aligned = regressors;
@@ -281,7 +322,11 @@ impl<T: Real> MortarEstimator<T> {
         }
         let moved = (past[1] - self.last_update_dp).abs() >= s.min_excitation;
         if fresh && moved && self.age >= s.settle {
-            let phi = phi(&past);
+            let g = match &s.shape {
+                Some(shape) => shaped_g(shape, past[1]),
+                None => past[1] * past[1],
+            };
+            let phi = phi(&past, g);
             let predicted = rls_prediction(&self.theta, &phi);
             // The gate widens with what the estimate does not know yet (φᵀ P φ) and gives way
             // to a residual that persists: one wild reading is dropped, a real change is not.
@@ -315,14 +360,31 @@ impl<T: Real> MortarEstimator<T> {
                 self.streak += 1;
             }
         }
-        let parts = self.parts();
+        let parts = self.parts(s);
         let peak = self.peak();
-        if parts.0 + parts.1 > peak {
+        if parts.eq + parts.relaxing > peak {
             self.peak_at = regressors;
+            self.peak_g = if s.shape.is_some() {
+                self.g
+            } else {
+                regressors[1] * regressors[1]
+            };
             (parts, self.peak())
         } else {
             (parts, peak)
         }
+    }
+
+    /// The power shape's weight and regressor at the new Δp, and the weight's mean over the
+    /// tick (the trapezoid's). Out of line, as [`shaped_g`] is: a batch without a shape keeps the
+    /// common tick's code and frame as they were.
+    #[inline(never)]
+    fn advance_shape(&mut self, shape: &PowerShape<T>) -> T {
+        let w = shape.w(self.psi[2]);
+        let mean = T::lit(0.5) * (self.w + w);
+        self.w = w;
+        self.g = shape.g(self.psi[2], w);
+        mean
     }
 
     /// Restarts from the prior after an overflowed update, with c₀ set so that it predicts at
@@ -371,11 +433,24 @@ impl<T: Real> MortarEstimator<T> {
     }
 }
 
-/// The sample of the fitted law at the aligned regressors `r` = [Ψ₁, Δp, Ψ₂]: [1, Ψ₁, Δp, Ψ₂, Δp²],
-/// for θ = [c₀, a, b_e, b_m, q].
+/// The sample of the fitted law at the aligned regressors `r` = [Ψ₁, Δp, Ψ₂] and the
+/// stiffening's regressor `g` there (Δp², or the power shape's): [1, Ψ₁, Δp, Ψ₂, g], for
+/// θ = [c₀, a, b_e, b_m, q].
 #[inline]
-fn phi<T: Real>(r: &[T; R]) -> [T; N] {
-    [T::one(), r[0], r[1], r[2], r[1] * r[1]]
+fn phi<T: Real>(r: &[T; R], g: T) -> [T; N] {
+    [T::one(), r[0], r[1], r[2], g]
+}
+
+/// The power shape's regressor g at `dp`, m².
+#[inline(never)]
+fn shaped_g<T: Real>(shape: &PowerShape<T>, dp: T) -> T {
+    shape.g(dp, shape.w(dp))
+}
+
+/// 1, serde's default for the weight of a state saved before the power shape.
+#[cfg(feature = "serde")]
+fn one<T: Real>() -> T {
+    T::one()
 }
 
 /// `x` held to [`low`, `high`] by compares and selects: on the Cortex-M4F `fmaxf` and `fminf` are

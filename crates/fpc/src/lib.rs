@@ -47,6 +47,7 @@ mod io;
 pub mod noise;
 mod packed;
 mod params;
+mod power;
 mod predict;
 #[cfg(feature = "serde")]
 mod record;

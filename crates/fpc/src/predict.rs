@@ -2,6 +2,7 @@
 //! paper's F_hat increments of a mortar model (Eq. 18, 31), or the identified law with a
 //! relaxation rate, which the adaptive strategy estimates.
 
+use crate::power::PowerShape;
 use crate::Real;
 use trowel_mortar::MortarModel;
 use trowel_profile::{f_hat_phase, Phase};
@@ -35,56 +36,104 @@ impl<T: Real, M: MortarModel<T>> Predict<T> for Increments<'_, M> {
 }
 
 /// The identified law as a standard linear solid (the estimator's, `estimator.rs`): an
-/// equilibrium part (ρ b + q Δp) Δp that stays, and a relaxing part driven by
-/// ((1 − ρ) b + a v) v that decays at rate 1/τ. The force is carried as (equilibrium,
-/// relaxing, Δp since activation).
+/// equilibrium part ρ b Δp + q g(Δp) that stays, and a relaxing part driven by
+/// ((1 − ρ) b + a w v) v that decays at rate 1/τ. Without a power shape g = Δp² and w = 1;
+/// with one, g and w follow the loading test's power law (`power.rs`).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct SolidLaw<T> {
+pub(crate) struct SolidLaw<'a, T> {
     /// a, N·s/m².
     pub a: T,
     /// The equilibrium stiffness ρ b, N/m.
     pub b_e: T,
     /// The relaxing stiffness (1 − ρ) b, N/m.
     pub b_m: T,
-    /// The stiffening q, N/m²: the equilibrium stiffness at Δp is b_e + 2 q Δp.
+    /// The stiffening q, N/m²: the equilibrium stiffness at Δp is b_e + q g'(Δp).
     pub q: T,
     /// 1/τ, 1/s (0: no relaxation).
     pub relax_rate: T,
+    /// The stiffening's power shape, if the loading test found one.
+    pub shape: Option<&'a PowerShape<T>>,
 }
 
-impl<T> SolidLaw<T> {
-    /// The law [a, b_e, b_m, q] with relaxation rate `relax_rate` (1/s, 0: none).
-    pub fn new([a, b_e, b_m, q]: [T; 4], relax_rate: T) -> Self {
+/// The force a [`SolidLaw`] prediction carries from phase to phase: its equilibrium and
+/// relaxing parts (N), the Δp since activation (m) and the viscous weight w there.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct SolidForce<T> {
+    pub eq: T,
+    pub relaxing: T,
+    pub dp: T,
+    pub w: T,
+}
+
+impl<'a, T> SolidLaw<'a, T> {
+    /// The law [a, b_e, b_m, q] with relaxation rate `relax_rate` (1/s, 0: none) and the
+    /// stiffening's `shape`.
+    pub fn new([a, b_e, b_m, q]: [T; 4], relax_rate: T, shape: Option<&'a PowerShape<T>>) -> Self {
         Self {
             a,
             b_e,
             b_m,
             q,
             relax_rate,
+            shape,
         }
     }
 }
 
-impl<T: Real> Predict<T> for SolidLaw<T> {
-    type Force = (T, T, T);
+impl<T: Real> Predict<T> for SolidLaw<'_, T> {
+    type Force = SolidForce<T>;
     #[inline]
-    fn total(&self, f: &(T, T, T)) -> T {
-        f.0 + f.1
+    fn total(&self, f: &SolidForce<T>) -> T {
+        f.eq + f.relaxing
     }
     #[inline]
-    fn advance(&self, phase: &Phase<T>, (eq, relaxing, dp): (T, T, T)) -> (T, T, T) {
+    fn advance(&self, phase: &Phase<T>, f: SolidForce<T>) -> SolidForce<T> {
+        match self.shape {
+            None => {
+                let d = phase.distance();
+                let maxwell = RelaxingLaw {
+                    a: self.a,
+                    b: self.b_m,
+                    lambda: self.relax_rate,
+                };
+                // q ((Δp + d)² − Δp²) = q (2 Δp + d) d.
+                SolidForce {
+                    eq: f.eq + (self.b_e + self.q * (f.dp + f.dp + d)) * d,
+                    relaxing: maxwell.end_force(phase, f.relaxing),
+                    dp: f.dp + d,
+                    w: f.w,
+                }
+            }
+            Some(shape) => self.advance_shaped(shape, phase, f),
+        }
+    }
+}
+
+impl<T: Real> SolidLaw<'_, T> {
+    /// [`Predict::advance`] with the power shape. Out of line: a batch without one keeps the
+    /// common tick's code and frame as they were.
+    #[inline(never)]
+    fn advance_shaped(
+        &self,
+        shape: &PowerShape<T>,
+        phase: &Phase<T>,
+        f: SolidForce<T>,
+    ) -> SolidForce<T> {
+        let d = phase.distance();
+        let dp = f.dp + d;
+        // The viscous part with a at the phase's mean weight: exact at constant speed.
+        let w = shape.w(dp);
         let maxwell = RelaxingLaw {
-            a: self.a,
+            a: self.a * shape.mean_w(f.dp, f.w, dp, w),
             b: self.b_m,
             lambda: self.relax_rate,
         };
-        // q ((Δp + d)² − Δp²) = q (2 Δp + d) d.
-        let d = phase.distance();
-        (
-            eq + (self.b_e + self.q * (dp + dp + d)) * d,
-            maxwell.end_force(phase, relaxing),
-            dp + d,
-        )
+        SolidForce {
+            eq: f.eq + self.b_e * d + self.q * (shape.g(dp, w) - shape.g(f.dp, f.w)),
+            relaxing: maxwell.end_force(phase, f.relaxing),
+            dp,
+            w,
+        }
     }
 }
 
@@ -204,6 +253,7 @@ mod tests {
             b_m: 0.0,
             q: 8e5,
             relax_rate: 0.0,
+            shape: None,
         };
         let cruise = Phase {
             p0: 0.0,
@@ -218,12 +268,87 @@ mod tests {
             duration: 0.15,
         };
         let dp0: f64 = 4e-4;
-        let (eq, relaxing, dp1) = law.advance(&brake, law.advance(&cruise, (1.0, 0.0, dp0)));
+        let start = SolidForce {
+            eq: 1.0,
+            relaxing: 0.0,
+            dp: dp0,
+            w: 1.0,
+        };
+        let SolidForce {
+            eq,
+            relaxing,
+            dp: dp1,
+            ..
+        } = law.advance(&brake, law.advance(&cruise, start));
         let d = cruise.distance() + brake.distance();
         assert!((dp1 - (dp0 + d)).abs() < 1e-15);
         let closed = 1.0 + law.b_e * d + law.q * ((dp0 + d).powi(2) - dp0 * dp0);
         assert!((eq - closed).abs() < 1e-12, "{eq} against {closed}");
         assert_eq!(relaxing, 0.0);
+    }
+
+    #[test]
+    fn with_a_power_shape_a_cruise_predicts_the_hunt_crossley_rate_form_in_closed_form() {
+        // F = (k + c v) pⁿ in the rate form from p_a, at a constant v over the cruise and a brake
+        // after: the equilibrium part is k [(p_a + Δp)ⁿ − p_aⁿ] whatever the phases; the viscous
+        // part over the cruise is c v [(p_a + Δp)ⁿ − p_aⁿ], and over the brake it is within 1 %
+        // of the fine integral n c ∫ pⁿ⁻¹ v dp: the brake weighs w by distance, not by speed
+        // (0.6 % here, 1.6 mN of the brake's 0.25 N).
+        let (k, c, n, p_a): (f64, f64, f64, f64) = (1.2e5, 1.1e7, 1.5, 2.2e-4);
+        let shape = PowerShape::new(n, p_a);
+        let b = n * k * p_a.powf(n - 1.0);
+        let law = SolidLaw::new(
+            [
+                n * c * p_a.powf(n - 1.0),
+                b,
+                0.0,
+                0.5 * n * (n - 1.0) * k * p_a.powf(n - 2.0),
+            ],
+            0.0,
+            Some(&shape),
+        );
+        let v = 4e-3;
+        let cruise = Phase {
+            p0: 0.0,
+            v0: v,
+            accel: 0.0,
+            duration: 0.25,
+        };
+        let brake = Phase {
+            p0: 0.0,
+            v0: v,
+            accel: -0.05,
+            duration: v / 0.05,
+        };
+        let start = SolidForce {
+            eq: 0.0,
+            relaxing: 0.0,
+            dp: 0.0,
+            w: 1.0,
+        };
+        let after_cruise = law.advance(&cruise, start);
+        let p1 = p_a + cruise.distance();
+        let rise = p1.powf(n) - p_a.powf(n);
+        assert!((after_cruise.eq - k * rise).abs() < 1e-4 * k * rise);
+        assert!((after_cruise.relaxing - c * v * rise).abs() < 1e-4 * c * v * rise);
+        let end = law.advance(&brake, after_cruise);
+        let p2 = p1 + brake.distance();
+        let rise2 = p2.powf(n) - p_a.powf(n);
+        assert!((end.eq - k * rise2).abs() < 1e-4 * k * rise2);
+        let steps = 100_000;
+        let h = brake.duration / steps as f64;
+        let mut viscous = 0.0;
+        for i in 0..steps {
+            let t = (i as f64 + 0.5) * h;
+            let vt = v - 0.05 * t;
+            let p = p1 + v * t - 0.025 * t * t;
+            viscous += n * c * p.powf(n - 1.0) * vt * vt * h;
+        }
+        let brake_part = end.relaxing - after_cruise.relaxing;
+        assert!(
+            (brake_part - viscous).abs() < 1e-2 * viscous,
+            "{brake_part} against {viscous}"
+        );
     }
 
     #[test]

@@ -97,8 +97,9 @@ fn run<S: PressStrategy<f64>>(s: &S, seq: &[Measurement<f64>]) -> Result<(), Tes
     Ok(())
 }
 
-/// The adaptive strategy told of a 100 Hz load cell behind a 50 Hz filter and 2 ms of delay.
-fn adaptive<T: Real>(guard: bool) -> Adaptive<T> {
+/// The adaptive strategy told of a 100 Hz load cell behind a 50 Hz filter and 2 ms of delay;
+/// `shaped`: and of a batch stiffening as p^1.5 from 0.2 mm (the power shape's code paths).
+fn adaptive<T: Real>(guard: bool, shaped: bool) -> Adaptive<T> {
     let params = PressParams::new(PressConfig {
         overshoot_guard: guard,
         ..PressConfig::paper()
@@ -108,6 +109,9 @@ fn adaptive<T: Real>(guard: bool) -> Adaptive<T> {
         sensor_delay: T::lit(2e-3),
         sensor_filter_hz: T::lit(50.0),
         sensor_rate_hz: T::lit(100.0),
+        stiffening: T::lit(if shaped { 2e6 } else { 0.0 }),
+        stiffening_exponent: T::lit(1.5),
+        stiffening_origin: T::lit(if shaped { 2e-4 } else { 0.0 }),
         ..AdaptiveConfig::for_period(T::lit(1e-3))
     };
     Adaptive::new(params, Identified::paper(), cfg).unwrap()
@@ -183,8 +187,8 @@ proptest! {
     }
 
     #[test]
-    fn adaptive_survives_hostile_sequences(seq in prop::collection::vec(measurement(), 1..40), guard in any::<bool>()) {
-        run(&adaptive::<f64>(guard), &seq)?;
+    fn adaptive_survives_hostile_sequences(seq in prop::collection::vec(measurement(), 1..40), guard in any::<bool>(), shaped in any::<bool>()) {
+        run(&adaptive::<f64>(guard, shaped), &seq)?;
     }
 
     /// Whole presses, not only first ticks: random mortar (±40 %) and thickness, hostile
@@ -193,10 +197,10 @@ proptest! {
     fn whole_presses_stay_within_the_limits(
         sa in 0.6..1.4f64, sb in 0.6..1.4f64, thickness in 1.0e-3..4.0e-3f64,
         bad in prop::collection::vec((0usize..4000, hostile_f64()), 0..6),
-        guard in any::<bool>(),
+        guard in any::<bool>(), shaped in any::<bool>(),
     ) {
-        whole_press(&adaptive::<f64>(guard), (sa, sb), thickness, &bad)?;
-        whole_press(&adaptive::<f32>(guard), (sa, sb), thickness, &bad)?;
+        whole_press(&adaptive::<f64>(guard, shaped), (sa, sb), thickness, &bad)?;
+        whole_press(&adaptive::<f32>(guard, shaped), (sa, sb), thickness, &bad)?;
         whole_press(&Feedback::new(params(guard), Identified::paper()), (sa, sb), thickness, &bad)?;
     }
 

@@ -39,25 +39,48 @@ impl Loading {
         self.exponent - 1.0 > MIN_STIFFENING.max(3.0 * self.exponent_sigma)
     }
 
-    /// The stiffening q₀ (N/m²) the adaptive strategy starts a press from: half the curvature
-    /// F''(p) = n (n − 1) K_e pⁿ⁻² of the elastic part at the middle penetration of a press from
-    /// `f_act` to `f_d` (N), where K_e = K b / (b + a v) is K less the identified law's viscous
-    /// share at the test's speed. 0 when the batch does not stiffen.
-    pub fn stiffening(&self, a: f64, b: f64, f_act: f64, f_d: f64) -> f64 {
+    /// What the adaptive strategy is told of a stiffening batch whose identified law is
+    /// F = (a v + b) p, activating at `f_act` (N); `None` when the batch does not stiffen. The
+    /// elastic part of K is K_e = K b / (b + a v), K less the identified law's viscous share at
+    /// the test's speed v; the rest follows from F = K_e pⁿ at p_a = (f_act / K_e)^(1/n).
+    pub fn power_prior(&self, a: f64, b: f64, f_act: f64) -> Option<PowerPrior> {
         if !self.stiffens() {
-            return 0.0;
+            return None;
         }
         let n = self.exponent;
-        let at = |f: f64| (f.max(0.0) / self.k).powf(1.0 / n);
-        let p_mid = 0.5 * (at(f_act) + at(f_d));
         let k_e = self.k * b / (b + a * self.speed);
-        let q = 0.5 * n * (n - 1.0) * k_e * p_mid.powf(n - 2.0);
-        if q.is_finite() {
-            q
-        } else {
-            0.0
-        }
+        let origin = (f_act.max(0.0) / k_e).powf(1.0 / n);
+        let tangent = n * k_e * origin.powf(n - 1.0);
+        let prior = PowerPrior {
+            exponent: n,
+            origin,
+            stiffening: 0.5 * n * (n - 1.0) * k_e * origin.powf(n - 2.0),
+            a: a * tangent / b,
+            b: tangent,
+        };
+        let positive = [prior.origin, prior.stiffening, prior.b];
+        let usable = n <= 3.0
+            && positive.iter().all(|x| x.is_finite() && *x > 0.0)
+            && prior.a.is_finite()
+            && prior.a >= 0.0;
+        usable.then_some(prior)
     }
+}
+
+/// The loading test's law as the adaptive strategy's prior (`trowel_fpc`'s power shape): its
+/// stiffening from the penetration at activation on, and the identified law linearised there.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PowerPrior {
+    /// The exponent n.
+    pub exponent: f64,
+    /// The penetration at activation p_a, m.
+    pub origin: f64,
+    /// The stiffening q₀ = ½ n (n − 1) K_e p_aⁿ⁻², N/m²: half the elastic curvature there.
+    pub stiffening: f64,
+    /// The identified a scaled as b is, N·s/m².
+    pub a: f64,
+    /// The tangent stiffness at activation n K_e p_aⁿ⁻¹, N/m.
+    pub b: f64,
 }
 
 /// Presses `cfg`'s calibration brick (the hold test's,
@@ -178,13 +201,13 @@ mod tests {
         };
         assert!((n1 - 1.0).abs() < 1e-6, "n {n1}");
         assert!(!straight.stiffens());
-        assert_eq!(straight.stiffening(3.05e5, 3.25e3, 0.5, 8.0), 0.0);
+        assert_eq!(straight.power_prior(3.05e5, 3.25e3, 0.5), None);
     }
 
     #[test]
-    fn the_prior_stiffening_is_half_the_curvature_at_the_middle_penetration() {
-        // F = K p^1.5 and no viscous share (a = 0): q₀ is half F'' at p_mid, halfway between the
-        // penetrations of 1 N and 9 N, by a central difference.
+    fn the_power_prior_is_the_elastic_law_at_the_activation_penetration() {
+        // F = K p^1.5 and no viscous share (a = 0): p_a carries 1 N, b is F' there and q₀ half
+        // F'', both by central differences of the law itself.
         let l = Loading {
             exponent: 1.5,
             exponent_sigma: 0.01,
@@ -192,16 +215,20 @@ mod tests {
             speed: 1e-3,
         };
         let f = |p: f64| 1e5 * p.powf(1.5);
-        let (p1, p9) = (
-            (1.0f64 / 1e5).powf(1.0 / 1.5),
-            (9.0f64 / 1e5).powf(1.0 / 1.5),
-        );
-        let p_mid = 0.5 * (p1 + p9);
-        let h = 1e-3 * p_mid;
-        let q = 0.5 * (f(p_mid + h) - 2.0 * f(p_mid) + f(p_mid - h)) / (h * h);
-        assert!((l.stiffening(0.0, 3.25e3, 1.0, 9.0) - q).abs() < 1e-5 * q);
-        // The viscous share at the test's speed is taken off K.
-        let with_a = l.stiffening(3.25e5, 3.25e3, 1.0, 9.0);
-        assert!((with_a - q * 3.25e3 / (3.25e3 + 3.25e5 * 1e-3)).abs() < 1e-5 * q);
+        let prior = l.power_prior(0.0, 3.25e3, 1.0).unwrap();
+        let p_a = prior.origin;
+        assert!((f(p_a) - 1.0).abs() < 1e-9);
+        let h = 1e-3 * p_a;
+        let slope = (f(p_a + h) - f(p_a - h)) / (2.0 * h);
+        let half_curvature = 0.5 * (f(p_a + h) - 2.0 * f(p_a) + f(p_a - h)) / (h * h);
+        assert!((prior.b - slope).abs() < 1e-6 * slope);
+        assert!((prior.stiffening - half_curvature).abs() < 1e-5 * half_curvature);
+        assert_eq!(prior.a, 0.0);
+        // With a viscous share, K_e is K less it at the test's speed, and a scales as b.
+        let (a, b) = (3.25e5, 3.25e3);
+        let with_a = l.power_prior(a, b, 1.0).unwrap();
+        let k_e = 1e5 * b / (b + a * 1e-3);
+        assert!((k_e * with_a.origin.powf(1.5) - 1.0).abs() < 1e-9);
+        assert!((with_a.a / with_a.b - a / b).abs() < 1e-9 * a / b);
     }
 }

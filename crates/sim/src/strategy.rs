@@ -8,6 +8,7 @@ use trowel_fpc::{
     Adaptive, AdaptiveConfig, AnyState, AnyStrategy, ConstantVelocity, Feedback,
     FeedforwardPlayback, PressParams,
 };
+use trowel_mortar::Identified;
 
 pub use trowel_fpc::Method;
 
@@ -48,32 +49,37 @@ pub fn build_strategy(
             cfg.mortar().gap,
         )?),
         Method::Feedback => Strategy::Feedback(Feedback::new(params, model)),
-        Method::Adaptive => Strategy::Adaptive(Adaptive::new(
-            params,
-            model,
-            adaptive_config(cfg, calibration, f_d),
-        )?),
+        Method::Adaptive => {
+            let (prior, adaptive) = adaptive_config(cfg, calibration);
+            Strategy::Adaptive(Adaptive::new(params, prior, adaptive)?)
+        }
     })
 }
 
-/// What the adaptive strategy aiming at `f_d` (N) is told: the load cell's rate, filter and
-/// delay (the integrator knows its sensor chain) and its noise; the mortar batch's relaxation
-/// from the hold test of `calibration` and its stiffening from the loading test; activation and
-/// abort debounced over one and a half samples, so a single wild sample neither activates nor
-/// aborts.
+/// What the adaptive strategy is told: its prior law and its configuration. The prior is the
+/// identified law, or, when the loading test found the batch stiffening, that law linearised at
+/// the activation penetration, with the test's power shape beyond it. The rest: the load cell's
+/// rate, filter and delay (the integrator knows its sensor chain) and its noise; the batch's
+/// relaxation from the hold test of `calibration`; activation and abort debounced over one and
+/// a half samples, so a single wild sample neither activates nor aborts.
 pub fn adaptive_config(
     cfg: &SimConfig,
     calibration: &Calibration,
-    f_d: f64,
-) -> AdaptiveConfig<f64> {
+) -> (Identified<f64>, AdaptiveConfig<f64>) {
     let sensor = cfg.belief();
     let relaxation = calibration.relaxation;
     let model = cfg.mortar().model;
-    let stiffening = calibration.loading.map_or(0.0, |l| {
-        l.stiffening(model.a(), model.b(), cfg.press().f_activation, f_d)
-    });
-    AdaptiveConfig {
-        stiffening,
+    let power = calibration
+        .loading
+        .and_then(|l| l.power_prior(model.a(), model.b(), cfg.press().f_activation));
+    let defaults = AdaptiveConfig::for_period(cfg.dt());
+    let prior = power
+        .and_then(|p| Identified::new(p.a, p.b).ok())
+        .unwrap_or(model);
+    let adaptive = AdaptiveConfig {
+        stiffening: power.map_or(0.0, |p| p.stiffening),
+        stiffening_exponent: power.map_or(defaults.stiffening_exponent, |p| p.exponent),
+        stiffening_origin: power.map_or(0.0, |p| p.origin),
         noise: sensor.noise.max(0.01),
         sensor_delay: sensor.delay,
         sensor_filter_hz: sensor.filter_hz.unwrap_or(0.0),
@@ -83,6 +89,7 @@ pub fn adaptive_config(
         relaxation_equilibrium: relaxation.map_or(1.0, |r| r.equilibrium),
         k_f: cfg.adaptive_k_f,
         memory: cfg.adaptive_memory,
-        ..AdaptiveConfig::for_period(cfg.dt())
-    }
+        ..defaults
+    };
+    (prior, adaptive)
 }

@@ -205,3 +205,51 @@ fn adaptive_comes_within_half_a_percent_on_a_hunt_crossley_plant_of_exponent_1_5
         );
     }
 }
+
+#[test]
+fn adaptive_comes_within_half_a_percent_on_the_issues_hunt_crossley_case_every_brick_counted() {
+    // Issue 19's table: the paper's simulation settings on the axis plant, a mortar that
+    // stiffens as p^1.5, 20 bricks, every brick counted, where feedback lands 11-12 % over at 8
+    // and 9 N. Here on seed 2 (the issue measured seed 1). The loading test's power law gives
+    // the estimator its shape from the activation penetration on: the mean must be within
+    // 0.5 % of F_d, the spread within 0.05 N and no wider than feedback's. (At 7 N most bricks
+    // of this plant cannot be pressed that gently: the controller reports them, and the issue's
+    // 7 N row is a question of reach, not of the estimate.)
+    let mut s = Scenario::named("paper").unwrap();
+    s.run.plant = PlantKind::Axis;
+    s.run.seed = 2;
+    s.mortar.plant = trowel_sim::scenario::PlantMortarKind::HuntCrossley;
+    s.mortar.hunt_crossley_exponent = 1.5;
+    let forces = [8.0, 9.0];
+    let spec = trowel_sim::CampaignSpec {
+        methods: vec![Method::Feedback, Method::Adaptive],
+        forces_n: forces.to_vec(),
+        runs: 20,
+    };
+    let result = trowel_sim::run_campaign(
+        &s.to_si().unwrap(),
+        &spec,
+        &trowel_sim::RunOptions::SUMMARIES,
+        &trowel_sim::silent,
+    )
+    .unwrap();
+    for f_d in forces {
+        let every = |m: Method| -> Vec<f64> {
+            result
+                .presses
+                .iter()
+                .filter(|p| p.summary.f_d_n == f_d && p.summary.method == m)
+                .map(|p| p.summary.f_max_n)
+                .collect()
+        };
+        let (adaptive, feedback) = (every(Method::Adaptive), every(Method::Feedback));
+        assert_eq!(adaptive.len(), 20);
+        let ((mean, std), (mean_fb, std_fb)) = (mean_std(&adaptive), mean_std(&feedback));
+        let bias = (mean - f_d).abs() / f_d * 100.0;
+        let bias_fb = (mean_fb - f_d).abs() / f_d * 100.0;
+        assert!(
+            bias <= 0.5 && std <= 0.05 && std <= std_fb && bias < bias_fb,
+            "{f_d} N: bias {bias:.2} %, spread {std:.3} N; feedback {bias_fb:.2} %, {std_fb:.3} N"
+        );
+    }
+}
