@@ -105,9 +105,20 @@ pub fn strategies<V: StrategyVisitor>(
 /// plant gives (an exact, immediate reading). Relaxation stays off (τ = 0), as in the paper's
 /// model that the plant integrates; `crates/sim` sets τ and ρ from a hold test only because
 /// its plants can relax. Opaque to the optimiser, as [`params`] is, so the panic proof covers
-/// every configuration `Adaptive::new` accepts.
+/// every configuration `Adaptive::new` accepts. The `shaped` feature adds a power-shaped
+/// stiffening, to count that configuration.
 pub fn adaptive_config(params: &PressParams<f32>) -> AdaptiveConfig<f32> {
-    black_box(AdaptiveConfig::for_period(params.config().dt))
+    let cfg = AdaptiveConfig::for_period(params.config().dt);
+    // With `shaped`, a loading test's power law p^1.5 from 0.22 mm: the plant stays the paper's
+    // straight mortar, so the estimate drives q down, but every tick takes the shaped path.
+    #[cfg(feature = "shaped")]
+    let cfg = AdaptiveConfig {
+        stiffening: 1.5e6,
+        stiffening_exponent: 1.5,
+        stiffening_origin: 2.2e-4,
+        ..cfg
+    };
+    black_box(cfg)
 }
 
 /// One press on the axis plant of [`scenario`], with the paper's mortar as the plant.

@@ -25,7 +25,7 @@ use crate::filter::Butterworth2;
 use crate::guard::Wish;
 use crate::noise::NoiseMeter;
 use crate::power::PowerShape;
-use crate::predict::{Predict, SolidForce, SolidLaw};
+use crate::predict::{Plain, Predict, SolidForce, SolidLaw};
 use crate::{
     Case, Fault, Measurement, Output, ParamError, PressParams, PressState, PressStrategy, Real,
     Stage, Unreachable,
@@ -349,7 +349,9 @@ impl<T: Real> Adaptive<T> {
 
     /// Whether F_d lies in what the A_m trapezoid from the activation state reaches by the
     /// prior law with the batch's relaxation and stiffening (Eq. 10 with this strategy's
-    /// prediction).
+    /// prediction). A power shape is collapsed over the travel left ([`SolidLaw::collapsed`]):
+    /// six shaped phases would put the activation tick near 2 300 instructions on the
+    /// Cortex-M4F. The verdict after the press judges by the shape itself.
     fn reach(&self, state: &PressState<T>, m: &Measurement<T>) -> Option<Unreachable<T>> {
         let (limits, travel) = from_activation(&self.params, state, m);
         let law = SolidLaw::new(
@@ -357,7 +359,11 @@ impl<T: Real> Adaptive<T> {
             self.estimator.relax_rate,
             self.estimator.shape.as_ref(),
         );
-        self.reach_by(&law, &limits, &travel)
+        if law.shape.is_some() {
+            self.reach_over(&Plain(&law.collapsed(travel.distance)), &limits, &travel)
+        } else {
+            self.reach_over(&Plain(&law), &limits, &travel)
+        }
     }
 
     /// The verdict again after the press, by the law it identified, over the same profiles as
@@ -375,10 +381,24 @@ impl<T: Real> Adaptive<T> {
     }
 
     /// Eq. 10 by `law`: the peak of the slowest and the fastest profile over `travel`, from its
-    /// force at the start.
+    /// force at the start. Whether the law has a power shape is decided once, not per phase.
     fn reach_by(
         &self,
         law: &SolidLaw<T>,
+        limits: &PressLimits<T>,
+        travel: &Travel<T>,
+    ) -> Option<Unreachable<T>> {
+        if law.shape.is_some() {
+            self.reach_over(law, limits, travel)
+        } else {
+            self.reach_over(&Plain(law), limits, travel)
+        }
+    }
+
+    /// [`Self::reach_by`] with the predictor `law`.
+    fn reach_over<P: Predict<T, Force = SolidForce<T>>>(
+        &self,
+        law: &P,
         limits: &PressLimits<T>,
         travel: &Travel<T>,
     ) -> Option<Unreachable<T>> {

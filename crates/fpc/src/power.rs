@@ -38,6 +38,9 @@ pub struct PowerShape<T> {
     n: T,
     m: T,
     inv_origin: T,
+    /// 1 / n and 2 / (n (n − 1)).
+    inv_n: T,
+    two_over_nm: T,
     /// 2 p_a² / (n (n − 1)), m².
     scale: T,
     /// The binomial coefficients C(m, j), j = 0..=8.
@@ -73,6 +76,8 @@ impl<T: Real> PowerShape<T> {
             n,
             m,
             inv_origin: T::one() / origin,
+            inv_n: T::one() / n,
+            two_over_nm: T::lit(2.0) / (n * m),
             scale: T::lit(2.0) * origin * origin / (n * m),
             series,
             octave,
@@ -122,6 +127,24 @@ impl<T: Real> PowerShape<T> {
         self.scale * ((T::one() + z) * w - T::one() - self.n * z)
     }
 
+    /// The factors that collapse the shape over a travel of `d` (m) from activation: g(d) / d²
+    /// for q and the mean weight over [0, d] for a, (1, 1) within 1 % of p_a (and for NaN).
+    /// With h = (1 + Z) W − 1, Z = d / p_a: g / d² = 2 (h − n Z) / (n (n − 1) Z²) and the mean
+    /// weight h / (n Z), for one division.
+    #[inline]
+    pub fn collapse(&self, d: T) -> (T, T) {
+        let z = d * self.inv_origin;
+        if !(z > T::lit(0.01)) {
+            return (T::one(), T::one());
+        }
+        let h = (T::one() + z) * self.w(d) - T::one();
+        let inv_z = T::one() / z;
+        (
+            self.two_over_nm * (h - self.n * z) * inv_z * inv_z,
+            h * inv_z * self.inv_n,
+        )
+    }
+
     /// The mean weight over a phase from `dp0` (weight `w0`) to `dp1` (weight `w1`), by
     /// distance: [(1 + z)ⁿ]₀¹ / (n Δz), exact for a phase at constant speed.
     pub fn mean_w(&self, dp0: T, w0: T, dp1: T, w1: T) -> T {
@@ -136,7 +159,9 @@ impl<T: Real> PowerShape<T> {
 }
 
 /// e^x for 0 ≤ x ≤ 12 (here at most 2 ln 384 = 11.9) by its Taylor series at x / 4, whose
-/// terms are all positive, squared twice: within a few ulp, with no table and no branch.
+/// terms are all positive, squared twice: within a few ulp, with no table and no branch. Out of
+/// line: construction calls it nine times, and each inlined copy would cost flash.
+#[inline(never)]
 fn exp_series<T: Real>(x: T) -> T {
     let y = x / T::lit(4.0);
     let mut term = T::one();

@@ -86,30 +86,67 @@ impl<T: Real> Predict<T> for SolidLaw<'_, T> {
     fn total(&self, f: &SolidForce<T>) -> T {
         f.eq + f.relaxing
     }
-    #[inline]
+    // Always inline: with the shaped branch beside it LLVM kept it out of line, a call and its
+    // spills in each of activation's six phases (55 instructions on the Cortex-M4F).
+    #[inline(always)]
     fn advance(&self, phase: &Phase<T>, f: SolidForce<T>) -> SolidForce<T> {
         match self.shape {
-            None => {
-                let d = phase.distance();
-                let maxwell = RelaxingLaw {
-                    a: self.a,
-                    b: self.b_m,
-                    lambda: self.relax_rate,
-                };
-                // q ((Δp + d)² − Δp²) = q (2 Δp + d) d.
-                SolidForce {
-                    eq: f.eq + (self.b_e + self.q * (f.dp + f.dp + d)) * d,
-                    relaxing: maxwell.end_force(phase, f.relaxing),
-                    dp: f.dp + d,
-                    w: f.w,
-                }
-            }
+            None => self.advance_plain(phase, f),
             Some(shape) => self.advance_shaped(shape, phase, f),
         }
     }
 }
 
-impl<T: Real> SolidLaw<'_, T> {
+/// A [`SolidLaw`] known to have no power shape: its prediction tests for none. For a loop over
+/// phases that decides once (the activation's reach check).
+pub(crate) struct Plain<'l, 'a, T>(pub &'l SolidLaw<'a, T>);
+
+impl<T: Real> Predict<T> for Plain<'_, '_, T> {
+    type Force = SolidForce<T>;
+    #[inline]
+    fn total(&self, f: &SolidForce<T>) -> T {
+        f.eq + f.relaxing
+    }
+    #[inline(always)]
+    fn advance(&self, phase: &Phase<T>, f: SolidForce<T>) -> SolidForce<T> {
+        self.0.advance_plain(phase, f)
+    }
+}
+
+impl<'a, T: Real> SolidLaw<'a, T> {
+    /// The law without its power shape, collapsed over a travel of `d` (m) from activation: q
+    /// times g(d) / d² (the equilibrium force exact at the travel's end) and a times the mean
+    /// weight over it (its viscous part exact at a constant speed). For a check that cannot
+    /// afford the shape per phase: activation's reach. Below 1 % of p_a, g is d² and w is 1.
+    #[inline]
+    pub fn collapsed(&self, d: T) -> SolidLaw<'a, T> {
+        let (q_factor, a_factor) = self.shape.map_or((T::one(), T::one()), |s| s.collapse(d));
+        SolidLaw {
+            a: self.a * a_factor,
+            q: self.q * q_factor,
+            shape: None,
+            ..*self
+        }
+    }
+
+    /// [`Predict::advance`] without a power shape: q Δp² and an unweighted viscous part.
+    #[inline(always)]
+    fn advance_plain(&self, phase: &Phase<T>, f: SolidForce<T>) -> SolidForce<T> {
+        let d = phase.distance();
+        let maxwell = RelaxingLaw {
+            a: self.a,
+            b: self.b_m,
+            lambda: self.relax_rate,
+        };
+        // q ((Δp + d)² − Δp²) = q (2 Δp + d) d.
+        SolidForce {
+            eq: f.eq + (self.b_e + self.q * (f.dp + f.dp + d)) * d,
+            relaxing: maxwell.end_force(phase, f.relaxing),
+            dp: f.dp + d,
+            w: f.w,
+        }
+    }
+
     /// [`Predict::advance`] with the power shape. Out of line: a batch without one keeps the
     /// common tick's code and frame as they were.
     #[inline(never)]
@@ -349,6 +386,49 @@ mod tests {
             (brake_part - viscous).abs() < 1e-2 * viscous,
             "{brake_part} against {viscous}"
         );
+    }
+
+    #[test]
+    fn the_collapsed_law_ends_a_constant_speed_travel_where_the_shaped_one_does() {
+        // Over one cruise of the whole travel, the collapsed law (one curvature, one weight)
+        // gives the shaped law's equilibrium and viscous parts at the end; halfway, its
+        // equilibrium part lies below the shaped one's (n = 1.5: g / d² falls along d, so the
+        // curvature of the whole travel is less than that of its first half).
+        let (k, c, n, p_a): (f64, f64, f64, f64) = (1.2e5, 1.1e7, 1.5, 2.2e-4);
+        let shape = PowerShape::new(n, p_a);
+        let law = SolidLaw::new(
+            [
+                n * c * p_a.powf(n - 1.0),
+                n * k * p_a.powf(n - 1.0),
+                0.0,
+                0.5 * n * (n - 1.0) * k * p_a.powf(n - 2.0),
+            ],
+            0.0,
+            Some(&shape),
+        );
+        let cruise = |duration: f64| Phase {
+            p0: 0.0,
+            v0: 4e-3,
+            accel: 0.0,
+            duration,
+        };
+        let start = SolidForce {
+            eq: 0.5,
+            relaxing: 0.0,
+            dp: 0.0,
+            w: 1.0,
+        };
+        let whole = cruise(0.3);
+        let collapsed = law.collapsed(whole.distance());
+        assert!(collapsed.shape.is_none());
+        let (exact, flat) = (law.advance(&whole, start), collapsed.advance(&whole, start));
+        assert!((exact.eq - flat.eq).abs() < 1e-9 * exact.eq);
+        assert!((exact.relaxing - flat.relaxing).abs() < 1e-9 * exact.relaxing);
+        let half = cruise(0.15);
+        assert!(collapsed.advance(&half, start).eq < law.advance(&half, start).eq);
+        // A travel within 1 % of p_a keeps q and a.
+        let short = law.collapsed(1e-3 * p_a);
+        assert_eq!((short.q, short.a), (law.q, law.a));
     }
 
     #[test]
