@@ -551,6 +551,7 @@ impl<T: Real> PressStrategy<T> for Adaptive<T> {
 mod tests {
     use super::*;
     use crate::PressConfig;
+    use trowel_profile::Phase;
 
     /// The strategy on the paper's settings with the adaptive configuration `edit` makes.
     fn strategy(edit: impl FnOnce(&mut AdaptiveConfig<f64>)) -> Adaptive<f64> {
@@ -648,6 +649,63 @@ mod tests {
         );
         let force = e.force(&ad.estimator);
         assert!((force - truth).abs() < 0.05, "{force} against {truth}");
+    }
+
+    #[test]
+    fn a_press_on_a_power_law_learns_its_shape_where_a_constant_curvature_cannot() {
+        // Readings of F = 0.6 N + K [(p_a + Δp)^1.5 − p_a^1.5] at 1 mm/s, no viscous part to
+        // speak of at that speed here (the prior's a, 1 % of b at 1 mm/s, is left to the fit),
+        // told the shape with its half-curvature at p_a. After 1.5 mm the shaped estimate's
+        // force follows the readings within 20 mN and predicts the next 0.5 mm within 1 %
+        // (−0.3 %); the same readings fitted with q Δp² from the same q₀ miss it by more than
+        // 1 % (+2.3 %).
+        let (n, p_a, k) = (1.5, 2.2e-4, 1.2e5);
+        let truth = |dp: f64| 0.6 + k * ((p_a + dp).powf(n) - p_a.powf(n));
+        let b = n * k * p_a.powf(n - 1.0);
+        let q0 = 0.5 * n * (n - 1.0) * k * p_a.powf(n - 2.0);
+        let build = |origin: f64| {
+            let params = PressParams::new(PressConfig::paper()).unwrap();
+            let cfg = AdaptiveConfig {
+                stiffening: q0,
+                stiffening_exponent: n,
+                stiffening_origin: origin,
+                ..AdaptiveConfig::for_period(params.config().dt)
+            };
+            Adaptive::new(params, Identified::new(0.01 * b / 1e-3, b).unwrap(), cfg).unwrap()
+        };
+        let press = |ad: &Adaptive<f64>| {
+            let s = &ad.estimator;
+            let mut e = MortarEstimator::start(s, 0.6, s.noise_var);
+            for i in 1..=1500 {
+                e.tick(s, 1e-6, 1e-3, truth(i as f64 * 1e-6));
+            }
+            // The equilibrium part 0.5 mm on by the fitted law, against the truth there.
+            let law = e.law(s);
+            let ahead = Phase {
+                p0: 0.0,
+                v0: 1e-6,
+                accel: 0.0,
+                duration: 500.0,
+            };
+            let end = law.advance(&ahead, e.parts(s));
+            (e.force(s), end.eq + end.relaxing)
+        };
+        let (now, ahead) = press(&build(p_a));
+        assert!(
+            (now - truth(1.5e-3)).abs() < 0.02,
+            "{now} against {}",
+            truth(1.5e-3)
+        );
+        let target = truth(2.0e-3);
+        assert!(
+            (ahead - target).abs() < 0.01 * target,
+            "{ahead} against {target}"
+        );
+        let (_, quadratic) = press(&build(0.0));
+        assert!(
+            (quadratic - target).abs() > 0.01 * target,
+            "q Δp² {quadratic}, shape {ahead}, truth {target}"
+        );
     }
 
     #[test]

@@ -263,7 +263,8 @@ impl<T: Real> MortarEstimator<T> {
     }
 
     /// One control tick: the brick moved `dx` (m) in `dt` (s) and the load cell reads `f_c` (N).
-    /// Fixed work: one filter step per regressor, one RLS step at most. Returns what the
+    /// Fixed work: one filter step per regressor, one RLS step at most, and with a power shape
+    /// one weight for Ψ₁ and one for the update's g. Returns what the
     /// regulator needs of the estimate after it, [`Self::parts`] and [`Self::peak`], which the
     /// tick computes anyway.
     pub(crate) fn tick(
