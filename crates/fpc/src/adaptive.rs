@@ -359,11 +359,12 @@ impl<T: Real> Adaptive<T> {
             self.estimator.relax_rate,
             self.estimator.shape.as_ref(),
         );
-        if law.shape.is_some() {
-            self.reach_over(&Plain(&law.collapsed(travel.distance)), &limits, &travel)
+        let law = if law.shape.is_some() {
+            law.collapsed(travel.distance)
         } else {
-            self.reach_over(&Plain(&law), &limits, &travel)
-        }
+            law
+        };
+        self.reach_over(&Plain(&law), &limits, &travel)
     }
 
     /// The verdict again after the press, by the law it identified, over the same profiles as

@@ -69,13 +69,14 @@ pub fn adaptive_config(
     let sensor = cfg.belief();
     let relaxation = calibration.relaxation;
     let model = cfg.mortar().model;
-    let power = calibration
+    // The power prior and its linearised law together, or neither: a prior law the model
+    // refuses leaves the batch without its shape, not with a shape on the chord's law.
+    let shaped = calibration
         .loading
-        .and_then(|l| l.power_prior(model.a(), model.b(), cfg.press().f_activation));
+        .and_then(|l| l.power_prior(model.a(), model.b(), cfg.press().f_activation))
+        .and_then(|p| Identified::new(p.a, p.b).ok().map(|law| (p, law)));
+    let (power, prior) = (shaped.map(|(p, _)| p), shaped.map_or(model, |(_, law)| law));
     let defaults = AdaptiveConfig::for_period(cfg.dt());
-    let prior = power
-        .and_then(|p| Identified::new(p.a, p.b).ok())
-        .unwrap_or(model);
     let adaptive = AdaptiveConfig {
         stiffening: power.map_or(0.0, |p| p.stiffening),
         stiffening_exponent: power.map_or(defaults.stiffening_exponent, |p| p.exponent),
