@@ -11,23 +11,27 @@
 //! constant curvature (g = Δp², w = 1) learned early in a press, where the power law bends most,
 //! over-predicts the rest of it; this shape bends as the loading test's law does.
 //!
-//! (1 + z)^m, m = n − 1, costs no `powf` in the tick: 1 + z = 1.5 · 2ᵏ (1 + y) with |y| ≤ 1/3
-//! in octave k, so (1 + z)^m = (1.5 · 2ᵏ)^m (1 + y)^m, the first factor tabulated at
-//! construction and the second the binomial series to y⁸ (its remainder below 1.5·10⁻⁶ of the
-//! value for every n in (1, 3]): three compares, a table read and eight multiply-adds. The
-//! regressor g then errs by less than 1.5·10⁻⁶ of the elastic force (g subtracts nearly equal
-//! terms near activation, where that force is small).
+//! (1 + z)^m, m = n − 1, costs no `powf` in the tick: 1 + z = b_k (1 + y) with |y| ≤ 0.172 in
+//! half-octave k of [1, 256), b_k = 2^(k/2) (1 + √2) / 2, so (1 + z)^m = b_k^m (1 + y)^m, the
+//! first factor tabulated at construction and the second the binomial series to y⁵ (its
+//! remainder below 7.4·10⁻⁷ of the value for every n in (1, 3]): four compares, a table read and
+//! the polynomial by Estrin's scheme, whose dependency chain is two multiply-adds deep where
+//! Horner's is five. The regressor g then errs by less than 1.5·10⁻⁶ of the elastic force (g
+//! subtracts nearly equal terms near activation, where that force is small).
 
 use crate::Real;
 
 /// Terms of the binomial series after the constant.
-const DEGREE: usize = 8;
-/// Octaves of 1 + z the series covers: z < 2⁸ − 1. Above, the tangent at 2⁸ continues it (a
-/// brick 255 activation penetrations deep is past any abort force).
+const DEGREE: usize = 5;
+/// Octaves of 1 + z the series covers, each in two halves: z < 2⁸ − 1. Above, the tangent at 2⁸
+/// continues it (a brick 255 activation penetrations deep is past any abort force).
 const OCTAVES: usize = 8;
+const LN_2: f64 = core::f64::consts::LN_2;
 const TOP: f64 = 256.0;
-/// ln 1.5.
-const LN_1_5: f64 = 0.405_465_108_108_164_4;
+/// (1 + √2) / 2: the base of half-octave [L, √2 L) is this times L, so |y| ≤ (√2 − 1) / (√2 + 1).
+const MID: f64 = 1.207_106_781_186_547_5;
+/// ln MID.
+const LN_MID: f64 = 0.188_226_406_459_597_65;
 /// Below this width of a phase (in z) its mean weight is the trapezoid's: the closed form
 /// divides a difference of nearly equal values there.
 const TRAPEZOID_BELOW: f64 = 0.1;
@@ -43,17 +47,17 @@ pub struct PowerShape<T> {
     two_over_nm: T,
     /// 2 p_a² / (n (n − 1)), m².
     scale: T,
-    /// The binomial coefficients C(m, j), j = 0..=8.
+    /// The binomial coefficients C(m, j), j = 0..=5.
     series: [T; DEGREE + 1],
-    /// Per octave k: (1.5 · 2ᵏ)^m and 1 / (1.5 · 2ᵏ).
-    octave: [(T, T); OCTAVES],
-    /// 256^m and m 256^(m − 1): the tangent above the top octave.
+    /// Per octave, its lower and upper half: b_k^m and 1 / b_k.
+    octave: [[(T, T); 2]; OCTAVES],
+    /// 256^m and m 256^(m − 1): the tangent above the top half-octave.
     top: (T, T),
 }
 
 impl<T: Real> PowerShape<T> {
     /// The shape of exponent `n` (1 < n ≤ 3) from the penetration at activation `origin` (m,
-    /// positive); the caller validates both. Its powers are [`exp_series`] of m ln(1.5 · 2ᵏ):
+    /// positive); the caller validates both. Its powers are [`exp_series`] of m ln b_k:
     /// libm's `powf` indexes tables, and the firmware's link admits no panic path.
     pub(crate) fn new(n: T, origin: T) -> Self {
         let m = n - T::one();
@@ -64,12 +68,17 @@ impl<T: Real> PowerShape<T> {
             c = c * (m - jt + T::one()) / jt;
             *s = c;
         }
-        let mut octave = [(T::one(), T::one()); OCTAVES];
-        let (mut base, mut ln_base) = (T::lit(1.5), T::lit(LN_1_5));
+        let mut octave = [[(T::one(), T::one()); 2]; OCTAVES];
+        let (mut base, mut ln_base) = (T::lit(MID), T::lit(LN_MID));
+        let (ln_2, half_ln_2) = (T::lit(LN_2), T::lit(0.5 * LN_2));
         for o in octave.iter_mut() {
-            *o = (exp_series(m * ln_base), T::one() / base);
+            let upper = base * T::lit(core::f64::consts::SQRT_2);
+            *o = [
+                (exp_series(m * ln_base), T::one() / base),
+                (exp_series(m * (ln_base + half_ln_2)), T::one() / upper),
+            ];
             base = base * T::lit(2.0);
-            ln_base = ln_base + T::lit(core::f64::consts::LN_2);
+            ln_base = ln_base + ln_2;
         }
         let top_m = exp_series(m * T::lit(8.0 * core::f64::consts::LN_2));
         Self {
@@ -86,7 +95,9 @@ impl<T: Real> PowerShape<T> {
     }
 
     /// The viscous weight w = (1 + Δp / p_a)ⁿ⁻¹ at `dp` (m). Below the origin, its tangent
-    /// 1 + (n − 1) z.
+    /// 1 + (n − 1) z. Out of line: each of its four callers' inlined copy would cost the
+    /// firmware flash it does not have.
+    #[inline(never)]
     pub fn w(&self, dp: T) -> T {
         let z = dp * self.inv_origin;
         let x = T::one() + z;
@@ -96,25 +107,39 @@ impl<T: Real> PowerShape<T> {
         if !(x < T::lit(TOP)) {
             return self.top.0 + self.top.1 * (x - T::lit(TOP));
         }
-        // The octave by bisection: three compares for eight octaves. Floats, not shifts: no
-        // shift or index here has a panic path for the no-panic link of the firmware.
-        let (mut k, mut low) = (0, T::one());
-        if x >= T::lit(16.0) {
-            (k, low) = (4, T::lit(16.0));
-        }
-        if x >= low * T::lit(4.0) {
-            (k, low) = (k + 2, low * T::lit(4.0));
-        }
-        if x >= low * T::lit(2.0) {
-            k += 1;
-        }
-        let (factor, inv_base) = self.octave[k & (OCTAVES - 1)];
+        // The octave by a three-level tree of compares with constants, then its half: four
+        // compares in all for sixteen half-octaves. Floats, not shifts: no shift or index here
+        // has a panic path for the no-panic link of the firmware.
+        let (k, low) = if x < T::lit(16.0) {
+            if x < T::lit(4.0) {
+                if x < T::lit(2.0) {
+                    (0, T::one())
+                } else {
+                    (1, T::lit(2.0))
+                }
+            } else if x < T::lit(8.0) {
+                (2, T::lit(4.0))
+            } else {
+                (3, T::lit(8.0))
+            }
+        } else if x < T::lit(64.0) {
+            if x < T::lit(32.0) {
+                (4, T::lit(16.0))
+            } else {
+                (5, T::lit(32.0))
+            }
+        } else if x < T::lit(128.0) {
+            (6, T::lit(64.0))
+        } else {
+            (7, T::lit(128.0))
+        };
+        let half = usize::from(x >= low * T::lit(core::f64::consts::SQRT_2));
+        let (factor, inv_base) = self.octave[k & (OCTAVES - 1)][half & 1];
         let y = x * inv_base - T::one();
-        let mut sum = T::zero();
-        for &c in self.series.iter().rev() {
-            sum = c + y * sum;
-        }
-        factor * sum
+        let c = &self.series;
+        let y2 = y * y;
+        let high = (c[4] + c[5] * y) * y2 + (c[2] + c[3] * y);
+        factor * (high * y2 + (c[0] + c[1] * y))
     }
 
     /// The stiffening's regressor g at `dp` (m) from the weight `w` there ([`Self::w`]), m²;
@@ -158,9 +183,9 @@ impl<T: Real> PowerShape<T> {
     }
 }
 
-/// e^x for 0 ≤ x ≤ 12 (here at most 2 ln 384 = 11.9) by its Taylor series at x / 4, whose
+/// e^x for 0 ≤ x ≤ 12 (here at most 2 ln b₁₅ = 10.8) by its Taylor series at x / 4, whose
 /// terms are all positive, squared twice: within a few ulp, with no table and no branch. Out of
-/// line: construction calls it nine times, and each inlined copy would cost flash.
+/// line: construction calls it seventeen times, and each inlined copy would cost flash.
 #[inline(never)]
 fn exp_series<T: Real>(x: T) -> T {
     let y = x / T::lit(4.0);
@@ -204,7 +229,7 @@ mod tests {
                 let truth = (1.0 + z).powf(n - 1.0);
                 let got = shape.w(dp);
                 assert!(
-                    (got - truth).abs() <= 1.5e-6 * truth,
+                    (got - truth).abs() <= 8e-7 * truth,
                     "n {n} z {z}: {got} against {truth}"
                 );
                 let got32 = shape32.w(dp as f32) as f64;
@@ -213,7 +238,7 @@ mod tests {
                     "f32 n {n} z {z}: {got32}"
                 );
             }
-            // Above the top octave, the tangent: continuous and below the concave truth.
+            // Above the top half-octave, the tangent: continuous and below the concave truth.
             let top = 255.0 * origin;
             assert!((shape.w(top * (1.0 + 1e-12)) - shape.w(top)).abs() < 1e-6);
             if n < 2.0 {
