@@ -85,6 +85,10 @@ pub struct AdaptiveConfig<T> {
     /// The penetration at activation p_a by the loading test's law, m (default 0: no power
     /// shape, the stiffening is q Δp² and the viscous part unweighted).
     pub stiffening_origin: T,
+    /// Prior correlation of the equilibrium stiffness b_e and the stiffening q under a power
+    /// shape, in (−1, 1) (default 0.9): a stiffer brick scales its whole law K pⁿ, so both rise
+    /// together; below 1, for what moves b_e alone (ρ, the penetration at activation).
+    pub stiffening_correlation: T,
     /// How long a reading must stay past the activation or abort threshold, s (default 2 ms).
     pub debounce: T,
 }
@@ -111,6 +115,7 @@ impl<T: Real> AdaptiveConfig<T> {
             stiffening_spread: T::lit(0.5),
             stiffening_exponent: T::lit(2.0),
             stiffening_origin: T::zero(),
+            stiffening_correlation: T::lit(0.9),
             debounce: T::lit(2e-3),
         }
     }
@@ -247,6 +252,19 @@ impl<T: Real> Adaptive<T> {
                 high: 3.0,
             }));
         }
+        let correlation = cfg.stiffening_correlation;
+        if !correlation.is_finite() {
+            return Err(ParamError::NonFinite("stiffening_correlation"));
+        }
+        // |ρ| = 1 would make the prior covariance singular, and the update's gain unbounded.
+        if !(correlation > -T::one() && correlation < T::one()) {
+            return Err(ParamError::Model(ModelError::OutOfRange {
+                field: "stiffening_correlation",
+                value: correlation.to_f64_lossless(),
+                low: -1.0,
+                high: 1.0,
+            }));
+        }
         let shape = if origin > zero && q0 > zero {
             Some(PowerShape::new(exponent, origin))
         } else {
@@ -335,6 +353,11 @@ impl<T: Real> Adaptive<T> {
                 decay: (-dt * relax_rate).exp(),
                 dt,
                 shape,
+                p0_be_q: if shape.is_some() {
+                    correlation * (spread * b0) * (stiffening_spread * q0)
+                } else {
+                    T::zero()
+                },
             },
             debounce: cfg.debounce,
             inv_k_f: T::one() / k_f,
@@ -707,6 +730,87 @@ mod tests {
             (quadratic - target).abs() > 0.01 * target,
             "q Δp² {quadratic}, shape {ahead}, truth {target}"
         );
+    }
+
+    #[test]
+    fn a_stiffer_brick_raises_the_stiffening_with_its_stiffness_by_their_prior_correlation() {
+        // The batch's law is F = K p^1.5, activation at 0.6 N, so at p_a = (0.6 N / K)^(1/n).
+        // This brick's K is 30 % higher: it activates at a smaller p_a', and by the closed form
+        // its b = n K p_a'^(n−1) is 1.3^(1/n) and its half-curvature q = n (n−1)/2 K p_a'^(n−2)
+        // is 1.3^(2/n) times the prior's. After a short ramp, where Δp² has barely grown, the
+        // readings have shown the higher b. After 0.15 mm, correlated with b, q has moved more
+        // than halfway to the truth and the force 1 mm ahead is within 2 % (−1.6 %);
+        // uncorrelated, q has moved less than halfway and the force is 6 % low.
+        let (n, f_a, p_a): (f64, f64, f64) = (1.5, 0.6, 2.2e-4);
+        let k = f_a / p_a.powf(n);
+        let k_brick = 1.3 * k;
+        let p_brick = (f_a / k_brick).powf(1.0 / n);
+        let truth = |dp: f64| k_brick * (p_brick + dp).powf(n);
+        let b = n * k * p_a.powf(n - 1.0);
+        let q0 = 0.5 * n * (n - 1.0) * k * p_a.powf(n - 2.0);
+        let q_true = 0.5 * n * (n - 1.0) * k_brick * p_brick.powf(n - 2.0);
+        let build = |correlation: f64| {
+            let params = PressParams::new(PressConfig::paper()).unwrap();
+            let cfg = AdaptiveConfig {
+                stiffening: q0,
+                stiffening_exponent: n,
+                stiffening_origin: p_a,
+                stiffening_correlation: correlation,
+                ..AdaptiveConfig::for_period(params.config().dt)
+            };
+            Adaptive::new(params, Identified::new(0.01 * b / 1e-3, b).unwrap(), cfg).unwrap()
+        };
+        let ticks = 150;
+        let press = |ad: &Adaptive<f64>| {
+            let s = &ad.estimator;
+            let mut e = MortarEstimator::start(s, f_a, s.noise_var);
+            for i in 1..=ticks {
+                e.tick(s, 1e-6, 1e-3, truth(i as f64 * 1e-6));
+            }
+            let ahead = Phase {
+                p0: 0.0,
+                v0: 1e-6,
+                accel: 0.0,
+                duration: 1000.0,
+            };
+            let end = e.law(s).advance(&ahead, e.parts(s));
+            (e.stiffening(), end.eq + end.relaxing)
+        };
+        let target = truth(ticks as f64 * 1e-6 + 1e-3);
+        let (q_corr, f_corr) = press(&build(0.9));
+        let (q_none, f_none) = press(&build(0.0));
+        let halfway = 0.5 * (q_true - q0);
+        assert!(
+            (q_corr - q_true).abs() < halfway,
+            "q {q_corr} against {q_true}"
+        );
+        assert!(
+            (q_none - q_true).abs() > halfway,
+            "uncorrelated q {q_none} against {q_true}"
+        );
+        assert!(
+            (f_corr - target).abs() < 0.02 * target,
+            "{f_corr} against {target}"
+        );
+        assert!(
+            (f_corr - target).abs() < (f_none - target).abs(),
+            "{f_corr} and uncorrelated {f_none} against {target}"
+        );
+    }
+
+    #[test]
+    fn a_stiffening_correlation_of_one_or_more_is_refused() {
+        for c in [1.0, -1.0, 1.5, f64::NAN] {
+            let params = PressParams::new(PressConfig::paper()).unwrap();
+            let cfg = AdaptiveConfig {
+                stiffening_correlation: c,
+                ..AdaptiveConfig::for_period(params.config().dt)
+            };
+            assert!(
+                Adaptive::new(params, Identified::paper(), cfg).is_err(),
+                "{c}"
+            );
+        }
     }
 
     #[test]

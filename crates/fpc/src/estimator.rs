@@ -54,6 +54,8 @@ const N: usize = packed::N;
 /// brick accelerates, and squaring keeps the delay line and the filter states one regressor
 /// shorter.
 const R: usize = 3;
+/// Where the covariance of b_e (parameter 2) and q (parameter 4) lives.
+const B_E_Q: usize = packed::index(2, 4);
 /// Consecutive outliers after which a residual counts as a change of the mortar, not a spike.
 const OUTLIER_STREAK: u8 = 3;
 
@@ -101,6 +103,9 @@ pub(crate) struct EstimatorSettings<T> {
     /// The stiffening's power shape (`power.rs`), when the loading test found one: g(Δp) and a
     /// weighted Ψ₁ replace Δp² and the plain one.
     pub shape: Option<PowerShape<T>>,
+    /// The prior covariance of b_e and q before scaling by the noise, N²/m³ (0 without a power
+    /// shape).
+    pub p0_be_q: T,
 }
 
 /// The running estimate.
@@ -197,6 +202,7 @@ impl<T: Real> MortarEstimator<T> {
         for i in 0..N {
             self.p[DIAGONAL[i]] = s.p0[i] * inv_noise;
         }
+        self.p[B_E_Q] = s.p0_be_q * inv_noise;
     }
 
     /// The estimated a (N·s/m²), equilibrium stiffness b_e = ρ b and relaxing stiffness

@@ -20,6 +20,11 @@ const AT: [[usize; N]; N] = [
     [4, 8, 11, 13, 14],
 ];
 
+/// Where entry (i, j) lives, for i ≤ j or i ≥ j.
+pub const fn index(i: usize, j: usize) -> usize {
+    AT[i][j]
+}
+
 /// Where the diagonal entries live.
 pub const DIAGONAL: [usize; N] = [0, 5, 9, 12, 14];
 
