@@ -244,6 +244,8 @@ typedef struct TrowelAdaptiveConfig {
   double stiffening_exponent;
   // Penetration at activation by that law, m (0: no power shape, the stiffening is q Δp²).
   double stiffening_origin;
+  // Prior correlation of b_e and q under the power shape, in (−1, 1) (0.9).
+  double stiffening_correlation;
 } TrowelAdaptiveConfig;
 
 // A press strategy with its parameters, opaque (caller-allocated; fill with one of the

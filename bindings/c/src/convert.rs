@@ -89,6 +89,7 @@ pub(crate) fn adaptive_from_c(c: &TrowelAdaptiveConfig) -> AdaptiveConfig<f64> {
         stiffening_spread: c.stiffening_spread,
         stiffening_exponent: c.stiffening_exponent,
         stiffening_origin: c.stiffening_origin,
+        stiffening_correlation: c.stiffening_correlation,
     }
 }
 
@@ -113,6 +114,7 @@ pub(crate) fn adaptive_to_c(c: &AdaptiveConfig<f64>) -> TrowelAdaptiveConfig {
         stiffening_spread: c.stiffening_spread,
         stiffening_exponent: c.stiffening_exponent,
         stiffening_origin: c.stiffening_origin,
+        stiffening_correlation: c.stiffening_correlation,
     }
 }
 

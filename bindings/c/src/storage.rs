@@ -70,7 +70,7 @@ impl Opaque for TrowelController {
     type Value = Controller;
     // 2: the adaptive estimator's stiffening (2026-12-18) changed the controller's layout; 3:
     // its power shape (2026-12-22).
-    const TAG: u64 = 0x7472_6f77_4354_4c33; // "trowCTL3"
+    const TAG: u64 = 0x7472_6f77_4354_4c34; // "trowCTL4"
 }
 
 impl Opaque for TrowelState {

@@ -281,4 +281,6 @@ pub struct TrowelAdaptiveConfig {
     pub stiffening_exponent: f64,
     /// Penetration at activation by that law, m (0: no power shape, the stiffening is q Δp²).
     pub stiffening_origin: f64,
+    /// Prior correlation of b_e and q under the power shape, in (−1, 1) (0.9).
+    pub stiffening_correlation: f64,
 }
