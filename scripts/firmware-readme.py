@@ -235,7 +235,7 @@ def adaptive(j):
 
 
 def kernels(j):
-    names = {"tanh": "`tanhf`", "sqrt": "`sqrtf`", "max": "`fmaxf`", "div": "one VDIV"}
+    names = {"tanh": "`tanhf`", "sqrt": "`sqrtf` (libm)", "square_root": "`Real::square_root` (VSQRT)", "max": "`fmaxf`", "div": "one VDIV"}
     rows = ["| kernel | instructions |", "|---|---|"]
     for k, n in j["kernels_instructions"].items():
         rows.append(f"| {names.get(k, k)} | {n} |")

@@ -31,10 +31,16 @@ impl Board for NoCounter {
     }
 }
 
-/// Counts each kernel once on an opaque argument.
+/// Random f32 bit patterns (every sign, exponent, subnormal, infinity and NaN) on which the
+/// FPU's square root is compared with libm's.
+pub const SQUARE_ROOT_DRAWS: u32 = 4096;
+
+/// Counts each kernel once on an opaque argument, and compares `Real::square_root` with
+/// libm's `sqrtf` bit for bit on [`SQUARE_ROOT_DRAWS`] draws.
 pub fn kernels<C: Counter>(counter: &C) -> Kernels {
     use core::hint::black_box;
     use num_traits::Float;
+    use trowel_fpc::Real;
     let (x, y) = (black_box(0.3f32), black_box(3.2e-5f32));
     Kernels {
         tanh: counter.count(&mut || {
@@ -43,13 +49,36 @@ pub fn kernels<C: Counter>(counter: &C) -> Kernels {
         sqrt: counter.count(&mut || {
             black_box(Float::sqrt(black_box(y)));
         }),
+        square_root: counter.count(&mut || {
+            black_box(Real::square_root(black_box(y)));
+        }),
         max: counter.count(&mut || {
             black_box(Float::max(black_box(x), black_box(y)));
         }),
         div: counter.count(&mut || {
             black_box(black_box(x) / black_box(y));
         }),
+        square_root_differs: square_root_differs(),
     }
+}
+
+/// How many of [`SQUARE_ROOT_DRAWS`] random bit patterns `Real::square_root` roots otherwise
+/// than libm's `sqrtf`, the host's reference (NaN for NaN counts as agreeing: payloads may
+/// differ, and a NaN reading is a fault before any root).
+fn square_root_differs() -> u32 {
+    use core::hint::black_box;
+    use num_traits::Float;
+    use trowel_fpc::Real;
+    let mut rng = hostile::SplitMix64::new(HOSTILE_SEED ^ 0x5a);
+    let mut differs = 0;
+    for _ in 0..SQUARE_ROOT_DRAWS {
+        let x = black_box(f32::from_bits(rng.next_u64() as u32));
+        let (fpu, libm) = (Real::square_root(x), Float::sqrt(x));
+        if !(fpu.to_bits() == libm.to_bits() || (fpu.is_nan() && libm.is_nan())) {
+            differs += 1;
+        }
+    }
+    differs
 }
 
 /// Whether two press summaries agree bit for bit in what the report keeps.

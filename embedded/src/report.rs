@@ -47,8 +47,14 @@ pub struct StackUse {
 pub struct Kernels {
     /// `tanh` (libm's `tanhf`, through `expm1f`) at 0.3: the tanh law of Table 1.
     pub tanh: u32,
-    /// `sqrt` (libm's `sqrtf`; the FPU's VSQRT is not used): v_fit and the trapezoid peak.
+    /// `sqrt` (libm's `sqrtf`), which the core no longer calls: the cost VSQRT saves.
     pub sqrt: u32,
+    /// `Real::square_root` (VSQRT.F32 through a core register): v_fit, the trapezoid peak and
+    /// the covariance clamp.
+    pub square_root: u32,
+    /// Of [`crate::measure::SQUARE_ROOT_DRAWS`] random f32 bit patterns, how many roots
+    /// `Real::square_root` gave other than libm's `sqrtf` (NaN against NaN agrees): must be 0.
+    pub square_root_differs: u32,
     /// `f32::max` (`fmaxf`; FPv4 has no VMAXNM): the guard's clamps.
     pub max: u32,
     /// One f32 division (VDIV, inline), for comparison.
@@ -212,6 +218,11 @@ impl Report {
         let k = &self.kernels;
         l.uint(&["kernel", "tanh"], k.tanh.into());
         l.uint(&["kernel", "sqrt"], k.sqrt.into());
+        l.uint(&["kernel", "square_root"], k.square_root.into());
+        l.uint(
+            &["kernel", "square_root_differs"],
+            k.square_root_differs.into(),
+        );
         l.uint(&["kernel", "max"], k.max.into());
         l.uint(&["kernel", "div"], k.div.into());
         sink.write(FOOTER.as_bytes());

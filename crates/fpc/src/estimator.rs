@@ -428,7 +428,7 @@ impl<T: Real> MortarEstimator<T> {
         for i in 0..N {
             let covariance = p[DIAGONAL[i]] * self.noise_var;
             if covariance > s.p0[i] {
-                scale[i] = (s.p0[i] / covariance).sqrt();
+                scale[i] = (s.p0[i] / covariance).square_root();
                 capped = true;
             }
         }

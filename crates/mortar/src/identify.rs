@@ -129,7 +129,7 @@ impl<T: Real, const N: usize> StreamingLeastSquares<T, N> {
             if self.ata[i][i] <= T::zero() {
                 return Err(IdentifyError::RankDeficient);
             }
-            *di = T::one() / self.ata[i][i].sqrt();
+            *di = T::one() / self.ata[i][i].square_root();
         }
         let mut a = [[T::zero(); N]; N];
         let mut rhs = [T::zero(); N];
@@ -191,7 +191,7 @@ fn cholesky_solve<T: Real, const N: usize>(a: &mut [[T; N]; N], mut b: [T; N]) -
         if !(s > tol) {
             return None;
         }
-        let l = s.sqrt();
+        let l = s.square_root();
         a[j][j] = l;
         for i in j + 1..N {
             let mut s = a[i][j];

@@ -8,7 +8,8 @@
 //!
 //! Everything is `no_std`, allocation-free and generic over [`Real`] (`f32` or `f64`).
 #![no_std]
-#![forbid(unsafe_code)]
+// One `unsafe` block in the crate: the FPU square root of `Real::square_root` on Arm (real.rs).
+#![deny(unsafe_code)]
 #![warn(missing_docs)]
 
 mod herschel_bulkley;

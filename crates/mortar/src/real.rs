@@ -15,6 +15,33 @@ pub trait Real: Float + Debug + Display + Default + Send + Sync + 'static {
     /// `f32` takes [`tan_first_quadrant_f32`], because libm's `tanf` computes in `f64`, which
     /// an FPv4-SP core (Cortex-M4F) emulates in about 8 KiB of flash.
     fn tan_first_quadrant(self) -> Self;
+    /// √x correctly rounded, as IEEE 754 and libm's `sqrt`/`sqrtf` give it, so bit-equal to
+    /// `Float::sqrt`; on an Arm core with a hardware FPU one VSQRT instead of libm's software
+    /// `sqrtf` (61 instructions on the Cortex-M4F). The control core calls this, not `sqrt`.
+    fn square_root(self) -> Self;
+}
+
+/// √x by the FPU's VSQRT.F32 (FPv4-SP and every VFP have it; an `eabihf` target has an FPU).
+/// Stable Rust has no f32 square root in `core`, and names the VFP registers only as clobbers
+/// while the `vfp2` feature is unstable: so the value goes in and out through a core register.
+#[cfg(all(target_arch = "arm", target_abi = "eabihf"))]
+#[allow(unsafe_code)]
+#[inline(always)]
+fn vsqrt_f32(x: f32) -> f32 {
+    let bits: u32;
+    // SAFETY: VSQRT reads and writes only s0, declared clobbered; no memory, no stack.
+    unsafe {
+        core::arch::asm!(
+            "vmov s0, {x}",
+            "vsqrt.f32 s0, s0",
+            "vmov {y}, s0",
+            x = in(reg) x.to_bits(),
+            y = lateout(reg) bits,
+            out("s0") _,
+            options(pure, nomem, nostack),
+        );
+    }
+    f32::from_bits(bits)
 }
 
 /// tan(x) for 0 ≤ x < π/2 in `f32` arithmetic alone, within a few ulp. x above π/4 is reflected:
@@ -52,6 +79,13 @@ impl Real for f32 {
     fn tan_first_quadrant(self) -> Self {
         tan_first_quadrant_f32(self)
     }
+    #[inline(always)]
+    fn square_root(self) -> Self {
+        #[cfg(all(target_arch = "arm", target_abi = "eabihf"))]
+        return vsqrt_f32(self);
+        #[cfg(not(all(target_arch = "arm", target_abi = "eabihf")))]
+        return Float::sqrt(self);
+    }
 }
 
 impl Real for f64 {
@@ -66,6 +100,10 @@ impl Real for f64 {
     #[inline]
     fn tan_first_quadrant(self) -> Self {
         self.tan()
+    }
+    #[inline(always)]
+    fn square_root(self) -> Self {
+        Float::sqrt(self)
     }
 }
 

@@ -84,7 +84,7 @@ impl<T: Real> Reach<T> {
 #[inline]
 pub(crate) fn v_fit<T: Real>(v0: T, a_m: T, distance: T) -> T {
     let two = T::lit(2.0);
-    ((two * a_m * distance + v0 * v0) / two).sqrt()
+    ((two * a_m * distance + v0 * v0) / two).square_root()
 }
 
 /// F_R for `travel` under `limits` (Eq. 10): h_f is non-decreasing in v_s, so the ends of the

@@ -5,7 +5,8 @@ use crate::cost;
 use crate::elf::Flash;
 use crate::figures::{Controller, Pair};
 use trowel_firmware::measure::HOSTILE_INPUTS;
-use trowel_firmware::report::Calibration;
+use trowel_firmware::measure::SQUARE_ROOT_DRAWS;
+use trowel_firmware::report::{Calibration, Kernels};
 use trowel_firmware::safety::{fault_code, CASES, EXPECTED};
 use trowel_fpc::Stage;
 
@@ -29,6 +30,8 @@ pub struct Run<'a> {
     pub adaptive: Option<&'a Controller<'a>>,
     /// The firmware's timer calibration.
     pub calibration: &'a Calibration,
+    /// The firmware's kernel counts and its square-root comparison.
+    pub kernels: &'a Kernels,
     /// QEMU's `-icount shift`.
     pub shift: u32,
     /// The flash the goal is about (the control image's, else the measurement image's).
@@ -53,6 +56,12 @@ pub fn failures(run: &Run) -> Vec<String> {
                 "adaptive hostile: {inputs} inputs drawn, expected {HOSTILE_INPUTS}"
             ));
         }
+    }
+    let differs = run.kernels.square_root_differs;
+    if differs != 0 {
+        failures.push(format!(
+            "square root: VSQRT differs from libm's sqrtf on {differs} of {SQUARE_ROOT_DRAWS} draws"
+        ));
     }
     let c = run.calibration;
     if c.nop_check != 256 {

@@ -55,6 +55,7 @@ fn run() -> Result<bool, String> {
         feedback: &feedback,
         adaptive: adaptive.as_ref(),
         calibration: &fw.calibration,
+        kernels: &fw.kernels,
         shift: args.shift,
         flash: goal_flash,
         stack_bytes,

@@ -187,6 +187,7 @@ impl Cycles {
 pub struct KernelCounts {
     tanh: u32,
     sqrt: u32,
+    square_root: u32,
     max: u32,
     div: u32,
 }
@@ -196,6 +197,7 @@ impl From<&Kernels> for KernelCounts {
         Self {
             tanh: k.tanh,
             sqrt: k.sqrt,
+            square_root: k.square_root,
             max: k.max,
             div: k.div,
         }

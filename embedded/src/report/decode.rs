@@ -106,6 +106,8 @@ impl Report {
         report.kernels = Kernels {
             tanh: l.value(&["kernel", "tanh"])?,
             sqrt: l.value(&["kernel", "sqrt"])?,
+            square_root: l.value(&["kernel", "square_root"])?,
+            square_root_differs: l.value(&["kernel", "square_root_differs"])?,
             max: l.value(&["kernel", "max"])?,
             div: l.value(&["kernel", "div"])?,
         };
@@ -389,6 +391,8 @@ mod tests {
         report.kernels = Kernels {
             tanh: 90,
             sqrt: 61,
+            square_root: 18,
+            square_root_differs: 0,
             max: 25,
             div: 14,
         };
