@@ -31,12 +31,35 @@ impl Board for NoCounter {
     }
 }
 
-/// Random f32 bit patterns (every sign, exponent, subnormal, infinity and NaN) on which the
-/// FPU's square root is compared with libm's.
+/// Random f32 bit patterns on which the FPU's square root is compared with libm's, after the
+/// [`SQUARE_ROOT_EDGES`]; three draws in four have their sign bit cleared, so most exercise a
+/// root rather than NaN against NaN.
 pub const SQUARE_ROOT_DRAWS: u32 = 4096;
 
+/// The inputs random bits almost never hit: both zeros (√−0 is −0), both infinities, the
+/// subnormal and normal extremes, exact squares, and a quiet and a signalling NaN.
+const SQUARE_ROOT_EDGES: [u32; 14] = [
+    0x0000_0000, // +0
+    0x8000_0000, // −0
+    0x7f80_0000, // +inf
+    0xff80_0000, // −inf
+    0x0000_0001, // smallest subnormal
+    0x007f_ffff, // largest subnormal
+    0x0080_0000, // f32::MIN_POSITIVE
+    0x7f7f_ffff, // f32::MAX
+    0x3f80_0000, // 1
+    0x4080_0000, // 4
+    0x3f7f_ffff, // just below 1
+    0xbf80_0000, // −1
+    0x7fc0_0000, // quiet NaN
+    0x7fa0_0000, // signalling NaN
+];
+
+/// Inputs on which the square roots are compared: the edges, then the draws.
+pub const SQUARE_ROOT_INPUTS: u32 = SQUARE_ROOT_EDGES.len() as u32 + SQUARE_ROOT_DRAWS;
+
 /// Counts each kernel once on an opaque argument, and compares `Real::square_root` with
-/// libm's `sqrtf` bit for bit on [`SQUARE_ROOT_DRAWS`] draws.
+/// libm's `sqrtf` bit for bit on the [`SQUARE_ROOT_EDGES`] and [`SQUARE_ROOT_DRAWS`] draws.
 pub fn kernels<C: Counter>(counter: &C) -> Kernels {
     use core::hint::black_box;
     use num_traits::Float;
@@ -62,17 +85,25 @@ pub fn kernels<C: Counter>(counter: &C) -> Kernels {
     }
 }
 
-/// How many of [`SQUARE_ROOT_DRAWS`] random bit patterns `Real::square_root` roots otherwise
-/// than libm's `sqrtf`, the host's reference (NaN for NaN counts as agreeing: payloads may
-/// differ, and a NaN reading is a fault before any root).
+/// How many of the [`SQUARE_ROOT_EDGES`] and [`SQUARE_ROOT_DRAWS`] random bit patterns
+/// `Real::square_root` roots otherwise than libm's `sqrtf`, the host's reference (NaN for NaN
+/// counts as agreeing: payloads may differ, and a NaN reading is a fault before any root).
 fn square_root_differs() -> u32 {
     use core::hint::black_box;
     use num_traits::Float;
     use trowel_fpc::Real;
     let mut rng = hostile::SplitMix64::new(HOSTILE_SEED ^ 0x5a);
+    let draws = (0..SQUARE_ROOT_DRAWS).map(|i| {
+        let bits = rng.next_u64() as u32;
+        if i % 4 == 0 {
+            bits
+        } else {
+            bits & 0x7fff_ffff
+        }
+    });
     let mut differs = 0;
-    for _ in 0..SQUARE_ROOT_DRAWS {
-        let x = black_box(f32::from_bits(rng.next_u64() as u32));
+    for bits in SQUARE_ROOT_EDGES.into_iter().chain(draws) {
+        let x = black_box(f32::from_bits(bits));
         let (fpu, libm) = (Real::square_root(x), Float::sqrt(x));
         if !(fpu.to_bits() == libm.to_bits() || (fpu.is_nan() && libm.is_nan())) {
             differs += 1;

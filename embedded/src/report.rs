@@ -52,7 +52,8 @@ pub struct Kernels {
     /// `Real::square_root` (VSQRT.F32 through a core register): v_fit, the trapezoid peak and
     /// the covariance clamp.
     pub square_root: u32,
-    /// Of [`crate::measure::SQUARE_ROOT_DRAWS`] random f32 bit patterns, how many roots
+    /// Of [`crate::measure::SQUARE_ROOT_INPUTS`] f32 bit patterns (edge cases, then random
+    /// draws), how many roots
     /// `Real::square_root` gave other than libm's `sqrtf` (NaN against NaN agrees): must be 0.
     pub square_root_differs: u32,
     /// `f32::max` (`fmaxf`; FPv4 has no VMAXNM): the guard's clamps.

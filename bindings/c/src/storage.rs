@@ -69,7 +69,7 @@ impl Opaque for TrowelParams {
 impl Opaque for TrowelController {
     type Value = Controller;
     // 2: the adaptive estimator's stiffening (2026-12-18) changed the controller's layout; 3:
-    // its power shape (2026-12-22).
+    // its power shape (2026-12-22); 4: the b_e–q prior correlation (2026-12-22).
     const TAG: u64 = 0x7472_6f77_4354_4c34; // "trowCTL4"
 }
 

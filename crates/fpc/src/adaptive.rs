@@ -85,9 +85,10 @@ pub struct AdaptiveConfig<T> {
     /// The penetration at activation p_a by the loading test's law, m (default 0: no power
     /// shape, the stiffening is q Δp² and the viscous part unweighted).
     pub stiffening_origin: T,
-    /// Prior correlation of the equilibrium stiffness b_e and the stiffening q under a power
-    /// shape, in (−1, 1) (default 0.9): a stiffer brick scales its whole law K pⁿ, so both rise
-    /// together; below 1, for what moves b_e alone (ρ, the penetration at activation).
+    /// Prior correlation of the equilibrium stiffness b_e and the stiffening q, in (−1, 1)
+    /// (default 0.9), always checked and used only with a power shape: a stiffer brick scales
+    /// its whole law K pⁿ, so both rise together; below 1, for what moves b_e alone (ρ, the
+    /// penetration at activation).
     pub stiffening_correlation: T,
     /// How long a reading must stay past the activation or abort threshold, s (default 2 ms).
     pub debounce: T,
@@ -194,7 +195,7 @@ impl<T: Real> Adaptive<T> {
     /// validated here: positive memory, spread, noise, gate and sensor rate; bound above 1; a
     /// delay of at most 15 control periods; a filter cut-off of 0 (none) or below half the
     /// control rate; a stiffening, its spread and its origin of at least 0; with an origin, an
-    /// exponent in (1, 3].
+    /// exponent in (1, 3]; a stiffening correlation in (−1, 1).
     pub fn new(
         params: PressParams<T>,
         prior: Identified<T>,
@@ -799,17 +800,37 @@ mod tests {
     }
 
     #[test]
-    fn a_stiffening_correlation_of_one_or_more_is_refused() {
-        for c in [1.0, -1.0, 1.5, f64::NAN] {
+    fn a_stiffening_correlation_outside_the_open_unit_interval_is_refused_by_name() {
+        let with = |c: f64| {
             let params = PressParams::new(PressConfig::paper()).unwrap();
             let cfg = AdaptiveConfig {
                 stiffening_correlation: c,
                 ..AdaptiveConfig::for_period(params.config().dt)
             };
+            Adaptive::new(params, Identified::paper(), cfg)
+        };
+        for c in [1.0, -1.0, 1.5, -7.0] {
+            match with(c) {
+                Err(ParamError::Model(ModelError::OutOfRange {
+                    field: "stiffening_correlation",
+                    value,
+                    low,
+                    high,
+                })) => assert_eq!((value, low, high), (c, -1.0, 1.0)),
+                other => panic!("{c}: {:?}", other.err()),
+            }
+        }
+        for c in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
             assert!(
-                Adaptive::new(params, Identified::paper(), cfg).is_err(),
+                matches!(
+                    with(c),
+                    Err(ParamError::NonFinite("stiffening_correlation"))
+                ),
                 "{c}"
             );
+        }
+        for c in [-0.99, 0.0, 0.99] {
+            assert!(with(c).is_ok(), "{c}");
         }
     }
 

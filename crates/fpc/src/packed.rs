@@ -20,7 +20,7 @@ const AT: [[usize; N]; N] = [
     [4, 8, 11, 13, 14],
 ];
 
-/// Where entry (i, j) lives, for i ≤ j or i ≥ j.
+/// Where entry (i, j) lives, in either order (the matrix is symmetric).
 pub const fn index(i: usize, j: usize) -> usize {
     AT[i][j]
 }
@@ -34,7 +34,7 @@ pub type Packed<T> = [T; LEN];
 /// Entry (i, j).
 #[cfg(test)]
 fn at<T: Copy>(p: &Packed<T>, i: usize, j: usize) -> T {
-    p[AT[i][j]]
+    p[index(i, j)]
 }
 
 /// D P D for the diagonal D = diag(`s`): a congruence, so P stays positive semidefinite.

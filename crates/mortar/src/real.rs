@@ -18,7 +18,9 @@ pub trait Real: Float + Debug + Display + Default + Send + Sync + 'static {
     /// √x correctly rounded, as IEEE 754 and libm's `sqrt`/`sqrtf` give it, so bit-equal to
     /// `Float::sqrt`; on an Arm core with a hardware FPU one VSQRT instead of libm's software
     /// `sqrtf` (61 instructions on the Cortex-M4F). The control core calls this, not `sqrt`.
-    fn square_root(self) -> Self;
+    fn square_root(self) -> Self {
+        Float::sqrt(self)
+    }
 }
 
 /// √x by the FPU's VSQRT.F32 (FPv4-SP and every VFP have it; an `eabihf` target has an FPU).
@@ -29,7 +31,9 @@ pub trait Real: Float + Debug + Display + Default + Send + Sync + 'static {
 #[inline(always)]
 fn vsqrt_f32(x: f32) -> f32 {
     let bits: u32;
-    // SAFETY: VSQRT reads and writes only s0, declared clobbered; no memory, no stack.
+    // SAFETY: the asm reads its input register, writes its output register and s0 (declared
+    // clobbered) and may set FPSCR's exception flags (flags are not declared preserved); it
+    // touches no memory and no stack.
     unsafe {
         core::arch::asm!(
             "vmov s0, {x}",
@@ -100,10 +104,6 @@ impl Real for f64 {
     #[inline]
     fn tan_first_quadrant(self) -> Self {
         self.tan()
-    }
-    #[inline(always)]
-    fn square_root(self) -> Self {
-        Float::sqrt(self)
     }
 }
 

@@ -5,7 +5,7 @@ use crate::cost;
 use crate::elf::Flash;
 use crate::figures::{Controller, Pair};
 use trowel_firmware::measure::HOSTILE_INPUTS;
-use trowel_firmware::measure::SQUARE_ROOT_DRAWS;
+use trowel_firmware::measure::SQUARE_ROOT_INPUTS;
 use trowel_firmware::report::{Calibration, Kernels};
 use trowel_firmware::safety::{fault_code, CASES, EXPECTED};
 use trowel_fpc::Stage;
@@ -60,7 +60,7 @@ pub fn failures(run: &Run) -> Vec<String> {
     let differs = run.kernels.square_root_differs;
     if differs != 0 {
         failures.push(format!(
-            "square root: VSQRT differs from libm's sqrtf on {differs} of {SQUARE_ROOT_DRAWS} draws"
+            "square root: VSQRT differs from libm's sqrtf on {differs} of {SQUARE_ROOT_INPUTS} inputs"
         ));
     }
     let c = run.calibration;
