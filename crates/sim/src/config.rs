@@ -342,6 +342,7 @@ pub struct SimConfig {
     pub(crate) constant_speed: f64,
     pub(crate) adaptive_k_f: f64,
     pub(crate) adaptive_memory: f64,
+    pub(crate) adaptive_stiffening_correlation: f64,
     pub(crate) sensor: SensorConfig,
     pub(crate) belief: SensorBelief,
     pub(crate) arm: ArmConfig,

@@ -90,6 +90,7 @@ pub fn adaptive_config(
         relaxation_equilibrium: relaxation.map_or(1.0, |r| r.equilibrium),
         k_f: cfg.adaptive_k_f,
         memory: cfg.adaptive_memory,
+        stiffening_correlation: cfg.adaptive_stiffening_correlation,
         ..defaults
     };
     (prior, adaptive)

@@ -9,7 +9,7 @@ use crate::config::SensorBelief;
 use crate::plausible::{ACCEL_MM_S2, FORCE_N, RATE_HZ, SPEED_MM_S};
 use crate::SimError;
 use serde::{Deserialize, Serialize};
-use trowel_fpc::{PressConfig, PressParams};
+use trowel_fpc::{AdaptiveConfig, PressConfig, PressParams};
 use trowel_profile::PressLimits;
 
 /// The controller (defaults: the core's `PressConfig::paper()`, Sec. 3.4.2).
@@ -52,6 +52,9 @@ pub struct ControllerSection {
     pub adaptive_k_f_n: f64,
     /// Memory of the adaptive strategy's estimator, s (default 10).
     pub adaptive_memory_s: f64,
+    /// Prior correlation of the adaptive estimator's equilibrium stiffness and stiffening, in
+    /// (−1, 1), used when the loading test finds the batch stiffening (default 0.9).
+    pub adaptive_stiffening_correlation: f64,
     /// Control rate, Hz (paper 1000).
     pub control_hz: f64,
     /// The load cell's transport delay the controller is told, ms (default: `sensor.delay_ms`).
@@ -90,6 +93,8 @@ impl Default for ControllerSection {
             constant_speed_mm_s: p.v0 / MM,
             adaptive_k_f_n: 0.25,
             adaptive_memory_s: 10.0,
+            adaptive_stiffening_correlation: AdaptiveConfig::<f64>::for_period(p.dt)
+                .stiffening_correlation,
             control_hz: 1.0 / p.dt,
         }
     }
@@ -106,6 +111,8 @@ pub struct ControllerSi {
     pub adaptive_k_f: f64,
     /// The adaptive strategy's memory, s.
     pub adaptive_memory: f64,
+    /// The adaptive strategy's prior b_e–q correlation.
+    pub adaptive_stiffening_correlation: f64,
 }
 
 impl ControllerSection {
@@ -232,6 +239,19 @@ impl ControllerSection {
             constant_speed <= press.v_max,
             "must not exceed controller.vmax_mm_s",
         )?;
+        let correlation = range(
+            "controller.adaptive_stiffening_correlation",
+            self.adaptive_stiffening_correlation,
+            (-1.0, 1.0),
+            "",
+        )?;
+        // ±1 would make the prior covariance singular and the update's gain unbounded.
+        rule(
+            "controller.adaptive_stiffening_correlation",
+            correlation,
+            correlation.abs() < 1.0,
+            "must lie strictly between -1 and 1",
+        )?;
         Ok(ControllerSi {
             press,
             constant_speed,
@@ -242,6 +262,7 @@ impl ControllerSection {
                 (1e-3, 1e4),
                 " s",
             )?,
+            adaptive_stiffening_correlation: correlation,
         })
     }
 

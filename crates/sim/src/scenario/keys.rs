@@ -6,7 +6,7 @@
 pub const SECTIONS: [&str; 6] = ["mortar", "thickness", "controller", "sensor", "arm", "run"];
 
 /// `(flat key, section, key in the section)` for every key.
-pub const FLAT_KEYS: [(&str, &str, &str); 60] = [
+pub const FLAT_KEYS: [(&str, &str, &str); 61] = [
     ("mortar_a_n_s_per_mm2", "mortar", "a_n_s_per_mm2"),
     ("mortar_b_n_per_mm", "mortar", "b_n_per_mm"),
     ("mortar_mismatch", "mortar", "mismatch"),
@@ -53,6 +53,11 @@ pub const FLAT_KEYS: [(&str, &str, &str); 60] = [
     ("constant_speed_mm_s", "controller", "constant_speed_mm_s"),
     ("adaptive_k_f_n", "controller", "adaptive_k_f_n"),
     ("adaptive_memory_s", "controller", "adaptive_memory_s"),
+    (
+        "adaptive_stiffening_correlation",
+        "controller",
+        "adaptive_stiffening_correlation",
+    ),
     ("control_hz", "controller", "control_hz"),
     (
         "controller_sensor_delay_ms",

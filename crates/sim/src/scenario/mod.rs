@@ -245,6 +245,7 @@ impl Scenario {
             constant_speed: controller.constant_speed,
             adaptive_k_f: controller.adaptive_k_f,
             adaptive_memory: controller.adaptive_memory,
+            adaptive_stiffening_correlation: controller.adaptive_stiffening_correlation,
             sensor: sensor.config,
             belief,
             arm,

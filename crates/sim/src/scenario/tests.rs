@@ -62,6 +62,30 @@ fn implausible_values_are_refused_with_the_key_as_a_file_writes_it() {
 }
 
 #[test]
+fn the_stiffening_correlation_reaches_the_adaptive_strategy_and_must_lie_inside_the_unit_interval()
+{
+    let mut scenario = Scenario::default();
+    scenario.controller.adaptive_stiffening_correlation = 0.5;
+    let cfg = scenario.to_si().unwrap();
+    let (_, adaptive) = crate::strategy::adaptive_config(&cfg, &crate::Calibration::none());
+    assert_eq!(adaptive.stiffening_correlation, 0.5);
+    // The default is the core's own.
+    let cfg = Scenario::default().to_si().unwrap();
+    let (_, adaptive) = crate::strategy::adaptive_config(&cfg, &crate::Calibration::none());
+    let core = trowel_fpc::AdaptiveConfig::<f64>::for_period(cfg.dt());
+    assert_eq!(adaptive.stiffening_correlation, core.stiffening_correlation);
+    for bad in [1.0, -1.0, 1.5, f64::NAN] {
+        let mut scenario = Scenario::default();
+        scenario.controller.adaptive_stiffening_correlation = bad;
+        let e = scenario.to_si().unwrap_err().to_string();
+        assert!(
+            e.contains("controller.adaptive_stiffening_correlation"),
+            "{bad}: {e}"
+        );
+    }
+}
+
+#[test]
 fn every_key_is_documented_in_the_scenarios_readme_and_has_its_flat_name() {
     let readme = std::fs::read_to_string(
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/README.md"),
