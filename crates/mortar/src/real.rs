@@ -18,6 +18,7 @@ pub trait Real: Float + Debug + Display + Default + Send + Sync + 'static {
     /// √x correctly rounded, as IEEE 754 and libm's `sqrt`/`sqrtf` give it, so bit-equal to
     /// `Float::sqrt`; on an Arm core with a hardware FPU one VSQRT instead of libm's software
     /// `sqrtf` (61 instructions on the Cortex-M4F). The control core calls this, not `sqrt`.
+    #[allow(clippy::disallowed_methods)]
     fn square_root(self) -> Self {
         Float::sqrt(self)
     }
@@ -87,7 +88,9 @@ impl Real for f32 {
     fn square_root(self) -> Self {
         #[cfg(all(target_arch = "arm", target_abi = "eabihf"))]
         return vsqrt_f32(self);
+        // libm's root is correctly rounded: the same bits as VSQRT's.
         #[cfg(not(all(target_arch = "arm", target_abi = "eabihf")))]
+        #[allow(clippy::disallowed_methods)]
         return Float::sqrt(self);
     }
 }
