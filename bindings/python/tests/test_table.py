@@ -2,7 +2,9 @@
 
 import subprocess
 
+import numpy as np
 import pyarrow.parquet as pq
+import pytest
 
 import trowel
 from trowel.table import COLUMNS, presses_table
@@ -73,6 +75,16 @@ def test_the_oracle_runs_only_when_asked_for():
     assert plain["cells"][0]["oracle_unreach"] is None
     assert all(p["oracle_reach"] is None for p in plain["presses"])
     assert probed["cells"][0]["oracle_unreach"] is not None
+    assert plain["cells"][0]["oracle_bound"] is None
+    # The bound is each brick's oracle reach clamped to F_d, recomputed here by numpy.
+    low = [p["oracle_reach"]["low"] for p in probed["presses"]]
+    high = [p["oracle_reach"]["high"] for p in probed["presses"]]
+    nearest = np.clip(9.0, low, high)
+    bound = probed["cells"][0]["oracle_bound"]
+    assert bound["f_max_mean_n"] == pytest.approx(nearest.mean(), rel=1e-12)
+    assert bound["f_max_std_n"] == pytest.approx(nearest.std(ddof=1), rel=1e-9, abs=1e-12)
+    gaps = np.abs(np.array([p["summary"]["f_max_n"] for p in probed["presses"]]) - nearest)
+    assert bound["gap_max_n"] == pytest.approx(gaps.max(), rel=1e-12)
     assert all(p["oracle_reach"] is not None for p in probed["presses"])
     # A diagnostic: the presses themselves are the same either way.
     assert [p["summary"]["f_max_n"] for p in plain["presses"]] == [p["summary"]["f_max_n"] for p in probed["presses"]]

@@ -194,8 +194,9 @@ pub struct CampaignArgs {
     #[arg(long = "max-seconds")]
     pub max_seconds: Option<f64>,
     /// Also measure each brick's reach by pressing its true mortar on an ideal sensor, an
-    /// oracle no work cell has (`oracle_unreach`, `oracle_reach_*`): a diagnostic that filters
-    /// nothing and costs two presses per brick and closed-loop method.
+    /// oracle no work cell has (`oracle_unreach`, `oracle_reach_*`, and the bound: each cell as if
+    /// every brick landed at its nearest reachable force): a diagnostic that filters nothing and
+    /// costs two presses per brick and closed-loop method.
     #[arg(long = "oracle-reach")]
     pub oracle_reach: bool,
     /// Worker threads, 1 or more (default: all cores); results do not depend on it.

@@ -48,7 +48,9 @@ pub mod table;
 pub mod wall;
 
 pub use calibration::Calibration;
-pub use campaign::{fold_cells, CampaignPress, CampaignResult, CampaignSpec, CellStats, Cells};
+pub use campaign::{
+    fold_cells, CampaignPress, CampaignResult, CampaignSpec, CellStats, Cells, ReachBound,
+};
 pub use config::{BrickSpec, PlantKind, SimConfig};
 pub use error::SimError;
 pub use fault::PressFault;

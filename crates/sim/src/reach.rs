@@ -29,6 +29,11 @@ impl BrickReach {
     pub fn contains(&self, f_d: f64) -> bool {
         f_d >= self.low && f_d <= self.high
     }
+
+    /// The force in [low, high] nearest `f_d`, N: F_d itself when it is in reach.
+    pub fn nearest(&self, f_d: f64) -> f64 {
+        f_d.max(self.low).min(self.high)
+    }
 }
 
 /// How far inside (activation, abort) the probes aim: relative margin.

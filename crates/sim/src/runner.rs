@@ -38,8 +38,9 @@ pub struct RunOptions {
     pub keep_traces: bool,
     /// Wall-clock budget; the campaign ends cleanly after it with the bricks done so far.
     pub max_seconds: Option<f64>,
-    /// Measure each brick's oracle reach, a diagnostic (`oracle_unreach`): two more presses of
-    /// every closed-loop (brick, method) on its true mortar, and one more hold test.
+    /// Measure each brick's oracle reach, a diagnostic (`oracle_unreach`, `oracle_bound`): two
+    /// more presses of every closed-loop (brick, method) on its true mortar, and one more hold
+    /// test.
     pub oracle_reach: bool,
 }
 

@@ -189,7 +189,8 @@ def campaign(methods: Sequence[Method] = tuple(MAIN_JOB["methods"]), forces: Seq
     error, position error) and ``presses``. Runs in parallel with the GIL released; Ctrl-C or
     an exception from `progress` stops it. ``progress=True`` shows a bar (tqdm if installed).
     ``oracle_reach=True`` also measures each brick's reach on its true mortar, a diagnostic
-    (``oracle_unreach``, ``oracle_reach``) that costs two presses per brick and closed-loop method."""
+    (``oracle_unreach``, ``oracle_bound``, ``oracle_reach``) that costs two presses per brick and
+    closed-loop method."""
     callback = _notebook_progress() if progress is True else (progress or None)
     return _trowel.campaign(list(methods), [float(f) for f in forces], int(runs), callback, config,
                             bool(oracle_reach), **scenario)

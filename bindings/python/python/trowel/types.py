@@ -13,7 +13,7 @@ import numpy.typing as npt
 
 __all__ = [
     "Method", "Plant", "Stage", "FaultKind", "IdentificationMethod", "PlantMortar", "PressFault", "PressRow", "PressSummary", "PressRun", "StepOutput",
-    "CellStats", "CampaignPress", "BondModel", "BondPrediction", "BondStrength", "TargetCell", "FittedKey",
+    "CellStats", "ReachBound", "CampaignPress", "BondModel", "BondPrediction", "BondStrength", "TargetCell", "FittedKey",
     "Residual", "FitReport", "Relaxation", "Calibration", "CampaignResult", "BaseParameters", "Excitation", "Identification",
 ]
 
@@ -143,12 +143,25 @@ class StepOutput(TypedDict):
     unreachable: Optional[Tuple[float, float]]
 
 
+class ReachBound(TypedDict):
+    """A cell's statistics had every brick landed at the force nearest F_d that its method
+    reaches with an ideal cell (the oracle's reach): the closest the method can come brick by
+    brick. ``gap_max_n`` is how far the method landed from it on its worst brick, N."""
+
+    f_max_mean_n: float
+    f_max_std_n: float
+    bias_pct: float
+    mae_pct: float
+    gap_max_n: float
+
+
 class CellStats(TypedDict):
     """One (method, force) row of a campaign: the Table 3 statistics over every brick pressed.
     ``unreach`` counts the presses whose controller reported F_d out of its reach (its verdict
     after the press: adaptive's by the law the press identified, the others' at activation);
     ``oracle_unreach`` is a diagnostic from the bricks' true mortar that filters nothing, None
-    unless the campaign ran with ``oracle_reach=True`` (and for open-loop methods).
+    unless the campaign ran with ``oracle_reach=True`` (and for open-loop methods), and so is
+    ``oracle_bound``, what the cell would be with each brick at its nearest reachable force.
     ``bias_pct`` is |mean - F_d| / F_d (Table 3's metric), ``mae_pct`` mean |F - F_d| / F_d."""
 
     method: Method
@@ -156,6 +169,7 @@ class CellStats(TypedDict):
     runs: int
     unreach: int
     oracle_unreach: Optional[int]
+    oracle_bound: Optional[ReachBound]
     faults: int
     f_max_mean_n: float
     f_max_std_n: float

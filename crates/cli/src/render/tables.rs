@@ -177,6 +177,7 @@ pub fn campaign(r: &CampaignReport, as_json: bool) {
     println!(
         "every brick counts; unreach = the controller's own verdict (adaptive's after the press, by the law it identified; the others' at activation); bias = |mean - F_d| / F_d (Table 3's metric), mae = mean |F - F_d| / F_d"
     );
+    oracle_bound_table(&r.cells);
     if r.cells.iter().any(|c| c.method == Method::Constant) {
         let (mean, std) = trowel_sim::paper::PAPER_CONSTANT_BASELINE;
         let (tau, tau_std) = trowel_sim::paper::PAPER_CONSTANT_TAU_S;
@@ -196,6 +197,42 @@ pub fn campaign(r: &CampaignReport, as_json: bool) {
             r.runs,
             r.bricks_done.saturating_sub(1)
         );
+    }
+}
+
+/// With `--oracle-reach`: per closed-loop cell, the statistics had each brick landed at the
+/// force nearest F_d that its method reaches with an ideal cell, and how far the method landed
+/// from that on its worst brick.
+fn oracle_bound_table(cells: &[trowel_sim::CellStats]) {
+    if cells.iter().all(|c| c.oracle_bound.is_none()) {
+        return;
+    }
+    println!(
+        "oracle bound (diagnostic; each brick at the force nearest F_d its method reaches with an ideal cell, which no work cell has):"
+    );
+    println!(
+        "{:<12} {:>6} {:>14} {:>12} {:>12} {:>12} {:>10}",
+        "method",
+        "F_d_N",
+        "oracle_unreach",
+        "bound_std_N",
+        "bound_bias_%",
+        "bound_mae_%",
+        "gap_max_N"
+    );
+    for c in cells {
+        if let (Some(b), Some(out)) = (c.oracle_bound, c.oracle_unreach) {
+            println!(
+                "{:<12} {:>6.2} {:>14} {:>12.4} {:>12.3} {:>12.3} {:>10.4}",
+                c.method.name(),
+                c.f_d_n,
+                out,
+                b.f_max_std_n,
+                b.bias_pct,
+                b.mae_pct,
+                b.gap_max_n
+            );
+        }
     }
 }
 
