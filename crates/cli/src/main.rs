@@ -119,6 +119,15 @@ fn sweep(a: &SweepArgs) -> Result<(), SimError> {
     if a.kind == SweepKind::Envelope {
         return envelope_sweep(a);
     }
+    if a.oracle_reach {
+        return Err(SimError::Parse {
+            path: "--oracle-reach".into(),
+            reason: format!(
+                "the oracle reach is measured by `sweep envelope` and `campaign`, not `sweep {}`",
+                a.kind.name()
+            ),
+        });
+    }
     let cfg = scenario(&a.common)?.to_si()?;
     let outputs = render::Outputs::open(&a.out)?;
     let family = trowel_sim::Sweep::of(a.kind, &cfg).ok_or(SimError::UnknownName {
@@ -196,6 +205,7 @@ fn envelope_sweep(a: &SweepArgs) -> Result<(), SimError> {
             forces_n: a.forces_n.clone().unwrap_or(CampaignSpec::paper().forces_n),
             runs: a.runs.unwrap_or(CampaignSpec::paper().runs),
         },
+        oracle_reach: a.oracle_reach,
     };
     envelope.validate(&base)?;
     if a.out.plot.is_some() && envelope.axes.len() > 2 {

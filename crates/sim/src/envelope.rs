@@ -24,6 +24,8 @@ pub struct Envelope {
     pub axes: Vec<EnvelopeAxis>,
     /// The campaign at every point.
     pub campaign: CampaignSpec,
+    /// Measure each brick's oracle reach, so every cell has its `oracle_bound` (a diagnostic).
+    pub oracle_reach: bool,
 }
 
 /// One point of the grid and its campaign's cells.
@@ -122,7 +124,11 @@ pub fn run_envelope(
             let result = crate::run_campaign(
                 &cfg,
                 &envelope.campaign,
-                &crate::RunOptions::SUMMARIES,
+                &if envelope.oracle_reach {
+                    crate::RunOptions::ORACLE
+                } else {
+                    crate::RunOptions::SUMMARIES
+                },
                 &|n, _| progress(offset + n, total),
             )?;
             Ok(EnvelopeRow {

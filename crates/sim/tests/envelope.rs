@@ -21,6 +21,7 @@ fn envelope(axes: Vec<(&str, Vec<serde_json::Value>)>) -> Envelope {
             forces_n: vec![6.0, 8.0],
             runs: 4,
         },
+        oracle_reach: false,
     }
 }
 
@@ -64,6 +65,32 @@ fn each_point_is_the_campaign_with_its_keys_set() {
     assert!(rows
         .iter()
         .all(|r| r.cells.len() == 4 && r.cells.iter().all(|c| c.runs == 4)));
+}
+
+#[test]
+fn with_the_oracle_every_cell_carries_the_campaigns_bound_and_the_same_presses() {
+    let mut env = envelope(vec![("mortar.mismatch", vec![json!(0.3)])]);
+    let plain = run_envelope(&base(), &env, &trowel_sim::silent).unwrap();
+    env.oracle_reach = true;
+    let probed = run_envelope(&base(), &env, &trowel_sim::silent).unwrap();
+    let mut s = base();
+    s.mortar.mismatch = 0.3;
+    let alone = run_campaign(
+        &s.to_si().unwrap(),
+        &env.campaign,
+        &trowel_sim::RunOptions::ORACLE,
+        &trowel_sim::silent,
+    )
+    .unwrap();
+    assert_eq!(probed[0].cells, alone.cells);
+    for (p, q) in plain[0].cells.iter().zip(&probed[0].cells) {
+        assert!(p.oracle_bound.is_none() && q.oracle_bound.is_some());
+        // A diagnostic: the presses, so the statistics, are the same either way.
+        assert_eq!(
+            (p.f_max_mean_n, p.f_max_std_n),
+            (q.f_max_mean_n, q.f_max_std_n)
+        );
+    }
 }
 
 #[test]

@@ -266,6 +266,10 @@ pub fn envelope(r: &EnvelopeReport, as_json: bool) {
         r.runs
     );
     let methods: Vec<Method> = r.rows.first().map_or(Vec::new(), |row| row.methods());
+    let bounded = r
+        .rows
+        .iter()
+        .any(|row| row.cells.iter().any(|c| c.oracle_bound.is_some()));
     let mut header: Vec<String> = r.keys.iter().map(|k| format!("{k:>16}")).collect();
     header.push(format!("{:>6}", "F_d_N"));
     for m in &methods {
@@ -276,6 +280,10 @@ pub fn envelope(r: &EnvelopeReport, as_json: bool) {
             format!("{n}_std_N"),
             "unreach"
         ));
+        if bounded {
+            let (bias, std) = (format!("{n}_bound_bias_%"), format!("{n}_bound_std_N"));
+            header.push(format!("{bias} {std}"));
+        }
     }
     println!("{}", header.join(" "));
     for row in &r.rows {
@@ -301,6 +309,16 @@ pub fn envelope(r: &EnvelopeReport, as_json: bool) {
                         "{:>16.3} {:>14.4} {:>9}",
                         c.bias_pct, c.f_max_std_n, c.unreach
                     ));
+                    if bounded {
+                        // Right-aligned under their headers, which are as wide as the names.
+                        let (w1, w2) = (m.name().len() + 13, m.name().len() + 12);
+                        line.push(
+                            c.oracle_bound
+                                .map_or(format!("{:>w1$} {:>w2$}", "", ""), |b| {
+                                    format!("{:>w1$.3} {:>w2$.4}", b.bias_pct, b.f_max_std_n)
+                                }),
+                        );
+                    }
                 }
             }
             println!("{}", line.join(" "));
