@@ -53,8 +53,8 @@ pub struct Kernels {
     /// the covariance clamp.
     pub square_root: u32,
     /// Of [`crate::measure::SQUARE_ROOT_INPUTS`] f32 bit patterns (edge cases, then random
-    /// draws), how many roots
-    /// `Real::square_root` gave other than libm's `sqrtf` (NaN against NaN agrees): must be 0.
+    /// draws), how many roots `Real::square_root` gave other than libm's `sqrtf` (NaN against
+    /// NaN agrees): must be 0.
     pub square_root_differs: u32,
     /// `f32::max` (`fmaxf`; FPv4 has no VMAXNM): the guard's clamps.
     pub max: u32,

@@ -70,21 +70,32 @@ def test_pyarrow_reads_a_killed_campaigns_dataset(trowel_cli, tmp_path):
 
 
 def test_the_oracle_runs_only_when_asked_for():
-    args = dict(methods=["feedback"], forces=[9.0], runs=3, config="paper_experiment", plant="axis")
+    # The twin at 9 N: its thin bricks cannot reach it, so the clamp matters.
+    args = dict(methods=["adaptive"], forces=[9.0], runs=6, plant="axis")
     plain, probed = trowel.campaign(**args), trowel.campaign(**args, oracle_reach=True)
     assert plain["cells"][0]["oracle_unreach"] is None
     assert all(p["oracle_reach"] is None for p in plain["presses"])
     assert probed["cells"][0]["oracle_unreach"] is not None
+    assert all(p["oracle_reach"] is not None for p in probed["presses"])
     assert plain["cells"][0]["oracle_bound"] is None
-    # The bound is each brick's oracle reach clamped to F_d, recomputed here by numpy.
-    low = [p["oracle_reach"]["low"] for p in probed["presses"]]
-    high = [p["oracle_reach"]["high"] for p in probed["presses"]]
+    # The bound is F_d clamped to each brick's oracle reach, recomputed here by numpy.
+    low = np.array([p["oracle_reach"]["low"] for p in probed["presses"]])
+    high = np.array([p["oracle_reach"]["high"] for p in probed["presses"]])
+    assert ((9.0 < low) | (9.0 > high)).any(), "a brick out of reach"
     nearest = np.clip(9.0, low, high)
     bound = probed["cells"][0]["oracle_bound"]
     assert bound["f_max_mean_n"] == pytest.approx(nearest.mean(), rel=1e-12)
-    assert bound["f_max_std_n"] == pytest.approx(nearest.std(ddof=1), rel=1e-9, abs=1e-12)
+    assert bound["f_max_std_n"] == pytest.approx(nearest.std(ddof=1), rel=1e-9)
+    assert bound["mae_pct"] == pytest.approx(100 * np.abs(nearest - 9.0).mean() / 9.0, rel=1e-9)
     gaps = np.abs(np.array([p["summary"]["f_max_n"] for p in probed["presses"]]) - nearest)
     assert bound["gap_max_n"] == pytest.approx(gaps.max(), rel=1e-12)
-    assert all(p["oracle_reach"] is not None for p in probed["presses"])
+    # The floors: the least bias is F_d's distance to [mean low, mean high]; the least spread,
+    # by a brute-force scan of common targets t (the optimum clamps one t to every reach), is
+    # at or above the floor, and within the floor's grid error of it.
+    shortfall = max(low.mean() - 9.0, 9.0 - high.mean(), 0.0)
+    assert bound["bias_floor_pct"] == pytest.approx(100 * shortfall / 9.0, abs=1e-12)
+    t = np.linspace(0.0, 24.0, 240_001)
+    least = np.clip(t[:, None], low, high).std(axis=1, ddof=1).min()
+    assert bound["std_floor_n"] <= least <= bound["std_floor_n"] + 0.01
     # A diagnostic: the presses themselves are the same either way.
     assert [p["summary"]["f_max_n"] for p in plain["presses"]] == [p["summary"]["f_max_n"] for p in probed["presses"]]

@@ -104,7 +104,7 @@ def test_each_typeddict_has_the_rust_fields_with_their_types(name):
 
 
 def test_every_result_shape_has_a_schema():
-    for name in ("PressSummary", "PressFault", "CampaignPress", "CellStats", "PressRow", "Calibration"):
+    for name in ("PressSummary", "PressFault", "CampaignPress", "CellStats", "ReachBound", "PressRow", "Calibration"):
         assert name in _trowel.JSON_SCHEMAS
 
 

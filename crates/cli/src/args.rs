@@ -229,7 +229,8 @@ pub struct SweepArgs {
     pub runs: Option<usize>,
     /// Envelope only: also measure each brick's reach on its true mortar, an oracle no work cell
     /// has, and print each cell's bound beside it (its statistics had every brick landed at the
-    /// force nearest F_d in its reach); a diagnostic, two more presses per brick and method.
+    /// force nearest F_d in its reach); a diagnostic, two more presses per brick and closed-loop
+    /// method.
     #[arg(long = "oracle-reach")]
     pub oracle_reach: bool,
     #[command(flatten)]

@@ -3,6 +3,7 @@
 
 use crate::press::{PressSummary, TraceRow};
 use crate::reach::BrickReach;
+use crate::reach_bound::{ReachBound, ReachBoundFold};
 use crate::scenario::Scenario;
 use crate::strategy::Method;
 use crate::SimError;
@@ -85,9 +86,10 @@ pub struct CellStats {
     /// outside the reach measured by pressing the brick's true mortar on an ideal sensor, which
     /// no work cell knows. It filters nothing. None when not measured, and for open-loop methods.
     pub oracle_unreach: Option<usize>,
-    /// Diagnostic only, with `oracle_unreach`: the cell's statistics had every brick landed at
-    /// the force nearest F_d that this method reaches on it with an ideal cell. A cell's own
-    /// figures measure the controller against it; no statistic is filtered by it.
+    /// Diagnostic only, with `oracle_unreach` when every press has its reach: the cell's
+    /// statistics had every brick landed at the force nearest F_d that this method reaches on
+    /// it with an ideal cell, and floors under the bias and spread of any forces within those
+    /// reaches. No statistic is filtered by it.
     #[serde(default)]
     pub oracle_bound: Option<ReachBound>,
     /// Presses that ended in a fault (counted with the peak force they reached).
@@ -111,24 +113,6 @@ pub struct CellStats {
     pub f_max_p95_n: f64,
     /// 99th percentile of the peak force, N (within 0.5 %).
     pub f_max_p99_n: f64,
-}
-
-/// What a cell's statistics would be with each brick at the force nearest F_d in its oracle
-/// reach ([`BrickReach::nearest`]): the closest the method can come to F_d brick by brick.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
-pub struct ReachBound {
-    /// Mean of the nearest reachable forces, N.
-    pub f_max_mean_n: f64,
-    /// Their standard deviation, N: 0 when every brick is in reach.
-    pub f_max_std_n: f64,
-    /// |mean − F_d| / F_d, %.
-    pub bias_pct: f64,
-    /// mean |nearest − F_d| / F_d, %: no press of this method can have a smaller one.
-    pub mae_pct: f64,
-    /// The largest |F_max − nearest| over the cell's presses, N: how far the method landed
-    /// from its own bound on its worst brick.
-    pub gap_max_n: f64,
 }
 
 /// One press of a campaign.
@@ -267,10 +251,7 @@ pub struct CellAccumulator {
     unreach: usize,
     oracle_unreach: usize,
     oracle_measured: usize,
-    bound: crate::stats::Welford,
-    bound_sum: f64,
-    bound_abs_error_sum: f64,
-    bound_gap_max: f64,
+    bound: ReachBoundFold,
     faults: usize,
     f_max: crate::stats::Welford,
     f_max_sum: f64,
@@ -290,10 +271,7 @@ impl CellAccumulator {
             unreach: 0,
             oracle_unreach: 0,
             oracle_measured: 0,
-            bound: Default::default(),
-            bound_sum: 0.0,
-            bound_abs_error_sum: 0.0,
-            bound_gap_max: 0.0,
+            bound: ReachBoundFold::new(f_d),
             faults: 0,
             f_max: Default::default(),
             f_max_sum: 0.0,
@@ -313,11 +291,7 @@ impl CellAccumulator {
         self.oracle_unreach += usize::from(p.oracle_reach.is_some_and(|r| !r.contains(self.f_d)));
         self.oracle_measured += usize::from(p.oracle_reach.is_some());
         if let Some(reach) = p.oracle_reach {
-            let nearest = reach.nearest(self.f_d);
-            self.bound.push(nearest);
-            self.bound_sum += nearest;
-            self.bound_abs_error_sum += (nearest - self.f_d).abs();
-            self.bound_gap_max = self.bound_gap_max.max((s.f_max_n - nearest).abs());
+            self.bound.push(reach, s.f_max_n);
         }
         self.faults += usize::from(!s.faults.is_empty());
         self.f_max.push(s.f_max_n);
@@ -328,20 +302,14 @@ impl CellAccumulator {
         self.position_error_max = self.position_error_max.max(s.position_error_mm.abs());
     }
 
-    /// The oracle bound, when every press of the cell had its reach measured.
+    /// The oracle bound, when every press of the cell had its reach measured: a cell folded
+    /// from presses of which only some carry one has `oracle_unreach` over those, and no bound.
     fn bound(&self) -> Option<ReachBound> {
-        if self.oracle_measured == 0 || self.oracle_measured != self.runs {
-            return None;
+        if self.oracle_measured == self.runs {
+            self.bound.bound()
+        } else {
+            None
         }
-        let n = self.oracle_measured as f64;
-        let mean = self.bound_sum / n;
-        Some(ReachBound {
-            f_max_mean_n: mean,
-            f_max_std_n: self.bound.std(),
-            bias_pct: (mean - self.f_d).abs() / self.f_d * 100.0,
-            mae_pct: self.bound_abs_error_sum / n / self.f_d * 100.0,
-            gap_max_n: self.bound_gap_max,
-        })
     }
 
     /// The cell's row. Means are sums over the count (as a two-pass mean would give them), the

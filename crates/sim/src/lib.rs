@@ -32,6 +32,7 @@ pub mod plausible;
 pub mod plot;
 pub mod press;
 pub mod reach;
+pub mod reach_bound;
 pub mod report;
 pub mod row;
 pub mod runner;
@@ -48,13 +49,12 @@ pub mod table;
 pub mod wall;
 
 pub use calibration::Calibration;
-pub use campaign::{
-    fold_cells, CampaignPress, CampaignResult, CampaignSpec, CellStats, Cells, ReachBound,
-};
+pub use campaign::{fold_cells, CampaignPress, CampaignResult, CampaignSpec, CellStats, Cells};
 pub use config::{BrickSpec, PlantKind, SimConfig};
 pub use error::SimError;
 pub use fault::PressFault;
 pub use press::{run_press, run_press_at, PressRun, PressSummary, TraceRow};
+pub use reach_bound::ReachBound;
 pub use runner::{
     run_campaign, silent, stream_campaign, stream_campaign_bricks, stream_campaign_bricks_with,
     CampaignOutcome, RunOptions,

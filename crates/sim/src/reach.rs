@@ -30,9 +30,14 @@ impl BrickReach {
         f_d >= self.low && f_d <= self.high
     }
 
-    /// The force in [low, high] nearest `f_d`, N: F_d itself when it is in reach.
+    /// The force in [low, high] nearest `f_d`, N: F_d itself when it is in reach; NaN for a
+    /// reach that is not an interval (NaN, or low above high).
     pub fn nearest(&self, f_d: f64) -> f64 {
-        f_d.max(self.low).min(self.high)
+        if self.low <= self.high {
+            f_d.max(self.low).min(self.high)
+        } else {
+            f64::NAN
+        }
     }
 }
 

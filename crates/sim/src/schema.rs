@@ -16,6 +16,7 @@ pub fn json_schemas() -> Vec<(&'static str, Value)> {
         ("Relaxation", of::<crate::hold_test::Relaxation>()),
         ("CellStats", of::<crate::CellStats>()),
         ("BrickReach", of::<crate::reach::BrickReach>()),
+        ("ReachBound", of::<crate::ReachBound>()),
         ("CampaignPress", of::<crate::CampaignPress>()),
         ("CampaignResult", of::<crate::CampaignResult>()),
         ("PressRow", of::<crate::row::PressRow>()),

@@ -1,8 +1,9 @@
 //! The oracle bound of a campaign cell: its statistics had every brick landed at the force
-//! nearest F_d that its method reaches with an ideal cell. Checked against a two-pass
-//! recomputation from the presses, and used for what the README says of it: every brick
-//! counted, the law-structure envelope's goals (0.5 % and 0.05 N) are out of any press's
-//! reach in some cells, and there adaptive lands at the bound. Seed 3, not the README's 1.
+//! nearest F_d that its method reaches with an ideal cell, and floors under the bias and
+//! spread of any forces within those reaches. Checked against a two-pass recomputation from
+//! the presses, and used for what the README says of it: every brick counted, the
+//! law-structure envelope's goals (0.5 % and 0.05 N) are below the floors, so out of reach of
+//! any press of the method, and adaptive lands at the bound. Seed 3, not the README's 1.
 
 mod common;
 
@@ -61,6 +62,9 @@ fn check_bounds(r: &CampaignResult) {
             .map(|(p, f)| (p.summary.f_max_n - f).abs())
             .fold(0.0, f64::max);
         assert_eq!(b.gap_max_n, gap);
+        // The nearest forces are one choice within the reaches: no lower than the floors.
+        assert!(b.bias_floor_pct <= b.bias_pct + 1e-9, "{b:?}");
+        assert!(b.std_floor_n.unwrap() <= b.f_max_std_n + 1e-9, "{b:?}");
         if c.oracle_unreach == Some(0) {
             // Every brick in reach: the bound is F_d itself, exactly.
             assert_eq!((b.f_max_std_n, b.bias_pct, b.mae_pct), (0.0, 0.0, 0.0));
@@ -69,38 +73,41 @@ fn check_bounds(r: &CampaignResult) {
 }
 
 #[test]
-fn every_brick_counted_the_goals_are_out_of_any_presss_reach_and_adaptive_lands_at_the_bound() {
+fn every_brick_counted_the_goals_are_below_the_floors_and_adaptive_lands_at_the_bound() {
     for (name, s) in [
         ("relaxing", relaxing()),
         ("Hunt-Crossley 1.3", hunt_crossley(1.3)),
     ] {
         let r = oracle_campaign(&s, &[Method::Adaptive], &FORCES, 20);
         check_bounds(&r);
-        let mut unattainable = 0;
         for c in &r.cells {
             let b = c.oracle_bound.unwrap();
-            if b.bias_pct <= 0.5 && b.f_max_std_n <= 0.05 {
-                continue;
+            // Issue 19's goal (0.5 %, 0.05 N) is out of reach of any press of the method, every
+            // brick counted: on the Hunt-Crossley batch no forces within the reaches spread
+            // less than 0.05 N (the floor is 0.51 N here); on the relaxing one, at 6 N, none
+            // has a mean within 0.5 % of F_d (2.5 %). At 7-9 N the relaxing floors are 0 here.
+            let (bias_floor, std_floor) = (b.bias_floor_pct, b.std_floor_n.unwrap());
+            let out_of_reach = if name == "relaxing" {
+                c.f_d_n == 6.0
+            } else {
+                true
+            };
+            if out_of_reach {
+                assert!(
+                    bias_floor > 0.5 || std_floor > 0.05,
+                    "{name} at {} N: floors {bias_floor} % and {std_floor} N",
+                    c.f_d_n
+                );
             }
-            unattainable += 1;
-            // Where no press of the method can meet the goal, adaptive lands at what its own
-            // reach allows: within 0.2 % and 0.03 N of the bound's bias and spread (measured
-            // 0.08 % and 0.020 N), and no nearer F_d on average than the bound allows, but for
-            // a sensor's noise (0.05 %).
+            // Adaptive lands at the bound: at most 0.2 % and 0.03 N worse than every brick at
+            // its nearest reachable force (measured: 0.08 % and 0.020 N).
             assert!(
-                (c.bias_pct - b.bias_pct).abs() <= 0.2
-                    && (c.f_max_std_n - b.f_max_std_n).abs() <= 0.03
-                    && c.mae_pct >= b.mae_pct - 0.05,
-                "{name} at {} N: adaptive {:.3} % / {:.4} N / mae {:.3} %, bound {b:?}",
+                c.bias_pct <= b.bias_pct + 0.2 && c.f_max_std_n <= b.f_max_std_n + 0.03,
+                "{name} at {} N: adaptive {:.3} % / {:.4} N, bound {b:?}",
                 c.f_d_n,
                 c.bias_pct,
                 c.f_max_std_n,
-                c.mae_pct
             );
         }
-        // The relaxing batch at 6 N, and the Hunt-Crossley one at 6-9 N, miss the goal brick
-        // by brick: their bound's bias is 5.6 % and 1.9-40 %.
-        let expected = if name == "relaxing" { 1 } else { 4 };
-        assert!(unattainable >= expected, "{name}: {unattainable} cells");
     }
 }

@@ -145,13 +145,17 @@ class StepOutput(TypedDict):
 
 class ReachBound(TypedDict):
     """A cell's statistics had every brick landed at the force nearest F_d that its method
-    reaches with an ideal cell (the oracle's reach): the closest the method can come brick by
-    brick. ``gap_max_n`` is how far the method landed from it on its worst brick, N."""
+    reaches with an ideal cell (the oracle's reach), and floors under any forces within those
+    reaches: ``bias_floor_pct``, the least bias, and ``std_floor_n``, a lower bound on the least
+    spread (None off its grid or below two bricks). ``gap_max_n`` is how far the method landed
+    from the nearest reachable force on its worst brick, N."""
 
     f_max_mean_n: float
     f_max_std_n: float
     bias_pct: float
     mae_pct: float
+    bias_floor_pct: float
+    std_floor_n: Optional[float]
     gap_max_n: float
 
 

@@ -208,28 +208,32 @@ fn oracle_bound_table(cells: &[trowel_sim::CellStats]) {
         return;
     }
     println!(
-        "oracle bound (diagnostic; each brick at the force nearest F_d its method reaches with an ideal cell, which no work cell has):"
+        "oracle bound (diagnostic from each brick's reach with an ideal cell, which no work cell has): bound = every brick at the force nearest F_d in its reach; floor = the least bias and the least spread any forces within the reaches can have"
     );
     println!(
-        "{:<12} {:>6} {:>14} {:>12} {:>12} {:>12} {:>10}",
+        "{:<12} {:>6} {:>14} {:>12} {:>12} {:>12} {:>13} {:>12} {:>10}",
         "method",
         "F_d_N",
         "oracle_unreach",
         "bound_std_N",
         "bound_bias_%",
         "bound_mae_%",
+        "floor_bias_%",
+        "floor_std_N",
         "gap_max_N"
     );
     for c in cells {
         if let (Some(b), Some(out)) = (c.oracle_bound, c.oracle_unreach) {
             println!(
-                "{:<12} {:>6.2} {:>14} {:>12.4} {:>12.3} {:>12.3} {:>10.4}",
+                "{:<12} {:>6.2} {:>14} {:>12.4} {:>12.3} {:>12.3} {:>13.3} {:>12} {:>10.4}",
                 c.method.name(),
                 c.f_d_n,
                 out,
                 b.f_max_std_n,
                 b.bias_pct,
                 b.mae_pct,
+                b.bias_floor_pct,
+                b.std_floor_n.map_or("".into(), |f| format!("{f:.4}")),
                 b.gap_max_n
             );
         }
@@ -281,8 +285,9 @@ pub fn envelope(r: &EnvelopeReport, as_json: bool) {
             "unreach"
         ));
         if bounded {
-            let (bias, std) = (format!("{n}_bound_bias_%"), format!("{n}_bound_std_N"));
-            header.push(format!("{bias} {std}"));
+            header.push(format!(
+                "{n}_bound_bias_% {n}_bound_std_N {n}_floor_bias_% {n}_floor_std_N"
+            ));
         }
     }
     println!("{}", header.join(" "));
@@ -312,12 +317,16 @@ pub fn envelope(r: &EnvelopeReport, as_json: bool) {
                     if bounded {
                         // Right-aligned under their headers, which are as wide as the names.
                         let (w1, w2) = (m.name().len() + 13, m.name().len() + 12);
-                        line.push(
-                            c.oracle_bound
-                                .map_or(format!("{:>w1$} {:>w2$}", "", ""), |b| {
-                                    format!("{:>w1$.3} {:>w2$.4}", b.bias_pct, b.f_max_std_n)
-                                }),
-                        );
+                        line.push(match c.oracle_bound {
+                            Some(b) => format!(
+                                "{:>w1$.3} {:>w2$.4} {:>w1$.3} {:>w2$}",
+                                b.bias_pct,
+                                b.f_max_std_n,
+                                b.bias_floor_pct,
+                                b.std_floor_n.map_or("".into(), |f| format!("{f:.4}"))
+                            ),
+                            None => format!("{:>w1$} {:>w2$} {:>w1$} {:>w2$}", "", "", "", ""),
+                        });
                     }
                 }
             }
