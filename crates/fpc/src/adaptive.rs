@@ -659,6 +659,51 @@ mod tests {
         (e, f)
     }
 
+    /// A strategy told a batch whose loading test found F = K pⁿ, with the half-curvature `q0`
+    /// at the penetration at activation `origin` (0: q Δp²), and the tangent `b` there as its
+    /// prior (a at 1 % of it at 1 mm/s); `edit` sets the rest.
+    fn power_law(
+        n: f64,
+        origin: f64,
+        q0: f64,
+        b: f64,
+        edit: impl FnOnce(&mut AdaptiveConfig<f64>),
+    ) -> Adaptive<f64> {
+        let params = PressParams::new(PressConfig::paper()).unwrap();
+        let mut cfg = AdaptiveConfig {
+            stiffening: q0,
+            stiffening_exponent: n,
+            stiffening_origin: origin,
+            ..AdaptiveConfig::for_period(params.config().dt)
+        };
+        edit(&mut cfg);
+        Adaptive::new(params, Identified::new(0.01 * b / 1e-3, b).unwrap(), cfg).unwrap()
+    }
+
+    /// `ticks` readings of `truth(Δp)` at 1 mm/s from activation at `f_act`, and the force
+    /// the fitted law predicts after `seconds` more at 1 µm/s (slow enough for no viscous part).
+    fn ramp_and_predict(
+        ad: &Adaptive<f64>,
+        f_act: f64,
+        ticks: usize,
+        truth: impl Fn(f64) -> f64,
+        seconds: f64,
+    ) -> (MortarEstimator<f64>, f64) {
+        let s = &ad.estimator;
+        let mut e = MortarEstimator::start(s, f_act, s.noise_var);
+        for i in 1..=ticks {
+            e.tick(s, 1e-6, 1e-3, truth(i as f64 * 1e-6));
+        }
+        let ahead = Phase {
+            p0: 0.0,
+            v0: 1e-6,
+            accel: 0.0,
+            duration: seconds,
+        };
+        let end = e.law(s).advance(&ahead, e.parts(s));
+        (e, end.eq + end.relaxing)
+    }
+
     #[test]
     fn a_press_learns_the_stiffening_from_its_loading_test_prior() {
         // The truth stiffens by 1.2e6 N/m² (the stiffness doubles over 1.5 mm); the loading test
@@ -688,34 +733,13 @@ mod tests {
         let truth = |dp: f64| 0.6 + k * ((p_a + dp).powf(n) - p_a.powf(n));
         let b = n * k * p_a.powf(n - 1.0);
         let q0 = 0.5 * n * (n - 1.0) * k * p_a.powf(n - 2.0);
-        let build = |origin: f64| {
-            let params = PressParams::new(PressConfig::paper()).unwrap();
-            let cfg = AdaptiveConfig {
-                stiffening: q0,
-                stiffening_exponent: n,
-                stiffening_origin: origin,
-                ..AdaptiveConfig::for_period(params.config().dt)
-            };
-            Adaptive::new(params, Identified::new(0.01 * b / 1e-3, b).unwrap(), cfg).unwrap()
+        // The equilibrium part 0.5 mm on by the fitted law, against the truth there.
+        let press = |origin: f64| {
+            let ad = power_law(n, origin, q0, b, |_| {});
+            let (e, ahead) = ramp_and_predict(&ad, 0.6, 1500, truth, 500.0);
+            (e.force(&ad.estimator), ahead)
         };
-        let press = |ad: &Adaptive<f64>| {
-            let s = &ad.estimator;
-            let mut e = MortarEstimator::start(s, 0.6, s.noise_var);
-            for i in 1..=1500 {
-                e.tick(s, 1e-6, 1e-3, truth(i as f64 * 1e-6));
-            }
-            // The equilibrium part 0.5 mm on by the fitted law, against the truth there.
-            let law = e.law(s);
-            let ahead = Phase {
-                p0: 0.0,
-                v0: 1e-6,
-                accel: 0.0,
-                duration: 500.0,
-            };
-            let end = law.advance(&ahead, e.parts(s));
-            (e.force(s), end.eq + end.relaxing)
-        };
-        let (now, ahead) = press(&build(p_a));
+        let (now, ahead) = press(p_a);
         assert!(
             (now - truth(1.5e-3)).abs() < 0.02,
             "{now} against {}",
@@ -726,7 +750,7 @@ mod tests {
             (ahead - target).abs() < 0.01 * target,
             "{ahead} against {target}"
         );
-        let (_, quadratic) = press(&build(0.0));
+        let (_, quadratic) = press(0.0);
         assert!(
             (quadratic - target).abs() > 0.01 * target,
             "q Δp² {quadratic}, shape {ahead}, truth {target}"
@@ -750,36 +774,15 @@ mod tests {
         let b = n * k * p_a.powf(n - 1.0);
         let q0 = 0.5 * n * (n - 1.0) * k * p_a.powf(n - 2.0);
         let q_true = 0.5 * n * (n - 1.0) * k_brick * p_brick.powf(n - 2.0);
-        let build = |correlation: f64| {
-            let params = PressParams::new(PressConfig::paper()).unwrap();
-            let cfg = AdaptiveConfig {
-                stiffening: q0,
-                stiffening_exponent: n,
-                stiffening_origin: p_a,
-                stiffening_correlation: correlation,
-                ..AdaptiveConfig::for_period(params.config().dt)
-            };
-            Adaptive::new(params, Identified::new(0.01 * b / 1e-3, b).unwrap(), cfg).unwrap()
-        };
         let ticks = 150;
-        let press = |ad: &Adaptive<f64>| {
-            let s = &ad.estimator;
-            let mut e = MortarEstimator::start(s, f_a, s.noise_var);
-            for i in 1..=ticks {
-                e.tick(s, 1e-6, 1e-3, truth(i as f64 * 1e-6));
-            }
-            let ahead = Phase {
-                p0: 0.0,
-                v0: 1e-6,
-                accel: 0.0,
-                duration: 1000.0,
-            };
-            let end = e.law(s).advance(&ahead, e.parts(s));
-            (e.stiffening(), end.eq + end.relaxing)
+        let press = |correlation: f64| {
+            let ad = power_law(n, p_a, q0, b, |c| c.stiffening_correlation = correlation);
+            let (e, ahead) = ramp_and_predict(&ad, f_a, ticks, truth, 1000.0);
+            (e.stiffening(), ahead)
         };
         let target = truth(ticks as f64 * 1e-6 + 1e-3);
-        let (q_corr, f_corr) = press(&build(0.9));
-        let (q_none, f_none) = press(&build(0.0));
+        let (q_corr, f_corr) = press(0.9);
+        let (q_none, f_none) = press(0.0);
         let halfway = 0.5 * (q_true - q0);
         assert!(
             (q_corr - q_true).abs() < halfway,

@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{in_reach, mean_std, oracle_campaign};
+use common::{in_reach, mean_std, oracle_campaign, twin_axis};
 use trowel_sim::anti_alias::FilterKind;
 use trowel_sim::{CellStats, Method, PlantKind, Scenario};
 
@@ -13,17 +13,10 @@ fn cells(s: &Scenario, methods: &[Method], forces_n: &[f64]) -> Vec<CellStats> {
     oracle_campaign(s, methods, forces_n, 24).cells
 }
 
-/// The twin on the axis plant, on seed 7 (not the README's).
-fn twin_seed_7() -> Scenario {
-    let mut s = Scenario::named("twin").unwrap();
-    s.run.plant = PlantKind::Axis;
-    s.run.seed = 7;
-    s
-}
-
-/// [`twin_seed_7`] with its load cell's delay at 4 ms and its filter at 30 Hz.
+/// The twin on the axis plant on seed 7 (not the README's), with its load cell's delay at 4 ms
+/// and its filter at 30 Hz.
 fn twin() -> Scenario {
-    let mut s = twin_seed_7();
+    let mut s = twin_axis(7);
     s.sensor.delay_ms = 4.0;
     s.sensor.filter_hz = 30.0;
     s
@@ -155,7 +148,7 @@ fn adaptive_meets_the_bounds_with_relaxation_drawn_per_brick() {
     // brick's own ρ is learned. 72 bricks, so that at least 20 are in reach at 6 N (37 are). With one τ and ρ
     // for the batch, as before, the same bricks landed 1.6 % / 0.15 N off at 6 N and
     // 2.4 % / 0.16 N at 7 N.
-    let mut s = twin_seed_7();
+    let mut s = twin_axis(7);
     s.mortar.plant = trowel_sim::scenario::PlantMortarKind::Relaxing;
     s.mortar.relaxation_time_s = 2.0;
     s.mortar.relaxation_time_spread = 0.5;
@@ -172,7 +165,7 @@ fn adaptive_meets_the_bounds_on_a_hunt_crossley_plant_of_exponent_1() {
     // is held at 8 and 9 N (21 and 32 of the 48 bricks in reach). Feedback spreads 0.085 and
     // 0.144 N on them. From n = 1.15 the mortar stiffens, and the loading test's stiffening
     // term carries the bias (the n = 1.5 test below).
-    let mut s = twin_seed_7();
+    let mut s = twin_axis(7);
     s.mortar.plant = trowel_sim::scenario::PlantMortarKind::HuntCrossley;
     s.mortar.hunt_crossley_exponent = 1.0;
     holds_at(&s, "Hunt-Crossley n = 1", 48, &[8.0, 9.0]);
@@ -185,7 +178,7 @@ fn adaptive_comes_within_half_a_percent_on_a_hunt_crossley_plant_of_exponent_1_5
     // 16 % over at 8 N here, and feedback 10-11 % over. On seed 7's 48 bricks 6 and 12 are in reach
     // at 8 and 9 N: on them the mean must be within 0.5 % of F_d and the spread no wider than
     // feedback's.
-    let mut s = twin_seed_7();
+    let mut s = twin_axis(7);
     s.mortar.plant = trowel_sim::scenario::PlantMortarKind::HuntCrossley;
     s.mortar.hunt_crossley_exponent = 1.5;
     let forces = [8.0, 9.0];

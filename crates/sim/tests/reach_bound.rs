@@ -7,20 +7,13 @@
 
 mod common;
 
-use common::{mean_std, oracle_campaign};
+use common::{mean_std, oracle_campaign, twin_axis};
 use trowel_sim::scenario::PlantMortarKind;
-use trowel_sim::{CampaignResult, Method, PlantKind, Scenario};
-
-fn twin_seed_3() -> Scenario {
-    let mut s = Scenario::named("twin").unwrap();
-    s.run.plant = PlantKind::Axis;
-    s.run.seed = 3;
-    s
-}
+use trowel_sim::{CampaignResult, Method, Scenario};
 
 /// τ 2 s ± 50 %, the batch's ρ 0.65: the README's relaxing row.
 fn relaxing() -> Scenario {
-    let mut s = twin_seed_3();
+    let mut s = twin_axis(3);
     s.mortar.plant = PlantMortarKind::Relaxing;
     s.mortar.relaxation_time_s = 2.0;
     s.mortar.relaxation_time_spread = 0.5;
@@ -29,7 +22,7 @@ fn relaxing() -> Scenario {
 }
 
 fn hunt_crossley(n: f64) -> Scenario {
-    let mut s = twin_seed_3();
+    let mut s = twin_axis(3);
     s.mortar.plant = PlantMortarKind::HuntCrossley;
     s.mortar.hunt_crossley_exponent = n;
     s

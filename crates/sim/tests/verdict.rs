@@ -6,18 +6,16 @@
 
 mod common;
 
-use common::oracle_campaign;
+use common::{oracle_campaign, twin_axis};
 use trowel_sim::scenario::PlantMortarKind;
-use trowel_sim::{Method, PlantKind, Scenario};
+use trowel_sim::{Method, Scenario};
 
 /// Over 30 bricks of the twin as `edit` leaves it, adaptive at 6-9 N: the presses the oracle
 /// finds out of reach, those of them the verdict calls reachable, those the oracle finds in
 /// reach that the verdict calls unreachable, and the largest overshoot of F_d, %, among the
 /// presses the verdict calls reachable.
 fn verdicts(edit: impl FnOnce(&mut Scenario)) -> Verdicts {
-    let mut s = Scenario::named("twin").unwrap();
-    s.run.plant = PlantKind::Axis;
-    s.run.seed = 7;
+    let mut s = twin_axis(7);
     edit(&mut s);
     let result = oracle_campaign(&s, &[Method::Adaptive], &[6.0, 7.0, 8.0, 9.0], 30);
     assert_eq!(result.presses.len(), 120);

@@ -2,7 +2,15 @@
 //! statistics they hold it to. Each test crate uses part of it.
 #![allow(dead_code)]
 
-use trowel_sim::{run_campaign, CampaignResult, CampaignSpec, Method, Scenario};
+use trowel_sim::{run_campaign, CampaignResult, CampaignSpec, Method, PlantKind, Scenario};
+
+/// The twin on the axis plant, on `seed`.
+pub fn twin_axis(seed: u64) -> Scenario {
+    let mut s = Scenario::named("twin").unwrap();
+    s.run.plant = PlantKind::Axis;
+    s.run.seed = seed;
+    s
+}
 
 /// `runs` bricks of `s` pressed by `methods` at `forces_n`, every press kept, with the oracle
 /// reach diagnostic (each brick's true mortar pressed at both ends of its reach).
