@@ -338,8 +338,8 @@ impl<T: Real> Adaptive<T> {
                 fresh: cfg.noise * T::lit(0.1),
                 sample_ticks: (T::one() / (rate * dt))
                     .round()
-                    .max(T::one())
-                    .min(T::lit(u16::MAX as f64))
+                    .at_least(T::one())
+                    .at_most(T::lit(u16::MAX as f64))
                     .to_f64_lossless() as u16,
                 min_excitation: cfg.min_excitation,
                 delay_ticks: delay_ticks.to_f64_lossless() as usize,

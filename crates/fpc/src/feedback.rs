@@ -66,12 +66,12 @@ pub(crate) fn activation_range<T: Real>(
     f: T,
 ) -> (PressLimits<T>, Travel<T>) {
     let limits = PressLimits {
-        v0: v.max(T::min_positive_value()),
+        v0: v.at_least(T::min_positive_value()),
         ..params.limits()
     };
     let travel = Travel {
         p_start: p_act,
-        distance: (params.config().x_d - x).max(T::zero()),
+        distance: (params.config().x_d - x).at_least(T::zero()),
         f_start: f,
     };
     (limits, travel)
@@ -167,7 +167,7 @@ pub(crate) fn regulate<T: Real, P: Predict<T>>(
     let delta_x = cfg.x_d - m.x;
     // A zero speed would make the cruise time infinite; the smallest positive one keeps the
     // phase lengths finite and the integrals exact in the limit.
-    let v = state.v.max(T::min_positive_value());
+    let v = state.v.at_least(T::min_positive_value());
     let p_c = state.p_act + (m.x - state.x_act);
     let (inv_a_r, inv_k_f) = (params.inv_a_r, e.inv_k_f);
     let x_b = v * v * inv_a_r * T::lit(0.5);
@@ -200,7 +200,7 @@ pub(crate) fn regulate<T: Real, P: Predict<T>>(
             e,
             e.predict
                 .total(&after_cruise)
-                .max(e.predict.total(&after_brake)),
+                .at_least(e.predict.total(&after_brake)),
         ));
         let t = tanh_law((f_hat - cfg.f_d) * inv_k_f);
         // Table 1 with the sign that slows down when F_hat > F_d; below F_d it may speed up
@@ -222,7 +222,7 @@ pub(crate) fn regulate<T: Real, P: Predict<T>>(
         state.case1_latch = false;
         // Δx floored at a picometre: A_0 would overflow on a vanishing Δx, and the guard limits
         // the braking to A_m anyway.
-        let a_0 = -v * v / (two * delta_x.max(T::lit(LANDED)));
+        let a_0 = -v * v / (two * delta_x.at_least(T::lit(LANDED)));
         let brake = Phase {
             p0: p_c,
             v0: v,

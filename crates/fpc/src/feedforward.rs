@@ -53,7 +53,7 @@ impl<T: Real> FeedforwardPlayback<T> {
         if reach.contains(f_d) {
             return Self::new(params, model, thickness, gap);
         }
-        let nearest = f_d.max(reach.low).min(reach.high);
+        let nearest = f_d.at_least(reach.low).at_most(reach.high);
         let plan = feedforward(model, &params.limits(), &travel, nearest)?;
         Ok(Self {
             x_0: params.config().x_d - travel.distance,

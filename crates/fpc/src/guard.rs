@@ -148,7 +148,7 @@ impl<T: Real> PressParams<T> {
     ) -> Result<(), Output<T>> {
         let fault = self.screen(state, m, check_force);
         if m.dt > T::zero() && m.dt.is_finite() {
-            state.elapsed = state.elapsed + m.dt.min(self.config().dt * T::lit(10.0));
+            state.elapsed = state.elapsed + m.dt.at_most(self.config().dt * T::lit(10.0));
         }
         match fault {
             Some(fault) => self.latch(state, m, fault),
@@ -207,7 +207,7 @@ impl<T: Real> PressParams<T> {
                     cfg.x_start
                 };
                 state.x_hold = if cfg.overshoot_guard {
-                    held.min(cfg.x_d)
+                    held.at_most(cfg.x_d)
                 } else {
                     held
                 };
@@ -226,7 +226,7 @@ impl<T: Real> PressParams<T> {
     fn safe_stop(&self, state: &mut PressState<T>, m: &Measurement<T>) -> Output<T> {
         let cfg = self.config();
         let dt = if self.period_ok(m.dt) { m.dt } else { cfg.dt };
-        let v = (state.v - cfg.a_m * dt).max(T::zero());
+        let v = (state.v - cfg.a_m * dt).at_least(T::zero());
         let a = (v - state.v) / dt;
         let mut x_ref = state.x_hold + v * dt;
         if cfg.tracking_guard && state.x_ref.is_finite() {
@@ -235,7 +235,7 @@ impl<T: Real> PressParams<T> {
             x_ref = self.within_one_tick(x_ref, state.x_ref, dt);
         }
         if cfg.overshoot_guard {
-            x_ref = x_ref.min(cfg.x_d);
+            x_ref = x_ref.at_most(cfg.x_d);
         }
         state.x_hold = x_ref;
         state.v = v;
@@ -263,7 +263,7 @@ impl<T: Real> PressParams<T> {
     fn within_one_tick(&self, x_ref: T, from: T, dt: T) -> T {
         let cfg = self.config();
         let step = cfg.v_max * dt + T::lit(0.5) * cfg.a_m * dt * dt;
-        x_ref.max(from - step).min(from + step)
+        x_ref.at_least(from - step).at_most(from + step)
     }
 
     /// The velocity band one tick may command: [max(v − A_m δt, 0), min(v + A_m δt, v_max)].
@@ -271,8 +271,8 @@ impl<T: Real> PressParams<T> {
     fn band(&self, state: &PressState<T>, dt: T) -> (T, T) {
         let cfg = self.config();
         (
-            (state.v - cfg.a_m * dt).max(T::zero()),
-            (state.v + cfg.a_m * dt).min(cfg.v_max),
+            (state.v - cfg.a_m * dt).at_least(T::zero()),
+            (state.v + cfg.a_m * dt).at_most(cfg.v_max),
         )
     }
 
@@ -290,7 +290,10 @@ impl<T: Real> PressParams<T> {
         let dt = m.dt;
         let (lo, hi) = self.band(state, dt);
         let wished = if wish.v.is_finite() { wish.v } else { lo };
-        let mut v = wished.max(lo).min(hi).max(wish.v_floor.min(hi));
+        let mut v = wished
+            .at_least(lo)
+            .at_most(hi)
+            .at_least(wish.v_floor.at_most(hi));
         let delta_x = cfg.x_d - m.x;
         let mut stage = wish.stage;
         let x_ref;
@@ -335,9 +338,9 @@ impl<T: Real> PressParams<T> {
     ) -> Output<T> {
         let cfg = self.config();
         let (lo, hi) = self.band(state, m.dt);
-        let v = sample.v_ref.max(lo).min(hi);
+        let v = sample.v_ref.at_least(lo).at_most(hi);
         let x_ref = if cfg.overshoot_guard {
-            sample.x_ref.min(cfg.x_d)
+            sample.x_ref.at_most(cfg.x_d)
         } else {
             sample.x_ref
         };
@@ -377,7 +380,7 @@ impl<T: Real> PressParams<T> {
             let from = if state.x_ref.is_finite() {
                 state.x_ref
             } else if cfg.overshoot_guard {
-                m.x.min(cfg.x_d)
+                m.x.at_most(cfg.x_d)
             } else {
                 m.x
             };

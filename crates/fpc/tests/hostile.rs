@@ -58,7 +58,7 @@ fn check<T: Real>(
         c.v_ref
     );
     // f32 rounds (v − v_prev)/δt at a few ulps; f64 holds to 1e-9.
-    let slack = T::one() + T::lit(1e-9).max(T::epsilon() * T::lit(64.0));
+    let slack = T::one() + T::lit(1e-9).at_least(T::epsilon() * T::lit(64.0));
     prop_assert!(
         c.a_ref.abs() <= cfg.a_m * slack,
         "a_ref {:?} beyond A_m for {m:?}",

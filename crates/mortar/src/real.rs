@@ -22,6 +22,29 @@ pub trait Real: Float + Debug + Display + Default + Send + Sync + 'static {
     fn square_root(self) -> Self {
         Float::sqrt(self)
     }
+    /// max(self, `floor`) as IEEE 754 maxNum and `Float::max` give it (a NaN yields the other
+    /// operand), by compares and a select: on the Cortex-M4F `fmaxf` is a 25-instruction call.
+    #[inline(always)]
+    fn at_least(self, floor: Self) -> Self {
+        // `floor != floor` is its NaN test, which passes `self` through as maxNum does.
+        #[allow(clippy::eq_op)]
+        if self > floor || floor != floor {
+            self
+        } else {
+            floor
+        }
+    }
+    /// min(self, `ceiling`) as IEEE 754 minNum and `Float::min` give it (a NaN yields the other
+    /// operand), by compares and a select: on the Cortex-M4F `fminf` is a library call too.
+    #[inline(always)]
+    fn at_most(self, ceiling: Self) -> Self {
+        #[allow(clippy::eq_op)]
+        if self < ceiling || ceiling != ceiling {
+            self
+        } else {
+            ceiling
+        }
+    }
 }
 
 /// √x by the FPU's VSQRT.F32 (FPv4-SP and every VFP have it; an `eabihf` target has an FPU).
@@ -139,5 +162,51 @@ mod tests {
         );
         assert_eq!(tan_first_quadrant_f32(0.0), 0.0);
         assert_eq!(0.3f64.tan_first_quadrant(), 0.3f64.tan());
+    }
+
+    #[test]
+    fn at_least_and_at_most_are_max_and_min_to_the_bit() {
+        // Against core's max and min (IEEE maxNum and minNum) on every pair of the special
+        // values and a spread of ordinary ones, in both types. Two zeros of opposite sign are
+        // left out: maxNum may return either.
+        fn check<T: Real>(values: &[T]) {
+            for &x in values {
+                for &y in values {
+                    if x == T::zero() && y == T::zero() {
+                        continue;
+                    }
+                    let (hi, lo) = (Float::max(x, y), Float::min(x, y));
+                    let (got_hi, got_lo) = (x.at_least(y), x.at_most(y));
+                    assert!(
+                        got_hi == hi || (got_hi.is_nan() && hi.is_nan()),
+                        "at_least({x}, {y}) = {got_hi}, max {hi}"
+                    );
+                    assert!(
+                        got_lo == lo || (got_lo.is_nan() && lo.is_nan()),
+                        "at_most({x}, {y}) = {got_lo}, min {lo}"
+                    );
+                }
+            }
+        }
+        let values = [
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::MAX,
+            f64::MIN,
+            f64::MIN_POSITIVE,
+            -f64::MIN_POSITIVE,
+            5e-324,
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            1e-6,
+            2.5e-3,
+            8.0,
+            -8.0,
+        ];
+        check(&values);
+        check(&values.map(|v| v as f32));
     }
 }

@@ -24,7 +24,7 @@ pub struct Feedforward<T> {
 /// Relative tolerance on F_hat − F_d: 1e-11 in f64, 32 ulps where the float is coarser.
 #[inline]
 fn tolerance<T: Real>() -> T {
-    T::lit(1e-11).max(T::epsilon() * T::lit(32.0))
+    T::lit(1e-11).at_least(T::epsilon() * T::lit(32.0))
 }
 
 /// Solves Eq. (12) for v_s: the multi-stage trapezoid over `travel` whose peak-force estimate is
@@ -39,7 +39,7 @@ pub fn feedforward<T: Real, M: MortarModel<T>>(
 ) -> Result<Feedforward<T>, ProfileError> {
     let f_d = check_finite("f_d", f_d)?;
     let reach = reachability(model, limits, travel)?;
-    let tol = tolerance::<T>() * f_d.abs().max(T::one());
+    let tol = tolerance::<T>() * f_d.abs().at_least(T::one());
     if !(f_d >= reach.low - tol && f_d <= reach.high + tol) {
         return Err(ProfileError::Unreachable {
             desired: f_d.to_f64_lossless(),

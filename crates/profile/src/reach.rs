@@ -110,8 +110,8 @@ pub fn reachability_by<T: Real, F: Fn(&TrapezoidProfile<T>) -> T>(
 ) -> Result<Reach<T>, ProfileError> {
     let v_s_high = limits
         .v_max
-        .min(v_fit(limits.v0, limits.a_m, travel.distance));
-    let v_s_low = limits.v_min.min(v_s_high);
+        .at_most(v_fit(limits.v0, limits.a_m, travel.distance));
+    let v_s_low = limits.v_min.at_most(v_s_high);
     let at = |v_s: T| -> Result<T, ProfileError> {
         let profile =
             TrapezoidProfile::build(limits.v0, v_s, limits.a_m, travel.p_start, travel.distance)?;

@@ -62,7 +62,7 @@ impl<T: Real> TrapezoidProfile<T> {
             (v_s, (distance - d1 - d3) / v_s, Shape::Trapezoid)
         } else {
             // Only reachable when v_s > v0: the peak where the up- and down-ramps meet.
-            let v_peak = ((a_m * distance + v0 * v0 * T::lit(0.5)).square_root()).max(v0);
+            let v_peak = ((a_m * distance + v0 * v0 * T::lit(0.5)).square_root()).at_least(v0);
             (v_peak, T::zero(), Shape::Triangle)
         };
         let acc1 = if v_top >= v0 { a_m } else { -a_m };
