@@ -31,7 +31,8 @@
 //!
 //! Safeguards: the covariance never grows past the prior's, a sample updates only when the
 //! brick has moved since the last update (excitation) and when its residual is within the gate
-//! (outliers), and a, b_e, b_m and q stay within bounds around the prior.
+//! (outliers), and a, b_e, b_m and q stay within bounds around the prior (a bound that holds
+//! one moves the others to their fit with it fixed there).
 
 use crate::filter::Butterworth2;
 use crate::packed::{self, Packed, DIAGONAL};
@@ -413,14 +414,18 @@ impl<T: Real> MortarEstimator<T> {
     /// no copy of the last estimate is kept on the stack.
     fn accept(&mut self, s: &EstimatorSettings<T>) -> bool {
         let (theta, p) = (&mut self.theta, &mut self.p);
-        theta[1] = clamp(theta[1], s.prior[0] * s.inv_bound, s.prior[0] * s.bound);
+        // Held by projection, not a plain clamp: the update moves the parameters together
+        // (lowering b_e raises b_m where their regressors overlap), and keeping the others'
+        // share of a move the bound undid lets the estimate run away, as it did on a brick
+        // that relaxes faster than the batch (F_hat from 8 N to 15 N while the force fell).
+        project(theta, p, 1, s.prior[0] * s.inv_bound, s.prior[0] * s.bound);
         // Each share of b may grow to the whole prior b times the bound, so a brick that keeps
         // more or relaxes more of its stiffness than the hold test's calibration brick is
         // learned; the relaxing share may fall to 0, the equilibrium one to its prior / bound.
         let b_max = (s.prior[1] + s.prior[2]) * s.bound;
-        theta[2] = clamp(theta[2], s.prior[1] * s.inv_bound, b_max);
-        theta[3] = clamp(theta[3], T::zero(), b_max);
-        theta[4] = clamp(theta[4], T::zero(), s.q_max);
+        project(theta, p, 2, s.prior[1] * s.inv_bound, b_max);
+        project(theta, p, 3, T::zero(), b_max);
+        project(theta, p, 4, T::zero(), s.q_max);
         // P is in units of the noise variance: its prior diagonal is p0 / σ². Compared as
         // σ² P_ii > p0, so the common update divides nothing.
         let mut scale = [T::one(); N];
@@ -460,6 +465,26 @@ fn one<T: Real>() -> T {
     T::one()
 }
 
+/// θ_c held to [`low`, `high`], and the other parameters moved by their regression on θ_c in
+/// the covariance, P_ic / P_cc times the move: the fit of the others with θ_c fixed at the
+/// bound (the estimate projection of a constrained Kalman filter). Nothing moves within bounds.
+#[inline]
+fn project<T: Real>(theta: &mut [T; N], p: &Packed<T>, c: usize, low: T, high: T) {
+    let held = clamp(theta[c], low, high);
+    if held != theta[c] {
+        let pcc = p[DIAGONAL[c]];
+        if pcc > T::zero() {
+            let d = (held - theta[c]) / pcc;
+            for i in 0..N {
+                if i != c {
+                    theta[i] = theta[i] + p[packed::index(i, c)] * d;
+                }
+            }
+        }
+        theta[c] = held;
+    }
+}
+
 /// `x` held to [`low`, `high`] by compares and selects: on the Cortex-M4F `fmaxf` and `fminf` are
 /// library calls of about 25 instructions each, and the update clamps five parameters. A NaN
 /// passes through, and [`MortarEstimator::accept`]'s finiteness test then restarts the estimate.
@@ -471,5 +496,105 @@ fn clamp<T: Real>(x: T, low: T, high: T) -> T {
         high
     } else {
         x
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The solution of A x = b by Gauss-Jordan elimination with partial pivoting.
+    fn solve<const K: usize>(mut a: [[f64; K]; K], mut b: [f64; K]) -> [f64; K] {
+        for col in 0..K {
+            let pivot = (col..K)
+                .max_by(|&i, &j| a[i][col].abs().total_cmp(&a[j][col].abs()))
+                .unwrap();
+            a.swap(col, pivot);
+            b.swap(col, pivot);
+            for row in 0..K {
+                if row != col {
+                    let f = a[row][col] / a[col][col];
+                    for k in 0..K {
+                        a[row][k] -= f * a[col][k];
+                    }
+                    b[row] -= f * b[col];
+                }
+            }
+        }
+        core::array::from_fn(|i| b[i] / a[i][i])
+    }
+
+    #[test]
+    fn a_held_parameter_moves_the_others_to_the_least_squares_fit_with_it_fixed() {
+        // Data for θ = [c₀, a, b_e, b_m, q] with regressors that overlap, as Ψ₂ and Δp do. The
+        // ordinary fit θ̂ and P = (ΦᵀΦ)⁻¹ are what RLS holds without forgetting. Holding b_e at
+        // a bound above θ̂ must give the least-squares fit of the other four with b_e fixed
+        // there, solved here from their own normal equations: a plain clamp would keep θ̂'s
+        // other four, which were fitted with b_e free.
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut uniform = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let rows: std::vec::Vec<([f64; N], f64)> = (0..40)
+            .map(|k| {
+                let dp = 1e-3 * k as f64 / 40.0;
+                let psi2 = 0.8 * dp + 2e-5 * uniform();
+                let phi = [1.0, 1e-3 * uniform(), dp, psi2, dp * dp];
+                let y = 0.5 + 1e3 * phi[1] + 900.0 * dp + 1.7e3 * psi2 + 2e5 * phi[4];
+                (phi, y + 0.01 * (uniform() - 0.5))
+            })
+            .collect();
+        let mut a = [[0.0; N]; N];
+        let mut rhs = [0.0; N];
+        for (phi, y) in &rows {
+            for i in 0..N {
+                rhs[i] += phi[i] * y;
+                for j in 0..N {
+                    a[i][j] += phi[i] * phi[j];
+                }
+            }
+        }
+        let theta_hat = solve(a, rhs);
+        let mut p = [0.0; packed::LEN];
+        for j in 0..N {
+            let column = solve(a, core::array::from_fn(|i| (i == j) as u8 as f64));
+            for i in j..N {
+                p[packed::index(i, j)] = column[i];
+            }
+        }
+        let c = 2;
+        let held = theta_hat[c] + 50.0;
+        let mut theta = theta_hat;
+        project(&mut theta, &p, c, held, f64::INFINITY);
+
+        let keep = [0usize, 1, 3, 4];
+        let mut reduced = [[0.0; 4]; 4];
+        let mut reduced_rhs = [0.0; 4];
+        for (phi, y) in &rows {
+            for (i, &ki) in keep.iter().enumerate() {
+                reduced_rhs[i] += phi[ki] * (y - phi[c] * held);
+                for (j, &kj) in keep.iter().enumerate() {
+                    reduced[i][j] += phi[ki] * phi[kj];
+                }
+            }
+        }
+        let fixed = solve(reduced, reduced_rhs);
+        assert_eq!(theta[c], held);
+        for (i, &ki) in keep.iter().enumerate() {
+            let scale = fixed[i].abs().max(1.0);
+            assert!(
+                (theta[ki] - fixed[i]).abs() <= 1e-6 * scale,
+                "θ[{ki}] {} against the fixed-b_e fit {}",
+                theta[ki],
+                fixed[i]
+            );
+        }
+        // Within its bounds nothing moves.
+        let mut inside = theta_hat;
+        project(&mut inside, &p, c, f64::NEG_INFINITY, f64::INFINITY);
+        assert_eq!(inside, theta_hat);
     }
 }
