@@ -158,6 +158,37 @@ fn adaptive_meets_the_bounds_with_relaxation_drawn_per_brick() {
 }
 
 #[test]
+fn a_brick_that_relaxes_faster_than_the_batch_does_not_run_away() {
+    // Seed 73, brick 3, 8 N: τ 1.3 s and ρ 0.45 where the hold test's calibration brick
+    // relaxed more slowly. The fit drove b_e to its lower bound, and a clamp that kept the rest
+    // of the update (b_m and a raised with the b_e it undid) sent F_hat from 8 N to 15.6 N
+    // while the force fell: the press crept at v_min and ended at 6.0 N. With the bounds held
+    // by projection it must land within the 1 % of F_d, on a brick whose reach (the
+    // oracle's) holds 8 N and that the controller reports reachable.
+    let mut s = twin_axis(73);
+    s.mortar.plant = trowel_sim::scenario::PlantMortarKind::Relaxing;
+    s.mortar.relaxation_time_s = 2.0;
+    s.mortar.relaxation_time_spread = 0.5;
+    s.mortar.relaxation_equilibrium = 0.65;
+    s.mortar.relaxation_equilibrium_spread = 0.385;
+    let result = oracle_campaign(&s, &[Method::Adaptive], &[8.0], 4);
+    let press = result
+        .presses
+        .iter()
+        .find(|p| p.brick == 3)
+        .expect("brick 3 was pressed");
+    assert!(press.oracle_reach.is_some_and(|r| r.contains(8.0)));
+    assert_eq!(press.summary.unreachable, None);
+    let off = (press.summary.f_max_n - 8.0).abs() / 8.0;
+    assert!(
+        off <= 0.01,
+        "F_max {} N, {:.2} % off",
+        press.summary.f_max_n,
+        100.0 * off
+    );
+}
+
+#[test]
 fn adaptive_meets_the_bounds_on_a_hunt_crossley_plant_of_exponent_1() {
     // F = (k + c v) p, the instantaneous form of the identified law, which the estimator's rate
     // form (F = c₀ + a ∫ v dp + b Δp) does not contain: the twin's thick bricks put 6-7 N out
