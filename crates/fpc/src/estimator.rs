@@ -414,18 +414,16 @@ impl<T: Real> MortarEstimator<T> {
     /// no copy of the last estimate is kept on the stack.
     fn accept(&mut self, s: &EstimatorSettings<T>) -> bool {
         let (theta, p) = (&mut self.theta, &mut self.p);
-        // Held by projection, not a plain clamp: the update moves the parameters together
-        // (lowering b_e raises b_m where their regressors overlap), and keeping the others'
-        // share of a move the bound undid lets the estimate run away, as it did on a brick
-        // that relaxes faster than the batch (F_hat from 8 N to 15 N while the force fell).
-        project(theta, p, 1, s.prior[0] * s.inv_bound, s.prior[0] * s.bound);
         // Each share of b may grow to the whole prior b times the bound, so a brick that keeps
         // more or relaxes more of its stiffness than the hold test's calibration brick is
         // learned; the relaxing share may fall to 0, the equilibrium one to its prior / bound.
-        let b_max = (s.prior[1] + s.prior[2]) * s.bound;
-        project(theta, p, 2, s.prior[1] * s.inv_bound, b_max);
-        project(theta, p, 3, T::zero(), b_max);
-        project(theta, p, 4, T::zero(), s.q_max);
+        // Held by projection, not a plain clamp: the update moves the parameters together
+        // (lowering b_e raises b_m where their regressors overlap), and keeping the others'
+        // share of a move the bound undid lets the estimate run away, as it did on a brick that
+        // relaxes faster than the batch (F_hat from 8 N to 15.6 N while the force fell).
+        if project_all(theta, p, &bounds(s)) {
+            clamp_to_bounds(theta, s);
+        }
         // P is in units of the noise variance: its prior diagonal is p0 / σ². Compared as
         // σ² P_ii > p0, so the common update divides nothing.
         let mut scale = [T::one(); N];
@@ -465,11 +463,56 @@ fn one<T: Real>() -> T {
     T::one()
 }
 
+/// The bounds of a, b_e, b_m and q (θ₁..θ₄). Each share of b may grow to the whole prior b
+/// times the bound, so a brick that keeps more or relaxes more of its stiffness than the hold
+/// test's calibration brick is learned; the relaxing share may fall to 0, the equilibrium one
+/// to its prior / bound.
+#[inline(always)]
+fn bounds<T: Real>(s: &EstimatorSettings<T>) -> [(T, T); N - 1] {
+    let b_max = (s.prior[1] + s.prior[2]) * s.bound;
+    [
+        (s.prior[0] * s.inv_bound, s.prior[0] * s.bound),
+        (s.prior[1] * s.inv_bound, b_max),
+        (T::zero(), b_max),
+        (T::zero(), s.q_max),
+    ]
+}
+
+/// [`project`] for θ₁..θ₄ in turn, written out so that each indexes P by constants; `true` when
+/// any was held.
+#[inline(always)]
+fn project_all<T: Real>(theta: &mut [T; N], p: &Packed<T>, limits: &[(T, T); N - 1]) -> bool {
+    let [l1, l2, l3, l4] = *limits;
+    project(theta, p, 1, l1.0, l1.1)
+        | project(theta, p, 2, l2.0, l2.1)
+        | project(theta, p, 3, l3.0, l3.1)
+        | project(theta, p, 4, l4.0, l4.1)
+}
+
+/// θ₁..θ₄ put back within their bounds after a projection: a later projection moves the
+/// parameters an earlier one checked or held (P is not conditioned between them). Out of line
+/// and from the settings again: most updates hold nothing, and the tick that does costs the
+/// Cortex-M4F about 25 instructions less than with the bounds kept live across the projections.
+#[cold]
+#[inline(never)]
+fn clamp_to_bounds<T: Real>(theta: &mut [T; N], s: &EstimatorSettings<T>) {
+    clamp_within(theta, &bounds(s));
+}
+
+/// θ₁..θ₄ clamped to `limits`.
+#[inline(always)]
+fn clamp_within<T: Real>(theta: &mut [T; N], limits: &[(T, T); N - 1]) {
+    for (k, &(low, high)) in limits.iter().enumerate() {
+        theta[k + 1] = clamp(theta[k + 1], low, high);
+    }
+}
+
 /// θ_c held to [`low`, `high`], and the other parameters moved by their regression on θ_c in
 /// the covariance, P_ic / P_cc times the move: the fit of the others with θ_c fixed at the
-/// bound (the estimate projection of a constrained Kalman filter). Nothing moves within bounds.
-#[inline]
-fn project<T: Real>(theta: &mut [T; N], p: &Packed<T>, c: usize, low: T, high: T) {
+/// bound (the estimate projection of a constrained Kalman filter). Nothing moves within bounds;
+/// `true` when θ_c was held.
+#[inline(always)]
+fn project<T: Real>(theta: &mut [T; N], p: &Packed<T>, c: usize, low: T, high: T) -> bool {
     let held = clamp(theta[c], low, high);
     if held != theta[c] {
         let pcc = p[DIAGONAL[c]];
@@ -482,6 +525,9 @@ fn project<T: Real>(theta: &mut [T; N], p: &Packed<T>, c: usize, low: T, high: T
             }
         }
         theta[c] = held;
+        true
+    } else {
+        false
     }
 }
 
@@ -524,13 +570,10 @@ mod tests {
         core::array::from_fn(|i| b[i] / a[i][i])
     }
 
-    #[test]
-    fn a_held_parameter_moves_the_others_to_the_least_squares_fit_with_it_fixed() {
-        // Data for θ = [c₀, a, b_e, b_m, q] with regressors that overlap, as Ψ₂ and Δp do. The
-        // ordinary fit θ̂ and P = (ΦᵀΦ)⁻¹ are what RLS holds without forgetting. Holding b_e at
-        // a bound above θ̂ must give the least-squares fit of the other four with b_e fixed
-        // there, solved here from their own normal equations: a plain clamp would keep θ̂'s
-        // other four, which were fitted with b_e free.
+    /// Data for θ = [c₀, a, b_e, b_m, q] with regressors that overlap, as Ψ₂ and Δp do: the rows,
+    /// the ordinary fit θ̂ and P = (ΦᵀΦ)⁻¹, which is what RLS holds without forgetting.
+    #[allow(clippy::type_complexity)]
+    fn overlapping_fit() -> (std::vec::Vec<([f64; N], f64)>, [f64; N], [f64; packed::LEN]) {
         let mut seed = 0x2545_f491_4f6c_dd1du64;
         let mut uniform = || {
             seed ^= seed << 13;
@@ -565,6 +608,15 @@ mod tests {
                 p[packed::index(i, j)] = column[i];
             }
         }
+        (rows, theta_hat, p)
+    }
+
+    #[test]
+    fn a_held_parameter_moves_the_others_to_the_least_squares_fit_with_it_fixed() {
+        // Holding b_e at a bound above θ̂ must give the least-squares fit of the other four
+        // with b_e fixed there, solved here from their own normal equations: a plain clamp
+        // would keep θ̂'s other four, which were fitted with b_e free.
+        let (rows, theta_hat, p) = overlapping_fit();
         let c = 2;
         let held = theta_hat[c] + 50.0;
         let mut theta = theta_hat;
@@ -596,5 +648,45 @@ mod tests {
         let mut inside = theta_hat;
         project(&mut inside, &p, c, f64::NEG_INFINITY, f64::INFINITY);
         assert_eq!(inside, theta_hat);
+    }
+
+    #[test]
+    fn bounds_held_one_after_another_all_hold() {
+        // Holding b_e up moves b_m down, here below a floor set between where b_e's projection
+        // puts it and θ̂'s value; holding b_m there moves b_e back down past its own floor (the
+        // two overlap). Every parameter must end within its bounds.
+        let (_, theta_hat, p) = overlapping_fit();
+        let be_floor = theta_hat[2] + 50.0;
+        let mut after_b_e = theta_hat;
+        project(&mut after_b_e, &p, 2, be_floor, f64::INFINITY);
+        assert!(
+            after_b_e[3] < theta_hat[3],
+            "b_m moves down with b_e held up"
+        );
+        let bm_floor = 0.5 * (after_b_e[3] + theta_hat[3]);
+        let wide = (f64::NEG_INFINITY, f64::INFINITY);
+        let limits = [
+            wide,
+            (be_floor, f64::INFINITY),
+            (bm_floor, f64::INFINITY),
+            wide,
+        ];
+        // What `accept` does: every projection, then the clamp.
+        let mut theta = theta_hat;
+        if project_all(&mut theta, &p, &limits) {
+            clamp_within(&mut theta, &limits);
+        }
+        for (k, &(low, high)) in limits.iter().enumerate() {
+            assert!(
+                theta[k + 1] >= low && theta[k + 1] <= high,
+                "θ[{}] = {} outside [{low}, {high}]",
+                k + 1,
+                theta[k + 1]
+            );
+        }
+        // Projections alone leave b_e below its floor: the clamp after them is what holds it.
+        let mut projected = theta_hat;
+        assert!(project_all(&mut projected, &p, &limits));
+        assert!(projected[2] < be_floor);
     }
 }

@@ -155,7 +155,7 @@ impl<T: Real, const N: usize> StreamingLeastSquares<T, N> {
         let n = T::lit(self.n as f64);
         let sst = self.yy - self.y_sum * self.y_sum / n;
         let r2 = if sst > T::zero() {
-            T::one() - sse.max(T::zero()) / sst
+            T::one() - sse.at_least(T::zero()) / sst
         } else {
             T::one()
         };

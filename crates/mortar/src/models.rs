@@ -231,7 +231,7 @@ impl<T: Real> MortarModel<T> for Identified<T> {
     }
     #[inline]
     fn dfdv(&self, p: T, _v: T) -> T {
-        self.a * p.max(T::zero())
+        self.a * p.at_least(T::zero())
     }
     /// Eq. (31) per phase: b Δp + a ∫ v² dt, exact for a linear velocity ramp.
     #[inline]
@@ -244,7 +244,7 @@ impl<T: Real> MortarModel<T> for Identified<T> {
     fn penetration(&self, f: T, v: T) -> Option<T> {
         let k = self.a * v + self.b;
         if f.is_finite() && k > T::zero() {
-            Some((f / k).max(T::zero()))
+            Some((f / k).at_least(T::zero()))
         } else {
             None
         }
@@ -345,7 +345,7 @@ impl<T: Real> MortarModel<T> for HuntCrossley<T> {
     fn penetration(&self, f: T, v: T) -> Option<T> {
         let k = self.k + self.c * v;
         if f.is_finite() && k > T::zero() {
-            Some((f.max(T::zero()) / k).powf(T::one() / self.n))
+            Some((f.at_least(T::zero()) / k).powf(T::one() / self.n))
         } else {
             None
         }
@@ -400,7 +400,7 @@ impl<T: Real> MortarModel<T> for KelvinVoigt<T> {
     #[inline]
     fn force(&self, p: T, v: T) -> T {
         if p > T::zero() {
-            (self.k * p + self.c * v).max(T::zero())
+            (self.k * p + self.c * v).at_least(T::zero())
         } else {
             T::zero()
         }
@@ -424,7 +424,7 @@ impl<T: Real> MortarModel<T> for KelvinVoigt<T> {
     #[inline]
     fn penetration(&self, f: T, v: T) -> Option<T> {
         if f.is_finite() && v.is_finite() {
-            Some(((f - self.c * v) / self.k).max(T::zero()))
+            Some(((f - self.c * v) / self.k).at_least(T::zero()))
         } else {
             None
         }

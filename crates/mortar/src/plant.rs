@@ -74,14 +74,14 @@ impl<T: Real, M: MortarModel<T>> Rate<M, T> {
     /// The increment from `p_prev` to `p`, with ∂g/∂p taken at the midpoint (second order).
     #[inline]
     fn advance(&mut self, p: T, v: T) {
-        let p_new = p.max(T::zero());
+        let p_new = p.at_least(T::zero());
         let p_old = self.p_prev;
         if p_new <= T::zero() {
             self.force = T::zero();
         } else {
             let mid = (p_old + p_new) / T::lit(2.0);
             let df = self.model.dfdp(mid, v) * (p_new - p_old);
-            self.force = (self.force + df).max(T::zero());
+            self.force = (self.force + df).at_least(T::zero());
         }
         self.p_prev = p_new;
     }
@@ -170,7 +170,7 @@ impl<T: Real, M: MortarModel<T>> Relaxing<M, T> {
 
 impl<T: Real, M: MortarModel<T>> MortarPlant<T> for Relaxing<M, T> {
     fn step(&mut self, p: T, v: T, dt: T) -> T {
-        let p_new = p.max(T::zero());
+        let p_new = p.at_least(T::zero());
         if p_new <= T::zero() {
             self.f_eq = T::zero();
             self.f_m = T::zero();
@@ -182,7 +182,7 @@ impl<T: Real, M: MortarModel<T>> MortarPlant<T> for Relaxing<M, T> {
         let k_e = self.model.dfdp(mid, T::zero());
         let k_v = self.model.dfdp(mid, v) - k_e;
         let k_m = (T::one() - self.ratio) * k_e + k_v;
-        self.f_eq = (self.f_eq + self.ratio * k_e * dp).max(T::zero());
+        self.f_eq = (self.f_eq + self.ratio * k_e * dp).at_least(T::zero());
         // dF_m/dt = k_m ṗ − F_m/τ with ṗ = dp/dt constant over the substep, solved exactly:
         // F_m(dt) = F_m e^{−dt/τ} + k_m ṗ τ (1 − e^{−dt/τ}).
         if dt > T::zero() {
@@ -199,7 +199,7 @@ impl<T: Real, M: MortarModel<T>> MortarPlant<T> for Relaxing<M, T> {
         self.force()
     }
     fn force(&self) -> T {
-        (self.f_eq + self.f_m).max(T::zero())
+        (self.f_eq + self.f_m).at_least(T::zero())
     }
     fn reset(&mut self) {
         self.f_eq = T::zero();

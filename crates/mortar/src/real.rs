@@ -165,6 +165,7 @@ mod tests {
     }
 
     #[test]
+    #[allow(clippy::disallowed_methods)]
     fn at_least_and_at_most_are_max_and_min_to_the_bit() {
         // Against core's max and min (IEEE maxNum and minNum) on every pair of the special
         // values and a spread of ordinary ones, in both types. Two zeros of opposite sign are
