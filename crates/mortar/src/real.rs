@@ -23,23 +23,22 @@ pub trait Real: Float + Debug + Display + Default + Send + Sync + 'static {
         Float::sqrt(self)
     }
     /// max(self, `floor`) as IEEE 754 maxNum and `Float::max` give it (a NaN yields the other
-    /// operand), by compares and a select: on the Cortex-M4F `fmaxf` is a 25-instruction call.
+    /// operand; of +0 and −0 it returns `floor`), by compares and a select: on the Cortex-M4F
+    /// `fmaxf` is a 25-instruction call.
     #[inline(always)]
     fn at_least(self, floor: Self) -> Self {
-        // `floor != floor` is its NaN test, which passes `self` through as maxNum does.
-        #[allow(clippy::eq_op)]
-        if self > floor || floor != floor {
+        if self > floor || floor.is_nan() {
             self
         } else {
             floor
         }
     }
     /// min(self, `ceiling`) as IEEE 754 minNum and `Float::min` give it (a NaN yields the other
-    /// operand), by compares and a select: on the Cortex-M4F `fminf` is a library call too.
+    /// operand; of +0 and −0 it returns `ceiling`), by compares and a select: on the Cortex-M4F
+    /// `fminf` is a library call too.
     #[inline(always)]
     fn at_most(self, ceiling: Self) -> Self {
-        #[allow(clippy::eq_op)]
-        if self < ceiling || ceiling != ceiling {
+        if self < ceiling || ceiling.is_nan() {
             self
         } else {
             ceiling

@@ -140,6 +140,18 @@ fn adaptive_meets_the_bounds_with_30_percent_mismatch_on_the_bricks_in_reach() {
     holds_on(&s, "mismatch 30 %", 36);
 }
 
+/// The twin on the axis plant on `seed` with relaxing mortar whose τ (2 s ± 50 %) and share ρ
+/// that never relaxes (0.65 ± 38.5 %, so 0.4-0.9) are drawn per brick.
+fn relaxing_per_brick(seed: u64) -> Scenario {
+    let mut s = twin_axis(seed);
+    s.mortar.plant = trowel_sim::scenario::PlantMortarKind::Relaxing;
+    s.mortar.relaxation_time_s = 2.0;
+    s.mortar.relaxation_time_spread = 0.5;
+    s.mortar.relaxation_equilibrium = 0.65;
+    s.mortar.relaxation_equilibrium_spread = 0.385;
+    s
+}
+
 #[test]
 fn adaptive_meets_the_bounds_with_relaxation_drawn_per_brick() {
     // Relaxing mortar whose share ρ that never relaxes is drawn per brick, 0.4-0.9 (0.65 ±
@@ -148,12 +160,7 @@ fn adaptive_meets_the_bounds_with_relaxation_drawn_per_brick() {
     // brick's own ρ is learned. 72 bricks, so that at least 20 are in reach at 6 N (37 are). With one τ and ρ
     // for the batch, as before, the same bricks landed 1.6 % / 0.15 N off at 6 N and
     // 2.4 % / 0.16 N at 7 N.
-    let mut s = twin_axis(7);
-    s.mortar.plant = trowel_sim::scenario::PlantMortarKind::Relaxing;
-    s.mortar.relaxation_time_s = 2.0;
-    s.mortar.relaxation_time_spread = 0.5;
-    s.mortar.relaxation_equilibrium = 0.65;
-    s.mortar.relaxation_equilibrium_spread = 0.385;
+    let s = relaxing_per_brick(7);
     holds_on(&s, "τ and ρ per brick", 72);
 }
 
@@ -165,12 +172,7 @@ fn a_brick_that_relaxes_faster_than_the_batch_does_not_run_away() {
     // while the force fell: the press crept at v_min and ended at 6.0 N. With the bounds held
     // by projection it must land within the 1 % of F_d, on a brick whose reach (the
     // oracle's) holds 8 N and that the controller reports reachable.
-    let mut s = twin_axis(73);
-    s.mortar.plant = trowel_sim::scenario::PlantMortarKind::Relaxing;
-    s.mortar.relaxation_time_s = 2.0;
-    s.mortar.relaxation_time_spread = 0.5;
-    s.mortar.relaxation_equilibrium = 0.65;
-    s.mortar.relaxation_equilibrium_spread = 0.385;
+    let s = relaxing_per_brick(73);
     let result = oracle_campaign(&s, &[Method::Adaptive], &[8.0], 4);
     let press = result
         .presses

@@ -31,6 +31,21 @@ fn base() -> Scenario {
     s
 }
 
+/// The envelope's campaign run alone on `s`, to compare a point's cells with.
+fn campaign_of(
+    s: &Scenario,
+    env: &Envelope,
+    options: &trowel_sim::RunOptions,
+) -> trowel_sim::CampaignResult {
+    run_campaign(
+        &s.to_si().unwrap(),
+        &env.campaign,
+        options,
+        &trowel_sim::silent,
+    )
+    .unwrap()
+}
+
 #[test]
 fn each_point_is_the_campaign_with_its_keys_set() {
     let env = envelope(vec![
@@ -53,13 +68,7 @@ fn each_point_is_the_campaign_with_its_keys_set() {
     let mut s = base();
     s.mortar.mismatch = 0.2;
     s.controller.sensor_delay_ms = Some(4.0);
-    let alone = run_campaign(
-        &s.to_si().unwrap(),
-        &env.campaign,
-        &trowel_sim::RunOptions::SUMMARIES,
-        &trowel_sim::silent,
-    )
-    .unwrap();
+    let alone = campaign_of(&s, &env, &trowel_sim::RunOptions::SUMMARIES);
     assert_eq!(rows[5].point, vec![json!(0.2), json!(4.0)]);
     assert_eq!(rows[5].cells, alone.cells);
     assert!(rows
@@ -75,13 +84,7 @@ fn with_the_oracle_every_cell_carries_the_campaigns_bound_and_the_same_presses()
     let probed = run_envelope(&base(), &env, &trowel_sim::silent).unwrap();
     let mut s = base();
     s.mortar.mismatch = 0.3;
-    let alone = run_campaign(
-        &s.to_si().unwrap(),
-        &env.campaign,
-        &trowel_sim::RunOptions::ORACLE,
-        &trowel_sim::silent,
-    )
-    .unwrap();
+    let alone = campaign_of(&s, &env, &trowel_sim::RunOptions::ORACLE);
     assert_eq!(probed[0].cells, alone.cells);
     for (p, q) in plain[0].cells.iter().zip(&probed[0].cells) {
         assert!(p.oracle_bound.is_none() && q.oracle_bound.is_some());
