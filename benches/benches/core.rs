@@ -3,7 +3,7 @@
 //! the axis plant; each in f32 and f64 (the shaped adaptive step in f64).
 //! Run: `cargo bench -p trowel-benches --bench core`.
 
-use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use criterion::{criterion_group, criterion_main, BatchSize, BenchmarkId, Criterion, Throughput};
 use std::hint::black_box;
 use trowel_benches::{adaptive, adaptive_shaped, feedback, step_classes};
 use trowel_fpc::axis::{run_axis_press, AxisScenario};
@@ -14,15 +14,19 @@ use trowel_mortar::plant::Rate;
 use trowel_mortar::{HuntCrossley, Identified};
 use trowel_profile::{f_hat, feedforward, reachability, PressLimits, TrapezoidProfile, Travel};
 
+/// One step of each class on a fresh copy of its state, the copy made outside the timing (a
+/// controller steps its state in place); 32 copies per batch stay in the L1 cache, as a state
+/// stepped every millisecond would.
 fn controller_step<T: Real, S: PressStrategy<T>>(c: &mut Criterion, group: &str, controller: &S) {
     let classes = step_classes::<T, S>(controller);
     let mut g = c.benchmark_group(group);
     for (name, state, m) in classes {
         g.bench_function(name, |b| {
-            b.iter(|| {
-                let mut s = black_box(state);
-                black_box(controller.step(&mut s, black_box(&m)))
-            })
+            b.iter_batched_ref(
+                || black_box(state),
+                |s| black_box(controller.step(s, black_box(&m))),
+                BatchSize::NumIterations(32),
+            )
         });
     }
     g.finish();

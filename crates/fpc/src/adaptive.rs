@@ -432,6 +432,7 @@ impl<T: Real> Adaptive<T> {
             relaxing: T::zero(),
             dp: T::zero(),
             w: T::one(),
+            g: T::zero(),
         };
         let peak = |profile: &TrapezoidProfile<T>| {
             let mut f = start;

@@ -239,6 +239,7 @@ impl<T: Real> MortarEstimator<T> {
             relaxing: a * psi1 + b_m * psi2,
             dp,
             w: self.w,
+            g: self.g,
         }
     }
 
@@ -315,7 +316,14 @@ impl<T: Real> MortarEstimator<T> {
         // Masked: a state restored by serde may carry any head, and the step must not panic.
         let head = self.head as usize % RING;
         self.ring[head] = aligned;
-        let past = self.ring[(head + RING - s.delay_ticks) % RING];
+        // Without a delay the sample is the one just stored: taken from the registers, since
+        // reading it back from the ring stalls on the store (a wide load over narrow stores
+        // does not forward).
+        let past = if s.delay_ticks == 0 {
+            aligned
+        } else {
+            self.ring[(head + RING - s.delay_ticks) % RING]
+        };
         self.head = ((head + 1) % RING) as u8;
         // A new sample is a reading that changed by more than the compensation's tick-to-tick
         // jitter, or one sample period after the last: a sample that quantises to the value of
@@ -331,6 +339,8 @@ impl<T: Real> MortarEstimator<T> {
         let moved = (past[1] - self.last_update_dp).abs() >= s.min_excitation;
         if fresh && moved && self.age >= s.settle {
             let g = match &s.shape {
+                // A load cell without filter and delay aligns the Δp this tick shaped: its g.
+                Some(_) if past[1] == self.psi[2] => self.g,
                 Some(shape) => shaped_g(shape, past[1]),
                 None => past[1] * past[1],
             };
@@ -439,8 +449,24 @@ impl<T: Real> MortarEstimator<T> {
         if capped {
             packed::scale(p, &scale);
         }
-        theta.iter().all(|x| x.is_finite()) && p.iter().all(|x| x.is_finite())
+        all_finite(theta, p)
     }
+}
+
+/// Whether every entry of θ and P is finite. x · 0 is ±0 for a finite x and NaN for an infinite
+/// or NaN one, and a sum of ±0 is ±0, so the sum of the products is zero exactly when all are
+/// finite: one multiply-accumulate per entry, where a test of each entry is a compare and a
+/// branch (about 80 instructions for the 20 entries on the Cortex-M4F).
+#[inline(always)]
+fn all_finite<T: Real>(theta: &[T; N], p: &Packed<T>) -> bool {
+    let mut zeros = T::zero();
+    for &x in theta {
+        zeros = zeros + x * T::zero();
+    }
+    for &x in p {
+        zeros = zeros + x * T::zero();
+    }
+    zeros == T::zero()
 }
 
 /// The sample of the fitted law at the aligned regressors `r` = [Ψ₁, Δp, Ψ₂] and the
@@ -648,6 +674,31 @@ mod tests {
         let mut inside = theta_hat;
         project(&mut inside, &p, c, f64::NEG_INFINITY, f64::INFINITY);
         assert_eq!(inside, theta_hat);
+    }
+
+    #[test]
+    fn the_finiteness_test_is_a_test_of_every_entry() {
+        // Against `is_finite` entry by entry: each non-finite value in each of the 20 places
+        // is caught, and finite extremes (the largest, the smallest subnormal, −0) are not.
+        let bad = [f64::INFINITY, f64::NEG_INFINITY, f64::NAN];
+        let fine = [f64::MAX, -f64::MAX, 4.9e-324, -0.0, 1.0];
+        for place in 0..N + packed::LEN {
+            for &x in bad.iter().chain(&fine) {
+                let mut theta = [0.5_f64; N];
+                let mut p = [-2.0_f64; packed::LEN];
+                if place < N {
+                    theta[place] = x;
+                } else {
+                    p[place - N] = x;
+                }
+                let each = theta.iter().chain(&p).all(|v| v.is_finite());
+                assert_eq!(all_finite(&theta, &p), each, "{x} at {place}");
+                let theta32 = theta.map(|v| v as f32);
+                let p32 = p.map(|v| v as f32);
+                let each32 = theta32.iter().chain(&p32).all(|v| v.is_finite());
+                assert_eq!(all_finite(&theta32, &p32), each32, "f32 {x} at {place}");
+            }
+        }
     }
 
     #[test]

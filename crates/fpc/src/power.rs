@@ -14,9 +14,9 @@
 //! (1 + z)^m, m = n − 1, costs no `powf` in the tick: 1 + z = b_k (1 + y) with |y| ≤ 0.172 in
 //! half-octave k of [1, 256), b_k = 2^(k/2) (1 + √2) / 2, so (1 + z)^m = b_k^m (1 + y)^m, the
 //! first factor tabulated at construction and the second the binomial series to y⁵ (its
-//! remainder below 7.4·10⁻⁷ of the value for every n in (1, 3]): four compares, a table read and
-//! the polynomial by Estrin's scheme, whose dependency chain is two multiply-adds deep where
-//! Horner's is five. The regressor g then errs by less than 1.5·10⁻⁶ of the elastic force (g
+//! remainder below 7.4·10⁻⁷ of the value for every n in (1, 3]): the octave from the exponent
+//! bits, one compare for its half, a table read and the polynomial by Estrin's scheme, whose
+//! dependency chain is two multiply-adds deep where Horner's is five. The regressor g then errs by less than 1.5·10⁻⁶ of the elastic force (g
 //! subtracts nearly equal terms near activation, where that force is small).
 
 use crate::Real;
@@ -107,34 +107,12 @@ impl<T: Real> PowerShape<T> {
         if !(x < T::lit(TOP)) {
             return self.top.0 + self.top.1 * (x - T::lit(TOP));
         }
-        // The octave by a three-level tree of compares with constants, then its half: four
-        // compares in all for sixteen half-octaves. Floats, not shifts: no shift or index here
-        // has a panic path for the no-panic link of the firmware.
-        let (k, low) = if x < T::lit(16.0) {
-            if x < T::lit(4.0) {
-                if x < T::lit(2.0) {
-                    (0, T::one())
-                } else {
-                    (1, T::lit(2.0))
-                }
-            } else if x < T::lit(8.0) {
-                (2, T::lit(4.0))
-            } else {
-                (3, T::lit(8.0))
-            }
-        } else if x < T::lit(64.0) {
-            if x < T::lit(32.0) {
-                (4, T::lit(16.0))
-            } else {
-                (5, T::lit(32.0))
-            }
-        } else if x < T::lit(128.0) {
-            (6, T::lit(64.0))
-        } else {
-            (7, T::lit(128.0))
-        };
-        let half = usize::from(x >= low * T::lit(core::f64::consts::SQRT_2));
-        let (factor, inv_base) = self.octave[k & (OCTAVES - 1)][half & 1];
+        // The octave from the exponent bits, and its half by the significand: the same
+        // octave and half as compares of x with 2^k and 2^k √2, without the chain of compares.
+        // The index is masked, so it has no panic path for the no-panic link of the firmware.
+        let (k, significand) = x.octave();
+        let half = usize::from(significand >= T::lit(core::f64::consts::SQRT_2));
+        let (factor, inv_base) = self.octave[(k as usize) & (OCTAVES - 1)][half & 1];
         let y = x * inv_base - T::one();
         let c = &self.series;
         let y2 = y * y;

@@ -56,13 +56,16 @@ pub(crate) struct SolidLaw<'a, T> {
 }
 
 /// The force a [`SolidLaw`] prediction carries from phase to phase: its equilibrium and
-/// relaxing parts (N), the Δp since activation (m) and the viscous weight w there.
+/// relaxing parts (N), the Δp since activation (m), and the power shape's viscous weight w and
+/// regressor g there (m²), so a phase starts from its predecessor's g instead of recomputing
+/// it (without a shape, 1 and anything: unused).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct SolidForce<T> {
     pub eq: T,
     pub relaxing: T,
     pub dp: T,
     pub w: T,
+    pub g: T,
 }
 
 impl<'a, T> SolidLaw<'a, T> {
@@ -144,6 +147,7 @@ impl<'a, T: Real> SolidLaw<'a, T> {
             relaxing: maxwell.end_force(phase, f.relaxing),
             dp: f.dp + d,
             w: f.w,
+            g: f.g,
         }
     }
 
@@ -165,11 +169,13 @@ impl<'a, T: Real> SolidLaw<'a, T> {
             b: self.b_m,
             lambda: self.relax_rate,
         };
+        let g = shape.g(dp, w);
         SolidForce {
-            eq: f.eq + self.b_e * d + self.q * (shape.g(dp, w) - shape.g(f.dp, f.w)),
+            eq: f.eq + self.b_e * d + self.q * (g - f.g),
             relaxing: maxwell.end_force(phase, f.relaxing),
             dp,
             w,
+            g,
         }
     }
 }
@@ -190,67 +196,76 @@ impl<T: Real> RelaxingLaw<T> {
     /// F(T) = e^{−λT} F₀ + α T φ₀(u) + β T² φ₁(u) + γ T³ φ₂(u), u = λT, where
     /// φ₀ = (1 − e^{−u})/u, φ₁ = (u − 1 + e^{−u})/u², φ₂ = (u² − 2u + 2 − 2e^{−u})/u³
     /// (each → 1, 1/2, 1/3 as u → 0: the rate form of Eq. 31). One exponential per phase.
-    #[inline]
+    // Always inline, with the weights of a relaxing phase out of line: without relaxation the
+    // prediction is a few products, and a call with its spills cost it more than its work.
+    #[inline(always)]
     pub fn end_force(&self, p: &Phase<T>, f0: T) -> T {
         let (v0, acc, t) = (p.v0, p.accel, p.duration);
         let alpha = (self.a * v0 + self.b) * v0;
         let beta = (T::lit(2.0) * self.a * v0 + self.b) * acc;
         let gamma = self.a * acc * acc;
         let u = self.lambda * t;
-        let (em1, phi0, phi1, phi2) = if u == T::zero() {
+        let [em1, phi0, phi1, phi2] = if u == T::zero() {
             // No relaxation: the rate form of Eq. (31) exactly.
-            (T::zero(), T::one(), T::lit(0.5), T::lit(1.0 / 3.0))
-        } else if u < T::lit(SERIES_BELOW) {
-            // φ_k = (k+1)! Σ_j (−u)^j / (j+k+1)! up to u⁵: below 0.05 the rest is under 1e-12.
-            // e^{−u} − 1 = −u φ₀ comes with it, so a press without relaxation, or a short
-            // phase, costs no exponential.
-            let series = |c: [f64; 6]| {
-                let mut acc = T::lit(c[5]);
-                for &ck in c[..5].iter().rev() {
-                    acc = T::lit(ck) - u * acc;
-                }
-                acc
-            };
-            let phi0 = series([
-                1.0,
+            [T::zero(), T::one(), T::lit(0.5), T::lit(1.0 / 3.0)]
+        } else {
+            relaxation_weights(u)
+        };
+        (T::one() + em1) * f0 + t * (alpha * phi0 + t * (beta * phi1 + t * gamma * phi2))
+    }
+}
+
+/// [e^{−u} − 1, φ₀(u), φ₁(u), φ₂(u)] of [`RelaxingLaw::end_force`] for u = λT > 0.
+#[inline(never)]
+fn relaxation_weights<T: Real>(u: T) -> [T; 4] {
+    if u < T::lit(SERIES_BELOW) {
+        // φ_k = (k+1)! Σ_j (−u)^j / (j+k+1)! up to u⁵: below 0.05 the rest is under 1e-12.
+        // e^{−u} − 1 = −u φ₀ comes with it, so a short phase costs no exponential.
+        let series = |c: [f64; 6]| {
+            let mut acc = T::lit(c[5]);
+            for &ck in c[..5].iter().rev() {
+                acc = T::lit(ck) - u * acc;
+            }
+            acc
+        };
+        let phi0 = series([
+            1.0,
+            1.0 / 2.0,
+            1.0 / 6.0,
+            1.0 / 24.0,
+            1.0 / 120.0,
+            1.0 / 720.0,
+        ]);
+        [
+            -u * phi0,
+            phi0,
+            series([
                 1.0 / 2.0,
                 1.0 / 6.0,
                 1.0 / 24.0,
                 1.0 / 120.0,
                 1.0 / 720.0,
-            ]);
-            (
-                -u * phi0,
-                phi0,
-                series([
-                    1.0 / 2.0,
-                    1.0 / 6.0,
-                    1.0 / 24.0,
-                    1.0 / 120.0,
-                    1.0 / 720.0,
-                    1.0 / 5040.0,
-                ]),
-                series([
-                    1.0 / 3.0,
-                    1.0 / 12.0,
-                    1.0 / 60.0,
-                    1.0 / 360.0,
-                    1.0 / 2520.0,
-                    1.0 / 20160.0,
-                ]),
-            )
-        } else {
-            let em1 = (-u).exp_m1();
-            let inv = T::one() / u;
-            let inv2 = inv * inv;
-            (
-                em1,
-                -em1 * inv,
-                (u + em1) * inv2,
-                (u * u - T::lit(2.0) * u - T::lit(2.0) * em1) * inv2 * inv,
-            )
-        };
-        (T::one() + em1) * f0 + t * (alpha * phi0 + t * (beta * phi1 + t * gamma * phi2))
+                1.0 / 5040.0,
+            ]),
+            series([
+                1.0 / 3.0,
+                1.0 / 12.0,
+                1.0 / 60.0,
+                1.0 / 360.0,
+                1.0 / 2520.0,
+                1.0 / 20160.0,
+            ]),
+        ]
+    } else {
+        let em1 = (-u).exp_m1();
+        let inv = T::one() / u;
+        let inv2 = inv * inv;
+        [
+            em1,
+            -em1 * inv,
+            (u + em1) * inv2,
+            (u * u - T::lit(2.0) * u - T::lit(2.0) * em1) * inv2 * inv,
+        ]
     }
 }
 
@@ -310,6 +325,7 @@ mod tests {
             relaxing: 0.0,
             dp: dp0,
             w: 1.0,
+            g: 0.0,
         };
         let SolidForce {
             eq,
@@ -362,6 +378,7 @@ mod tests {
             relaxing: 0.0,
             dp: 0.0,
             w: 1.0,
+            g: 0.0,
         };
         let after_cruise = law.advance(&cruise, start);
         let p1 = p_a + cruise.distance();
@@ -417,6 +434,7 @@ mod tests {
             relaxing: 0.0,
             dp: 0.0,
             w: 1.0,
+            g: 0.0,
         };
         let whole = cruise(0.3);
         let collapsed = law.collapsed(whole.distance());

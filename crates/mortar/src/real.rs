@@ -22,6 +22,11 @@ pub trait Real: Float + Debug + Display + Default + Send + Sync + 'static {
     fn square_root(self) -> Self {
         Float::sqrt(self)
     }
+    /// The octave of a positive normal `self`: (k, m) with self = 2^k m and 1 ≤ m < 2, read
+    /// from the exponent and significand bits, exactly (a power of two scales without rounding).
+    /// For a table lookup by octave with no chain of compares: on the Cortex-M4F each compare
+    /// of floats is three or four instructions.
+    fn octave(self) -> (i32, Self);
     /// max(self, `floor`) as IEEE 754 maxNum and `Float::max` give it (a NaN yields the other
     /// operand; of +0 and −0 it returns `floor`), by compares and a select: on the Cortex-M4F
     /// `fmaxf` is a 25-instruction call.
@@ -107,6 +112,12 @@ impl Real for f32 {
         tan_first_quadrant_f32(self)
     }
     #[inline(always)]
+    fn octave(self) -> (i32, Self) {
+        let bits = self.to_bits();
+        let k = ((bits >> 23) & 0xff) as i32 - 127;
+        (k, f32::from_bits((bits & 0x007f_ffff) | 0x3f80_0000))
+    }
+    #[inline(always)]
     fn square_root(self) -> Self {
         #[cfg(all(target_arch = "arm", target_abi = "eabihf"))]
         return vsqrt_f32(self);
@@ -130,11 +141,46 @@ impl Real for f64 {
     fn tan_first_quadrant(self) -> Self {
         self.tan()
     }
+    #[inline(always)]
+    fn octave(self) -> (i32, Self) {
+        let bits = self.to_bits();
+        let k = ((bits >> 52) & 0x7ff) as i32 - 1023;
+        (
+            k,
+            f64::from_bits((bits & 0x000f_ffff_ffff_ffff) | 0x3ff0_0000_0000_0000),
+        )
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_octave_is_the_binary_logarithms_floor_and_scales_exactly() {
+        // Against log2's floor, away from the powers of two where a rounded log2 may land on
+        // either side, and at the powers themselves, where 2^k is exact.
+        for i in 0..4000 {
+            let x = 1e-30_f64 * 1.0173_f64.powi(i);
+            let (k, m) = x.octave();
+            assert!((1.0..2.0).contains(&m), "{x}: {m}");
+            assert_eq!(m * 2f64.powi(k), x, "{x}");
+            let log = x.log2();
+            if (log - log.round()).abs() > 1e-9 {
+                assert_eq!(k, log.floor() as i32, "{x}");
+            }
+            let x32 = x as f32;
+            if x32.is_normal() {
+                let (k32, m32) = x32.octave();
+                assert!((1.0..2.0).contains(&m32), "{x32}: {m32}");
+                assert_eq!(m32 * 2f32.powi(k32), x32, "{x32}");
+            }
+        }
+        for k in -60..60 {
+            assert_eq!(2f64.powi(k).octave(), (k, 1.0));
+            assert_eq!(2f32.powi(k).octave(), (k, 1.0));
+        }
+    }
 
     #[test]
     fn the_f32_tangent_is_within_a_few_ulp_of_the_f64_one() {
