@@ -5,7 +5,8 @@
 #    unit tests of the portable library and of the host reference, then scripts/firmware.sh
 #    --check under QEMU with a timeout (firmware and host f32 presses bit for bit, timer
 #    calibration, worst step <= 1500 instructions, flash < 32 KiB, stack < 2 KiB), the adaptive
-#    strategy's press bit for bit too, and the safety cases (first-tick stop, encoder glitch,
+#    strategy's press bit for bit too (and again in the image told of a power-shaped
+#    stiffening, the dearest configuration), and the safety cases (first-tick stop, encoder glitch,
 #    four faulty load cells, 1000 hostile sequences) checked on the board for every strategy,
 #    their commands bit for bit the host's, and the firmware figures of embedded/README.md and
 #    README.md checked against the JSON (scripts/firmware-readme.py --check);
@@ -57,6 +58,18 @@ bad = [n for n in ("constant", "feedforward", "feedback", "adaptive")
        if not (s.get(n, {}).get("bit_identical") and s[n].get("broken") == 0)]
 sys.exit("safety cases failed or missing on the firmware: " + ", ".join(bad) if bad else None)' target/firmware.json
 echo "safety cases: every guarantee held on the firmware, commands bit for bit the host's"
+
+step "firmware: the image whose adaptive strategy is told of a power-shaped stiffening, checked too"
+# Its shaped path (the power law's weight per predicted phase) is the dearest configuration of
+# the adaptive tick; the same --check holds it to the same goals (every press tick included).
+FIRMWARE_FEATURES="adaptive shaped" ./scripts/firmware.sh --check >target/firmware-shaped.json
+python3 - target/firmware-shaped.json <<'PY'
+import json, sys
+j = json.load(open(sys.argv[1]))
+a, s = j["adaptive"], j["strategies"]["adaptive"]
+print(f"shaped: dearest press tick {s['tick_max']}, worst hostile {a['instructions_worst']}, "
+      f"flash {j['flash_bytes']} B, stack {j['stack_bytes']} B")
+PY
 
 step "C ABI: staticlib with no-panic, the C example (cc -Wall -Wextra -Werror -std=c11) against Rust"
 cargo build --release --locked -p trowel-c --features no-panic --lib --bin fig9_reference

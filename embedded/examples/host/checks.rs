@@ -10,7 +10,8 @@ use trowel_firmware::report::{Calibration, Kernels};
 use trowel_firmware::safety::{fault_code, CASES, EXPECTED};
 use trowel_fpc::Stage;
 
-/// Most instructions the worst feedback step may take.
+/// Most instructions any step may take: the worst hostile input and the dearest press tick of
+/// every strategy.
 pub const GOAL_WORST_INSTRUCTIONS: u32 = 1500;
 /// The slowest class over the median: reported against this, not enforced (embedded/README.md,
 /// activation).
@@ -54,6 +55,12 @@ pub fn failures(run: &Run) -> Vec<String> {
         if inputs != HOSTILE_INPUTS {
             failures.push(format!(
                 "adaptive hostile: {inputs} inputs drawn, expected {HOSTILE_INPUTS}"
+            ));
+        }
+        let worst = a.hostile.instructions;
+        if worst > GOAL_WORST_INSTRUCTIONS {
+            failures.push(format!(
+                "goal: worst adaptive step {worst} instructions > {GOAL_WORST_INSTRUCTIONS}"
             ));
         }
     }
@@ -113,6 +120,14 @@ fn presses(p: &Pair, failures: &mut Vec<String>) {
     }
     if !p.fw.probe_agrees {
         failures.push(format!("{n}: the probed press differs from the plain one"));
+    }
+    // Every tick of the press, not only the first of each class: a later update that holds a
+    // bound and predicts two shaped phases is dearer than any class's first tick.
+    if f.tick_max > GOAL_WORST_INSTRUCTIONS {
+        failures.push(format!(
+            "goal: {n}'s dearest press tick {} instructions > {GOAL_WORST_INSTRUCTIONS}",
+            f.tick_max
+        ));
     }
 }
 
