@@ -159,9 +159,9 @@ pub struct PressArgs {
     /// Desired peak force, N.
     #[arg(long, default_value_t = trowel_fpc::PressConfig::<f64>::paper().f_d)]
     pub force_n: f64,
-    /// Which brick of the scenario (its drawn thickness and mortar).
-    #[arg(long, default_value_t = 0)]
-    pub brick: u64,
+    /// Which brick of the scenario (its drawn thickness and mortar); brick 0 if not given.
+    #[arg(long)]
+    pub brick: Option<u64>,
     /// This brick's mortar thickness instead of the drawn one, mm (the plan keeps the nominal).
     #[arg(long = "brick-thickness-mm")]
     pub brick_thickness_mm: Option<f64>,

@@ -24,11 +24,21 @@ use trowel_sim::{CampaignSpec, Method, MismatchSweep, PlantKind, SimError, Sweep
 const STUDY_SCENARIO: &str = trowel_sim::scenario::MAIN_JOB_SCENARIO;
 
 fn press(a: &PressArgs) -> Result<(), SimError> {
+    let index = a.brick.unwrap_or(0);
+    if a.brick.is_some() && a.common.config.is_none() {
+        // The two commands default to different scenarios, so the same brick number names
+        // different bricks unless the scenario is given.
+        eprintln!(
+            "note: without --config, `trowel press` runs on the paper's settings and `trowel campaign` \
+             on the {STUDY_SCENARIO} scenario: add --config {STUDY_SCENARIO} (and the campaign's --seed) \
+             to press the campaign's brick {index}"
+        );
+    }
     let mut s = scenario(&a.common)?;
     s.thickness.brick_mm = a.brick_thickness_mm.or(s.thickness.brick_mm);
     let cfg = s.to_si()?;
     let outputs = render::Outputs::open(&a.out)?;
-    let brick = cfg.brick(a.brick)?;
+    let brick = cfg.brick(index)?;
     let calibration = trowel_sim::Calibration::for_methods(&cfg, &[a.method])?;
     let run = trowel_sim::run_press(
         &cfg,

@@ -451,3 +451,24 @@ fn a_campaign_reports_its_simulated_time_and_realtime_factor() {
     assert!(wall > 0.0 && (factor * wall - simulated).abs() < 1e-9 * simulated);
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn a_brick_pressed_without_a_scenario_says_which_scenario_it_is_from() {
+    // `press` defaults to the paper's settings and `campaign` to the twin, so brick 3 of the
+    // one is not brick 3 of the other: the press says so and names the flag that matches them.
+    let paper = trowel(&["press", "--brick", "3", "--json"]);
+    let note = String::from_utf8_lossy(&paper.stderr);
+    assert!(note.contains("--config twin"), "stderr {note:?}");
+    let twin = trowel(&["press", "--config", "twin", "--brick", "3", "--json"]);
+    assert!(
+        twin.stderr.is_empty(),
+        "{:?}",
+        String::from_utf8_lossy(&twin.stderr)
+    );
+    let thickness = |out: &Output| json(out)["thickness_mm"].as_f64().unwrap();
+    assert_ne!(thickness(&paper), thickness(&twin));
+    // A press that names no brick is not reproducing one: no note.
+    assert!(trowel(&["press", "--json"]).stderr.is_empty());
+    let zero = trowel(&["press", "--brick", "0", "--json"]);
+    assert!(String::from_utf8_lossy(&zero.stderr).contains("--config twin"));
+}
