@@ -8,7 +8,8 @@ use std::hint::black_box;
 use trowel_benches::{adaptive, adaptive_shaped, feedback, step_classes};
 use trowel_fpc::axis::{run_axis_press, AxisScenario};
 use trowel_fpc::{
-    ConstantVelocity, Feedback, FeedforwardPlayback, PressConfig, PressParams, PressStrategy, Real,
+    AdaptiveState, ConstantVelocity, Feedback, FeedforwardPlayback, PressConfig, PressParams,
+    PressStrategy, Real,
 };
 use trowel_mortar::plant::Rate;
 use trowel_mortar::{HuntCrossley, Identified};
@@ -17,8 +18,13 @@ use trowel_profile::{f_hat, feedforward, reachability, PressLimits, TrapezoidPro
 /// One step of each class on a fresh copy of its state, the copy made outside the timing (a
 /// controller steps its state in place); 32 copies per batch stay in the L1 cache, as a state
 /// stepped every millisecond would.
-fn controller_step<T: Real, S: PressStrategy<T>>(c: &mut Criterion, group: &str, controller: &S) {
-    let classes = step_classes::<T, S>(controller);
+fn controller_step<T: Real, S: PressStrategy<T>>(
+    c: &mut Criterion,
+    group: &str,
+    controller: &S,
+    updated: impl Fn(&S::State, &S::State) -> bool,
+) {
+    let classes = step_classes::<T, S>(controller, updated);
     let mut g = c.benchmark_group(group);
     for (name, state, m) in classes {
         g.bench_function(name, |b| {
@@ -97,12 +103,23 @@ fn axis_press<T: Real>(c: &mut Criterion, ty: &str) {
     g.finish();
 }
 
+/// Any tick: feedback has no estimator.
+fn always<S>(_: &S, _: &S) -> bool {
+    true
+}
+
+/// Whether the adaptive estimator updated between two states.
+fn updated<T: Real>(before: &AdaptiveState<T>, after: &AdaptiveState<T>) -> bool {
+    after.estimator.counts().0 > before.estimator.counts().0
+}
+
 fn all(c: &mut Criterion) {
-    controller_step(c, "controller_step/f64", &feedback::<f64>());
-    controller_step(c, "controller_step/f32", &feedback::<f32>());
-    controller_step(c, "adaptive_step/f64", &adaptive::<f64>());
-    controller_step(c, "adaptive_step/f32", &adaptive::<f32>());
-    controller_step(c, "adaptive_shaped_step/f64", &adaptive_shaped::<f64>());
+    controller_step(c, "controller_step/f64", &feedback::<f64>(), always);
+    controller_step(c, "controller_step/f32", &feedback::<f32>(), always);
+    controller_step(c, "adaptive_step/f64", &adaptive::<f64>(), updated::<f64>);
+    controller_step(c, "adaptive_step/f32", &adaptive::<f32>(), updated::<f32>);
+    let shaped = adaptive_shaped::<f64>();
+    controller_step(c, "adaptive_shaped_step/f64", &shaped, updated::<f64>);
     profile_kernels::<f64>(c, "f64");
     profile_kernels::<f32>(c, "f32");
     axis_press::<f64>(c, "f64");

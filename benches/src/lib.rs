@@ -10,8 +10,9 @@ use trowel_mortar::Identified;
 /// One input class of a step: its name, the state before the tick and the tick's input.
 pub type StepClass<T, S> = (&'static str, S, Measurement<T>);
 
-/// Which Case 1 tick is kept: past the adaptive strategy's 20 ms settle time, so its estimator
-/// updates in the captured tick (the dearer path); feedback's Case 1 ticks all cost the same.
+/// From which Case 1 tick on one is kept: past the adaptive strategy's 20 ms settle time. The
+/// first from there whose estimator updates is kept (the dearer path); feedback's Case 1 ticks
+/// all cost the same.
 const CASE1_TICK: usize = 40;
 /// Which Case 2 tick is kept: the first (Case 2 is the short final brake, a tick or two on stiff mortar).
 const CASE2_TICK: usize = 1;
@@ -45,8 +46,12 @@ pub fn adaptive_shaped<T: Real>() -> Adaptive<T> {
 /// A tick of each input class of a press at 2.5 mm on the axis plant whose mortar is 15 %
 /// stiffer than the controller's model (so the adaptive estimator has something to learn):
 /// approach, activation (which also computes reachability), Case 1, Case 2, landing, and a
-/// fault.
-pub fn step_classes<T: Real, S: PressStrategy<T>>(controller: &S) -> Vec<StepClass<T, S::State>> {
+/// fault. `updated(before, after)` says whether a tick ran the estimator's update: the Case 1
+/// tick kept is the first from [`CASE1_TICK`] on that did.
+pub fn step_classes<T: Real, S: PressStrategy<T>>(
+    controller: &S,
+    updated: impl Fn(&S::State, &S::State) -> bool,
+) -> Vec<StepClass<T, S::State>> {
     let paper = Identified::<f64>::paper();
     let plant_mortar =
         Identified::new(T::lit(1.15 * paper.a()), T::lit(1.15 * paper.b())).expect("valid mortar");
@@ -66,7 +71,7 @@ pub fn step_classes<T: Real, S: PressStrategy<T>>(controller: &S) -> Vec<StepCla
             (Stage::Approach, Stage::Regulating(_)) => Some("activation"),
             (Stage::Regulating(Case::Case1), Stage::Regulating(Case::Case1)) => {
                 in_case1 += 1;
-                (in_case1 == CASE1_TICK).then_some("case1")
+                (in_case1 >= CASE1_TICK && updated(&before, &state)).then_some("case1")
             }
             (Stage::Regulating(Case::Case2), Stage::Regulating(Case::Case2)) => {
                 in_case2 += 1;
