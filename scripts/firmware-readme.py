@@ -126,7 +126,8 @@ def dearest(cycles):
 
 def in_time(cycles, who):
     k, us = dearest(cycles)
-    name = "the worst hostile input" if k == "worst" else f"its {CLASS[k]} tick"
+    name = ("the worst hostile input" if k == "worst" else "the dearest tick of its press"
+            if k == "press" else f"its {CLASS[k]} tick")
     share = dec(Decimal(us) * 100 / TICK_US, 1)
     return (f"- **In time.** {who}'s dearest tick under the pessimistic bound (no ART) is "
             f"{name}, {dec(us, 2)} µs, or {share} % of the 1 ms tick.")
@@ -220,7 +221,7 @@ def adaptive(j):
     rows.append(worst_goal(s["adaptive"]["tick_max"], a["hostile"], a["instructions_worst"],
                            "adaptive")
                 + f" The JSON's `adaptive.worst_within_goal: {str(a['worst_within_goal']).lower()}`"
-                " covers the hostile inputs and is reported, not enforced.")
+                " covers the hostile inputs; `--check` fails if either is over the goal.")
     rows += hostile_lines(a["hostile"])
     rows.append(two_x(a["instructions_median"], a["instructions_slowest"],
                       a["instructions"][a["instructions_slowest"]], a["slowest_over_median"]))

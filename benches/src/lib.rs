@@ -91,6 +91,12 @@ pub fn step_classes<T: Real, S: PressStrategy<T>>(
             break;
         }
     }
+    for name in ["approach", "activation", "case1", "case2", "landing"] {
+        assert!(
+            classes.iter().any(|c| c.0 == name),
+            "the press met no {name} tick to time"
+        );
+    }
     classes.push((
         "fault",
         controller.initial_state(),

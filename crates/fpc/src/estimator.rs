@@ -226,7 +226,8 @@ impl<T: Real> MortarEstimator<T> {
     }
 
     /// The estimated force now, in parts: equilibrium and relaxing (N), and the Δp since
-    /// activation (m) and the power shape's weight there, that the prediction goes on from.
+    /// activation (m) and the power shape's weight and regressor g there, that the prediction
+    /// goes on from.
     pub(crate) fn parts(&self, s: &EstimatorSettings<T>) -> SolidForce<T> {
         let [c0, a, b_e, b_m, q] = self.theta;
         let [psi1, psi2, dp] = self.psi;
@@ -272,9 +273,9 @@ impl<T: Real> MortarEstimator<T> {
 
     /// One control tick: the brick moved `dx` (m) in `dt` (s) and the load cell reads `f_c` (N).
     /// Fixed work: one filter step per regressor, one RLS step at most, and with a power shape
-    /// one weight for Ψ₁ and one for the update's g. Returns what the
-    /// regulator needs of the estimate after it, [`Self::parts`] and [`Self::peak`], which the
-    /// tick computes anyway.
+    /// one weight for Ψ₁ and, when a filter or delay puts the update's Δp elsewhere, one for its
+    /// g. Returns what the regulator needs of the estimate after it, [`Self::parts`] and
+    /// [`Self::peak`], which the tick computes anyway.
     pub(crate) fn tick(
         &mut self,
         s: &EstimatorSettings<T>,
@@ -678,8 +679,9 @@ mod tests {
 
     #[test]
     fn the_finiteness_test_is_a_test_of_every_entry() {
-        // Against `is_finite` entry by entry: each non-finite value in each of the 20 places
-        // is caught, and finite extremes (the largest, the smallest subnormal, −0) are not.
+        // Against `is_finite` entry by entry, in f64 and f32: each non-finite value in each of
+        // the 20 places is caught, and finite extremes (the largest, the smallest subnormal,
+        // −0) are not.
         let bad = [f64::INFINITY, f64::NEG_INFINITY, f64::NAN];
         let fine = [f64::MAX, -f64::MAX, 4.9e-324, -0.0, 1.0];
         for place in 0..N + packed::LEN {
@@ -693,10 +695,19 @@ mod tests {
                 }
                 let each = theta.iter().chain(&p).all(|v| v.is_finite());
                 assert_eq!(all_finite(&theta, &p), each, "{x} at {place}");
-                let theta32 = theta.map(|v| v as f32);
-                let p32 = p.map(|v| v as f32);
-                let each32 = theta32.iter().chain(&p32).all(|v| v.is_finite());
-                assert_eq!(all_finite(&theta32, &p32), each32, "f32 {x} at {place}");
+            }
+            let bad32 = [f32::INFINITY, f32::NEG_INFINITY, f32::NAN];
+            let fine32 = [f32::MAX, -f32::MAX, 1e-45, -0.0, 1.0];
+            for &x in bad32.iter().chain(&fine32) {
+                let mut theta = [0.5_f32; N];
+                let mut p = [-2.0_f32; packed::LEN];
+                if place < N {
+                    theta[place] = x;
+                } else {
+                    p[place - N] = x;
+                }
+                let each = theta.iter().chain(&p).all(|v| v.is_finite());
+                assert_eq!(all_finite(&theta, &p), each, "f32 {x} at {place}");
             }
         }
     }

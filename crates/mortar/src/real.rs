@@ -25,8 +25,11 @@ pub trait Real: Float + Debug + Display + Default + Send + Sync + 'static {
     /// The octave of a positive normal `self`: (k, m) with self = 2^k m and 1 ≤ m < 2, read
     /// from the exponent and significand bits, exactly (a power of two scales without rounding).
     /// For a table lookup by octave with no chain of compares: on the Cortex-M4F each compare
-    /// of floats is three or four instructions.
-    fn octave(self) -> (i32, Self);
+    /// of floats is three or four instructions. Provided from `integer_decode`; `f32` and `f64`
+    /// read their bits.
+    fn octave(self) -> (i32, Self) {
+        octave_by_decode(self)
+    }
     /// max(self, `floor`) as IEEE 754 maxNum and `Float::max` give it (a NaN yields the other
     /// operand; of +0 and −0 it returns `floor`), by compares and a select: on the Cortex-M4F
     /// `fmaxf` is a 25-instruction call.
@@ -49,6 +52,14 @@ pub trait Real: Float + Debug + Display + Default + Send + Sync + 'static {
             ceiling
         }
     }
+}
+
+/// [`Real::octave`] of any `Float`, from `integer_decode`: the significand's top bit gives k, and
+/// the scaling by 2^−k is exact.
+fn octave_by_decode<T: Float>(x: T) -> (i32, T) {
+    let (mantissa, exponent, _) = x.integer_decode();
+    let k = i32::from(exponent) + 63 - mantissa.leading_zeros() as i32;
+    (k, x * (T::one() + T::one()).powi(-k))
 }
 
 /// √x by the FPU's VSQRT.F32 (FPv4-SP and every VFP have it; an `eabihf` target has an FPU).
@@ -160,8 +171,9 @@ mod tests {
     fn the_octave_is_the_binary_logarithms_floor_and_scales_exactly() {
         // Against log2's floor, away from the powers of two where a rounded log2 may land on
         // either side, and at the powers themselves, where 2^k is exact.
-        for i in 0..4000 {
-            let x = 1e-30_f64 * 1.0173_f64.powi(i);
+        // From 1e-30 to 1e13, through the (1, 256) the power shape's weight reads.
+        for i in 0..7600 {
+            let x = 1e-30_f64 * 1.0131_f64.powi(i);
             let (k, m) = x.octave();
             assert!((1.0..2.0).contains(&m), "{x}: {m}");
             assert_eq!(m * 2f64.powi(k), x, "{x}");
@@ -179,6 +191,21 @@ mod tests {
         for k in -60..60 {
             assert_eq!(2f64.powi(k).octave(), (k, 1.0));
             assert_eq!(2f32.powi(k).octave(), (k, 1.0));
+        }
+        // The provided method, which a `Real` other than f32 and f64 would take, agrees.
+        for x in [
+            1.0,
+            1.5,
+            3.0,
+            255.9,
+            1e-300,
+            7.25e300,
+            core::f64::consts::SQRT_2,
+        ] {
+            assert_eq!(octave_by_decode(x), x.octave(), "{x}");
+            if (x as f32).is_normal() {
+                assert_eq!(octave_by_decode(x as f32), (x as f32).octave(), "{x}");
+            }
         }
     }
 

@@ -171,13 +171,15 @@ impl Cycles {
         }
     }
 
-    /// Per class of `c`, then `"worst"`.
+    /// Per class of `c` (its first tick), then `"worst"` (of the hostile inputs) and `"press"`
+    /// (the dearest tick of its press, which a later tick of a class may be).
     pub fn per_class(c: &Controller) -> Map<Self> {
         let worst = ("worst", Self::of(c.hostile.instructions));
+        let press = ("press", Self::of(c.press.tick_max));
         c.counts
             .iter()
             .map(|&(class, k)| (class, Self::of(k)))
-            .chain([worst])
+            .chain([worst, press])
             .collect()
     }
 }
