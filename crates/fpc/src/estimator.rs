@@ -682,34 +682,25 @@ mod tests {
         // Against `is_finite` entry by entry, in f64 and f32: each non-finite value in each of
         // the 20 places is caught, and finite extremes (the largest, the smallest subnormal,
         // −0) are not.
-        let bad = [f64::INFINITY, f64::NEG_INFINITY, f64::NAN];
-        let fine = [f64::MAX, -f64::MAX, 4.9e-324, -0.0, 1.0];
-        for place in 0..N + packed::LEN {
-            for &x in bad.iter().chain(&fine) {
-                let mut theta = [0.5_f64; N];
-                let mut p = [-2.0_f64; packed::LEN];
-                if place < N {
-                    theta[place] = x;
-                } else {
-                    p[place - N] = x;
+        fn each_place<T: Real>(values: &[T]) {
+            for place in 0..N + packed::LEN {
+                for &x in values {
+                    let mut theta = [T::lit(0.5); N];
+                    let mut p = [T::lit(-2.0); packed::LEN];
+                    if place < N {
+                        theta[place] = x;
+                    } else {
+                        p[place - N] = x;
+                    }
+                    let each = theta.iter().chain(&p).all(|v| v.is_finite());
+                    assert_eq!(all_finite(&theta, &p), each, "{x} at {place}");
                 }
-                let each = theta.iter().chain(&p).all(|v| v.is_finite());
-                assert_eq!(all_finite(&theta, &p), each, "{x} at {place}");
-            }
-            let bad32 = [f32::INFINITY, f32::NEG_INFINITY, f32::NAN];
-            let fine32 = [f32::MAX, -f32::MAX, 1e-45, -0.0, 1.0];
-            for &x in bad32.iter().chain(&fine32) {
-                let mut theta = [0.5_f32; N];
-                let mut p = [-2.0_f32; packed::LEN];
-                if place < N {
-                    theta[place] = x;
-                } else {
-                    p[place - N] = x;
-                }
-                let each = theta.iter().chain(&p).all(|v| v.is_finite());
-                assert_eq!(all_finite(&theta, &p), each, "f32 {x} at {place}");
             }
         }
+        let (inf, nan) = (f64::INFINITY, f64::NAN);
+        each_place(&[inf, -inf, nan, f64::MAX, -f64::MAX, 4.9e-324, -0.0, 1.0]);
+        let (inf, nan) = (f32::INFINITY, f32::NAN);
+        each_place(&[inf, -inf, nan, f32::MAX, -f32::MAX, 1e-45, -0.0, 1.0]);
     }
 
     #[test]
