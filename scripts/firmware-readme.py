@@ -95,13 +95,17 @@ def cycles_row(label, n, c, bold=False):
     return f"| {first} | {n_txt} | {c['cycles_zero_wait']} | {c['cycles_no_art']} | {us} |"
 
 
-def class_table(labels, instructions, cycles, worst, inputs):
-    rows = ["| class | instructions | cycles, zero-wait | cycles, no ART | µs at 168 MHz |",
+def class_table(labels, instructions, cycles, worst, inputs, press_max):
+    """Each class's first tick, then the worst hostile input and the press's dearest tick (a
+    later tick of a class can cost more than its first), the larger of the two in bold."""
+    rows = ["| class (its first tick) | instructions | cycles, zero-wait | cycles, no ART | µs at 168 MHz |",
             "|---|---|---|---|---|"]
     for k, label in labels.items():
         rows.append(cycles_row(label, instructions[k], cycles[k]))
     rows.append(cycles_row(f"worst of {count(inputs)} hostile inputs", worst, cycles["worst"],
-                           bold=True))
+                           bold=worst >= press_max))
+    rows.append(cycles_row("dearest tick of the press", press_max, cycles["press"],
+                           bold=press_max > worst))
     return rows
 
 
@@ -173,7 +177,7 @@ def feedback(j):
     labels["activation"] = "activation (model placement + reachability)"
     fb = j["strategies"]["feedback"]
     rows = class_table(labels, j["instructions"], j["cycles_168mhz"], j["instructions_worst"],
-                       j["hostile"]["inputs"])
+                       j["hostile"]["inputs"], fb["tick_max"])
     rows.append("")
     rows.append(worst_goal(fb["tick_max"], j["hostile"], j["instructions_worst"], "feedback"))
     rows += hostile_lines(j["hostile"])
@@ -207,9 +211,9 @@ def adaptive(j):
     labels = dict(CLASS)
     del labels["playback"]
     labels["activation"] = "activation (placement, reachability by the solid law, estimator start)"
-    labels["case1"] = "Case 1 (estimator tick + regulation)"
+    labels["case1"] = "Case 1 (estimator tick within the settle time, so no update, + regulation)"
     rows = class_table(labels, a["instructions"], a["cycles_168mhz"], a["instructions_worst"],
-                       a["hostile"]["inputs"])
+                       a["hostile"]["inputs"], s["adaptive"]["tick_max"])
     f, fb = a["firmware"], s["feedback"]
     same = "the same number as" if f["ticks"] == fb["firmware"]["ticks"] else \
         f"against {fb['firmware']['ticks']} for"
