@@ -425,10 +425,7 @@ impl<T: Real> MortarEstimator<T> {
     /// no copy of the last estimate is kept on the stack.
     fn accept(&mut self, s: &EstimatorSettings<T>) -> bool {
         let (theta, p) = (&mut self.theta, &mut self.p);
-        // Each share of b may grow to the whole prior b times the bound, so a brick that keeps
-        // more or relaxes more of its stiffness than the hold test's calibration brick is
-        // learned; the relaxing share may fall to 0, the equilibrium one to its prior / bound.
-        // Held by projection, not a plain clamp: the update moves the parameters together
+        // The bounds are [`bounds`]'s. Held by projection, not a plain clamp: the update moves the parameters together
         // (lowering b_e raises b_m where their regressors overlap), and keeping the others'
         // share of a move the bound undid lets the estimate run away, as it did on a brick that
         // relaxes faster than the batch (F_hat from 8 N to 15.6 N while the force fell).

@@ -16,8 +16,9 @@
 //! first factor tabulated at construction and the second the binomial series to y⁵ (its
 //! remainder below 7.4·10⁻⁷ of the value for every n in (1, 3]): the octave from the exponent
 //! bits, one compare for its half, a table read and the polynomial by Estrin's scheme, whose
-//! dependency chain is two multiply-adds deep where Horner's is five. The regressor g then errs by less than 1.5·10⁻⁶ of the elastic force (g
-//! subtracts nearly equal terms near activation, where that force is small).
+//! dependency chain is two multiply-adds deep where Horner's is five. The regressor g then errs
+//! by less than 1.5·10⁻⁶ of the elastic force (g subtracts nearly equal terms near activation,
+//! where that force is small).
 
 use crate::Real;
 

@@ -50,19 +50,9 @@ pub fn failures(run: &Run) -> Vec<String> {
     for p in run.pairs {
         safety(p, &mut failures);
     }
+    hostile("feedback", run.feedback, &mut failures);
     if let Some(a) = run.adaptive {
-        let inputs = a.hostile.inputs;
-        if inputs != HOSTILE_INPUTS {
-            failures.push(format!(
-                "adaptive hostile: {inputs} inputs drawn, expected {HOSTILE_INPUTS}"
-            ));
-        }
-        let worst = a.hostile.instructions;
-        if worst > GOAL_WORST_INSTRUCTIONS {
-            failures.push(format!(
-                "goal: worst adaptive step {worst} instructions > {GOAL_WORST_INSTRUCTIONS}"
-            ));
-        }
+        hostile("adaptive", a, &mut failures);
     }
     let differs = run.kernels.square_root_differs;
     if differs != 0 {
@@ -81,20 +71,6 @@ pub fn failures(run: &Run) -> Vec<String> {
             c.ticks_per_1024, run.shift
         ));
     }
-    let (inputs, worst) = (
-        run.feedback.hostile.inputs,
-        run.feedback.hostile.instructions,
-    );
-    if inputs != HOSTILE_INPUTS {
-        failures.push(format!(
-            "hostile: {inputs} inputs drawn, expected {HOSTILE_INPUTS}"
-        ));
-    }
-    if worst > GOAL_WORST_INSTRUCTIONS {
-        failures.push(format!(
-            "goal: worst feedback step {worst} instructions > {GOAL_WORST_INSTRUCTIONS}"
-        ));
-    }
     let flash = run.flash.text_rodata();
     if flash >= GOAL_FLASH_BYTES {
         failures.push(format!("goal: flash {flash} bytes >= {GOAL_FLASH_BYTES}"));
@@ -107,6 +83,21 @@ pub fn failures(run: &Run) -> Vec<String> {
 }
 
 /// The press, firmware against host, bit for bit; it ended in Done; the probe did not change it.
+/// The hostile search of controller `name`: all its inputs drawn, and its worst within the goal.
+fn hostile(name: &str, c: &Controller, failures: &mut Vec<String>) {
+    let (inputs, worst) = (c.hostile.inputs, c.hostile.instructions);
+    if inputs != HOSTILE_INPUTS {
+        failures.push(format!(
+            "{name} hostile: {inputs} inputs drawn, expected {HOSTILE_INPUTS}"
+        ));
+    }
+    if worst > GOAL_WORST_INSTRUCTIONS {
+        failures.push(format!(
+            "goal: worst {name} step {worst} instructions > {GOAL_WORST_INSTRUCTIONS}"
+        ));
+    }
+}
+
 fn presses(p: &Pair, failures: &mut Vec<String>) {
     let (n, f, h) = (p.name, &p.fw.press, &p.host.press);
     if !p.identical() {
