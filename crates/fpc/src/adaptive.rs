@@ -520,6 +520,7 @@ impl<T: Real> PressStrategy<T> for Adaptive<T> {
                 &self.estimator,
                 m.f_c,
                 s.noise.assumed(self.estimator.noise_var),
+                cfg.x_d - m.x,
             );
             s.x_prev = m.x;
             let hold = Wish {
@@ -649,7 +650,7 @@ mod tests {
     /// that stiffens by `q` (N/m²): plus q Δp².
     fn ramp(ad: &Adaptive<f64>, ticks: usize, q: f64) -> (MortarEstimator<f64>, f64) {
         let s = &ad.estimator;
-        let mut e = MortarEstimator::start(s, 0.6, s.noise_var);
+        let mut e = MortarEstimator::start(s, 0.6, s.noise_var, 2.0e-3);
         let (dx, dt) = (1e-6, 1e-3);
         let mut f = 0.6;
         for k in 1..=ticks {
@@ -691,7 +692,7 @@ mod tests {
         seconds: f64,
     ) -> (MortarEstimator<f64>, f64) {
         let s = &ad.estimator;
-        let mut e = MortarEstimator::start(s, f_act, s.noise_var);
+        let mut e = MortarEstimator::start(s, f_act, s.noise_var, 2.0e-3);
         for i in 1..=ticks {
             e.tick(s, 1e-6, 1e-3, truth(i as f64 * 1e-6));
         }

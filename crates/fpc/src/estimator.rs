@@ -37,7 +37,7 @@
 use crate::filter::Butterworth2;
 use crate::packed::{self, Packed, DIAGONAL};
 use crate::power::PowerShape;
-use crate::predict::{SolidForce, SolidLaw};
+use crate::predict::{AtTarget, SolidForce, SolidLaw};
 use crate::Real;
 use trowel_mortar::identify::rls_prediction;
 
@@ -145,6 +145,13 @@ pub struct MortarEstimator<T> {
     w: T,
     #[cfg_attr(feature = "serde", serde(default))]
     g: T,
+    /// The power shape at the target, fixed at activation (unknown without a shape, and in a
+    /// state saved before it was kept: the prediction then computes it each tick).
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, bound(deserialize = "T: serde::Deserialize<'de> + Real"))
+    )]
+    target: AtTarget<T>,
     /// The reading's noise variance this press assumes, N² (see [`Self::start`]).
     noise_var: T,
     updates: u32,
@@ -170,6 +177,7 @@ impl<T: Real> MortarEstimator<T> {
             peak_g: T::zero(),
             w: T::one(),
             g: T::zero(),
+            target: AtTarget::unknown(),
             noise_var: T::one(),
             updates: 0,
             rejected: 0,
@@ -178,14 +186,19 @@ impl<T: Real> MortarEstimator<T> {
         }
     }
 
-    /// Starts at activation with the reading `f_act` (N), the settings' prior and the
-    /// reading's noise variance `noise_var` (N²): the told one, or what the approach measured.
-    pub(crate) fn start(s: &EstimatorSettings<T>, f_act: T, noise_var: T) -> Self {
+    /// Starts at activation with the reading `f_act` (N), the settings' prior, the reading's
+    /// noise variance `noise_var` (N²: the told one, or what the approach measured) and the
+    /// `travel` left to the target x_d (m), where a power shape is fixed once.
+    pub(crate) fn start(s: &EstimatorSettings<T>, f_act: T, noise_var: T, travel: T) -> Self {
         let rest = s.filter.map_or([T::zero(); 2], |f| f.rest(T::zero()));
         let mut e = Self {
             filter_z: [rest; R],
             last_reading: f_act,
             noise_var,
+            target: s
+                .shape
+                .as_ref()
+                .map_or(AtTarget::unknown(), |shape| AtTarget::of(shape, travel)),
             ..Self::idle()
         };
         e.reset_to_prior(s, f_act);
@@ -220,9 +233,9 @@ impl<T: Real> MortarEstimator<T> {
 
     /// The estimated law the regulator predicts with: a, b_e, b_m and q, with the batch's
     /// relaxation rate.
-    pub(crate) fn law<'a>(&self, s: &'a EstimatorSettings<T>) -> SolidLaw<'a, T> {
+    pub(crate) fn law<'a>(&'a self, s: &'a EstimatorSettings<T>) -> SolidLaw<'a, T> {
         let [_, a, b_e, b_m, q] = self.theta;
-        SolidLaw::new([a, b_e, b_m, q], s.relax_rate, s.shape.as_ref())
+        SolidLaw::new([a, b_e, b_m, q], s.relax_rate, s.shape.as_ref()).with_target(&self.target)
     }
 
     /// The estimated force now, in parts: equilibrium and relaxing (N), and the Δp since

@@ -194,7 +194,7 @@ pub(crate) fn regulate<T: Real, P: Predict<T>>(
             duration: v / cfg.a_r,
         };
         let after_cruise = e.predict.advance(&cruise, e.force);
-        let after_brake = e.predict.advance(&brake, after_cruise);
+        let after_brake = e.predict.advance_to_target(&brake, after_cruise);
         // With relaxation the force can fall while the brick brakes slowly: the higher end.
         let f_hat = saturate(peak_aware(
             e,
@@ -231,7 +231,8 @@ pub(crate) fn regulate<T: Real, P: Predict<T>>(
         };
         let f_hat = saturate(peak_aware(
             e,
-            e.predict.total(&e.predict.advance(&brake, e.force)),
+            e.predict
+                .total(&e.predict.advance_to_target(&brake, e.force)),
         ));
         let a_n = a_0 + (-cfg.a_m - a_0) * tanh_law((f_hat - cfg.f_d) * inv_k_f);
         Wish {

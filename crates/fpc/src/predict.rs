@@ -18,6 +18,12 @@ pub(crate) trait Predict<T: Real> {
     fn total(&self, f: &Self::Force) -> T;
     /// The force at the end of `phase`, starting from `f0` at its start.
     fn advance(&self, phase: &Phase<T>, f0: Self::Force) -> Self::Force;
+    /// [`Self::advance`] over a `phase` that ends at the target x_d, as the last phase of each
+    /// case of Table 1 does: a predictor may use what it fixed there once per press.
+    #[inline(always)]
+    fn advance_to_target(&self, phase: &Phase<T>, f0: Self::Force) -> Self::Force {
+        self.advance(phase, f0)
+    }
 }
 
 /// The paper's prediction: f0 plus the rate-form increment ∫ ∂g/∂p · v dt of `model`.
@@ -53,6 +59,53 @@ pub(crate) struct SolidLaw<'a, T> {
     pub relax_rate: T,
     /// The stiffening's power shape, if the loading test found one.
     pub shape: Option<&'a PowerShape<T>>,
+    /// The shape at the target, fixed at activation ([`AtTarget`]), if the state keeps one.
+    pub target: Option<&'a AtTarget<T>>,
+}
+
+/// The power shape where the press ends, x_d: the Δp from activation there (m), the viscous
+/// weight w and the regressor g (m²). Fixed once per press, so the last phase of each tick's
+/// prediction ends there without a weight of its own: one [`PowerShape::w`] fewer per tick.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct AtTarget<T> {
+    dp: T,
+    w: T,
+    g: T,
+}
+
+impl<T: Real> AtTarget<T> {
+    /// Not known (a press without a power shape, or a state saved before this was kept): the
+    /// prediction computes the phase's end as any other.
+    pub(crate) fn unknown() -> Self {
+        Self {
+            dp: T::nan(),
+            w: T::nan(),
+            g: T::nan(),
+        }
+    }
+
+    /// The target a travel of `dp` (m) from activation, on `shape`.
+    pub(crate) fn of(shape: &PowerShape<T>, dp: T) -> Self {
+        let w = shape.w(dp);
+        Self {
+            dp,
+            w,
+            g: shape.g(dp, w),
+        }
+    }
+
+    /// Whether it is known.
+    #[inline]
+    fn is_known(&self) -> bool {
+        !self.dp.is_nan()
+    }
+}
+
+impl<T: Real> Default for AtTarget<T> {
+    fn default() -> Self {
+        Self::unknown()
+    }
 }
 
 /// The force a [`SolidLaw`] prediction carries from phase to phase: its equilibrium and
@@ -71,7 +124,10 @@ pub(crate) struct SolidForce<T> {
 impl<'a, T> SolidLaw<'a, T> {
     /// The law [a, b_e, b_m, q] with relaxation rate `relax_rate` (1/s, 0: none) and the
     /// stiffening's `shape`.
-    pub fn new([a, b_e, b_m, q]: [T; 4], relax_rate: T, shape: Option<&'a PowerShape<T>>) -> Self {
+    pub fn new([a, b_e, b_m, q]: [T; 4], relax_rate: T, shape: Option<&'a PowerShape<T>>) -> Self
+    where
+        T: Real,
+    {
         Self {
             a,
             b_e,
@@ -79,6 +135,15 @@ impl<'a, T> SolidLaw<'a, T> {
             q,
             relax_rate,
             shape,
+            target: None,
+        }
+    }
+
+    /// The law with the shape at the target fixed (`target`).
+    pub fn with_target(self, target: &'a AtTarget<T>) -> Self {
+        Self {
+            target: Some(target),
+            ..self
         }
     }
 }
@@ -95,7 +160,17 @@ impl<T: Real> Predict<T> for SolidLaw<'_, T> {
     fn advance(&self, phase: &Phase<T>, f: SolidForce<T>) -> SolidForce<T> {
         match self.shape {
             None => self.advance_plain(phase, f),
-            Some(shape) => self.advance_shaped(shape, phase, f),
+            Some(shape) => self.advance_shaped(shape, phase, f, None),
+        }
+    }
+    #[inline(always)]
+    fn advance_to_target(&self, phase: &Phase<T>, f: SolidForce<T>) -> SolidForce<T> {
+        match self.shape {
+            None => self.advance_plain(phase, f),
+            Some(shape) => {
+                let target = self.target.filter(|t| t.is_known());
+                self.advance_shaped(shape, phase, f, target)
+            }
         }
     }
 }
@@ -151,25 +226,31 @@ impl<'a, T: Real> SolidLaw<'a, T> {
         }
     }
 
-    /// [`Predict::advance`] with the power shape. Out of line: a batch without one keeps the
-    /// common tick's code and frame as they were.
+    /// [`Predict::advance`] with the power shape, to the `target` when the phase ends there.
+    /// Out of line: a batch without one keeps the common tick's code and frame as they were.
     #[inline(never)]
     fn advance_shaped(
         &self,
         shape: &PowerShape<T>,
         phase: &Phase<T>,
         f: SolidForce<T>,
+        target: Option<&AtTarget<T>>,
     ) -> SolidForce<T> {
         let d = phase.distance();
-        let dp = f.dp + d;
+        let (dp, w, g) = match target {
+            Some(t) => (t.dp, t.w, t.g),
+            None => {
+                let dp = f.dp + d;
+                let w = shape.w(dp);
+                (dp, w, shape.g(dp, w))
+            }
+        };
         // The viscous part with a at the phase's mean weight: exact at constant speed.
-        let w = shape.w(dp);
         let maxwell = RelaxingLaw {
             a: self.a * shape.mean_w(f.dp, f.w, dp, w),
             b: self.b_m,
             lambda: self.relax_rate,
         };
-        let g = shape.g(dp, w);
         SolidForce {
             eq: f.eq + self.b_e * d + self.q * (g - f.g),
             relaxing: maxwell.end_force(phase, f.relaxing),
@@ -299,14 +380,7 @@ mod tests {
     fn the_stiffening_adds_q_times_the_difference_of_the_squares_over_any_phases() {
         // Without relaxation the equilibrium part over phases from Δp₀ to Δp₁ is
         // b_e (Δp₁ − Δp₀) + q (Δp₁² − Δp₀²), however the travel is split into phases.
-        let law = SolidLaw::<f64> {
-            a: 0.0,
-            b_e: 3.25e3,
-            b_m: 0.0,
-            q: 8e5,
-            relax_rate: 0.0,
-            shape: None,
-        };
+        let law = SolidLaw::<f64>::new([0.0, 3.25e3, 0.0, 8e5], 0.0, None);
         let cruise = Phase {
             p0: 0.0,
             v0: 3e-3,
@@ -403,6 +477,19 @@ mod tests {
             (brake_part - viscous).abs() < 1e-2 * viscous,
             "{brake_part} against {viscous}"
         );
+        // With the shape fixed at the target, where the brake ends, the last phase takes its
+        // end from there and meets the same closed forms; a target fixed elsewhere is what
+        // it reads (the equilibrium part then misses by far).
+        let at_end = AtTarget::of(&shape, p2 - p_a);
+        let pinned = law.with_target(&at_end);
+        let end_pinned = pinned.advance_to_target(&brake, pinned.advance(&cruise, start));
+        assert!((end_pinned.eq - k * rise2).abs() < 1e-4 * k * rise2);
+        let brake_pinned = end_pinned.relaxing - after_cruise.relaxing;
+        assert!((brake_pinned - viscous).abs() < 1e-2 * viscous);
+        let beyond = AtTarget::of(&shape, 2.0 * (p2 - p_a));
+        let elsewhere = law.with_target(&beyond);
+        let end_elsewhere = elsewhere.advance_to_target(&brake, after_cruise);
+        assert!((end_elsewhere.eq - k * rise2).abs() > 0.1 * k * rise2);
     }
 
     #[test]
