@@ -108,12 +108,11 @@ impl<T: Real> PowerShape<T> {
         if !(x < T::lit(TOP)) {
             return self.top.0 + self.top.1 * (x - T::lit(TOP));
         }
-        // The octave from the exponent bits, and its half by the significand: the same
+        // The octave from the exponent bits, and its half by the significand's: the same
         // octave and half as compares of x with 2^k and 2^k √2, without the chain of compares.
         // The index is masked, so it has no panic path for the no-panic link of the firmware.
-        let (k, significand) = x.octave();
-        let half = usize::from(significand >= T::lit(core::f64::consts::SQRT_2));
-        let (factor, inv_base) = self.octave[(k as usize) & (OCTAVES - 1)][half & 1];
+        let (k, upper) = x.half_octave();
+        let (factor, inv_base) = self.octave[(k as usize) & (OCTAVES - 1)][usize::from(upper)];
         let y = x * inv_base - T::one();
         let c = &self.series;
         let y2 = y * y;

@@ -30,6 +30,14 @@ pub trait Real: Float + Debug + Display + Default + Send + Sync + 'static {
     fn octave(self) -> (i32, Self) {
         octave_by_decode(self)
     }
+    /// The octave k of a positive normal `self` ([`Self::octave`]) and whether its significand
+    /// is at least √2 (its upper half-octave). `f32` and `f64` read both from the bits, the
+    /// half by an integer compare of the significand's bits with √2's: the same verdict as the
+    /// compare of floats, without moving the significand back to the FPU first.
+    fn half_octave(self) -> (i32, bool) {
+        let (k, significand) = self.octave();
+        (k, significand >= Self::lit(core::f64::consts::SQRT_2))
+    }
     /// max(self, `floor`) as IEEE 754 maxNum and `Float::max` give it (a NaN yields the other
     /// operand; of +0 and −0 it returns `floor`), by compares and a select: on the Cortex-M4F
     /// `fmaxf` is a 25-instruction call.
@@ -129,6 +137,13 @@ impl Real for f32 {
         (k, f32::from_bits((bits & 0x007f_ffff) | 0x3f80_0000))
     }
     #[inline(always)]
+    fn half_octave(self) -> (i32, bool) {
+        let bits = self.to_bits();
+        let k = ((bits >> 23) & 0xff) as i32 - 127;
+        let sqrt_2 = core::f32::consts::SQRT_2.to_bits() & 0x007f_ffff;
+        (k, bits & 0x007f_ffff >= sqrt_2)
+    }
+    #[inline(always)]
     fn square_root(self) -> Self {
         #[cfg(all(target_arch = "arm", target_abi = "eabihf"))]
         return vsqrt_f32(self);
@@ -160,6 +175,13 @@ impl Real for f64 {
             k,
             f64::from_bits((bits & 0x000f_ffff_ffff_ffff) | 0x3ff0_0000_0000_0000),
         )
+    }
+    #[inline(always)]
+    fn half_octave(self) -> (i32, bool) {
+        let bits = self.to_bits();
+        let k = ((bits >> 52) & 0x7ff) as i32 - 1023;
+        let sqrt_2 = core::f64::consts::SQRT_2.to_bits() & 0x000f_ffff_ffff_ffff;
+        (k, bits & 0x000f_ffff_ffff_ffff >= sqrt_2)
     }
 }
 
@@ -206,6 +228,48 @@ mod tests {
             if (x as f32).is_normal() {
                 assert_eq!(octave_by_decode(x as f32), (x as f32).octave(), "{x}");
             }
+        }
+    }
+
+    #[test]
+    fn the_half_octave_is_the_octave_and_the_significands_compare_with_root_two() {
+        // Against the octave's significand compared with √2 as floats, over the same sweep and
+        // at the neighbours of 2^k √2 on either side, where the verdict turns.
+        fn by_floats<T: Real>(x: T) -> (i32, bool) {
+            let (k, m) = x.octave();
+            (k, m >= T::lit(core::f64::consts::SQRT_2))
+        }
+        for i in 0..7600 {
+            let x = 1e-30_f64 * 1.0131_f64.powi(i);
+            assert_eq!(x.half_octave(), by_floats(x), "{x}");
+            if (x as f32).is_normal() {
+                assert_eq!((x as f32).half_octave(), by_floats(x as f32), "{x}");
+            }
+        }
+        for k in -60..60 {
+            let edge = core::f64::consts::SQRT_2 * 2f64.powi(k);
+            for x in [
+                f64::from_bits(edge.to_bits() - 1),
+                edge,
+                f64::from_bits(edge.to_bits() + 1),
+            ] {
+                assert_eq!(x.half_octave(), by_floats(x), "{x}");
+            }
+            assert_eq!(edge.half_octave(), (k, true));
+            assert_eq!(f64::from_bits(edge.to_bits() - 1).half_octave(), (k, false));
+            let edge32 = core::f32::consts::SQRT_2 * 2f32.powi(k);
+            for x in [
+                f32::from_bits(edge32.to_bits() - 1),
+                edge32,
+                f32::from_bits(edge32.to_bits() + 1),
+            ] {
+                assert_eq!(x.half_octave(), by_floats(x), "{x}");
+            }
+            assert_eq!(edge32.half_octave(), (k, true));
+            assert_eq!(
+                f32::from_bits(edge32.to_bits() - 1).half_octave(),
+                (k, false)
+            );
         }
     }
 
