@@ -877,4 +877,62 @@ mod tests {
         assert_eq!(b_m, 0.0);
         assert!((b_e - ad.prior.b()).abs() < 0.05 * ad.prior.b(), "{b_e}");
     }
+    #[cfg(feature = "serde")]
+    #[test]
+    fn a_shaped_state_saved_before_the_target_was_kept_restores_and_lands_where_it_would() {
+        // The firmware's misfit press (a mortar 15 % stiffer than the model and straight, told of
+        // a p^1.5 stiffening), its state saved mid-regulation (tick 1000). Restored whole, it lands bit for
+        // bit where the uninterrupted press does. Restored without the target, as a state saved
+        // before it was kept, the prediction computes its last phase's end itself, the same Δp
+        // up to rounding: it lands within 10⁻⁶ N. (A NaN target read as known drops the
+        // brake's end from F_hat, and the press lands 0.04 N higher.)
+        use trowel_mortar::plant::{MortarPlant, Rate};
+        let ad = strategy(|c| {
+            c.stiffening = 1.5e6;
+            c.stiffening_exponent = 1.5;
+            c.stiffening_origin = 2.2e-4;
+        });
+        let paper = Identified::<f64>::paper();
+        let press = |restore: Option<bool>| {
+            let mortar = Identified::new(1.15 * paper.a(), 1.15 * paper.b()).unwrap();
+            let mut plant = Rate::new(mortar);
+            let dt = ad.params().config().dt;
+            let x_contact = -2.0e-3;
+            let (mut x, mut f, mut f_max) = (x_contact - 0.2e-3, 0.0, 0.0);
+            let mut state = ad.initial_state();
+            for tick in 0..20_000 {
+                if tick == 1000 {
+                    assert!(matches!(state.press.stage, Stage::Regulating(_)));
+                    if let Some(strip) = restore {
+                        // JSON has no NaN: the hold position, NaN until a stop, goes as 0
+                        // and is put back.
+                        assert!(state.press.x_hold.is_nan());
+                        let mut saved = serde_json::to_value(state).unwrap();
+                        saved["press"]["x_hold"] = 0.0.into();
+                        if strip {
+                            let estimator = saved["estimator"].as_object_mut().unwrap();
+                            assert!(estimator.remove("target").is_some());
+                        }
+                        state = serde_json::from_value(saved).unwrap();
+                        state.press.x_hold = f64::NAN;
+                    }
+                }
+                let out = ad.step(&mut state, &Measurement { x, f_c: f, dt });
+                x = out.command.x_ref;
+                f = plant.step(x - x_contact, out.command.v_ref, dt);
+                if f > f_max {
+                    f_max = f;
+                }
+                if out.stage == Stage::Done {
+                    return f_max;
+                }
+            }
+            panic!("the press did not land");
+        };
+        let whole = press(None);
+        assert!(whole > 7.0, "{whole}");
+        assert_eq!(press(Some(false)).to_bits(), whole.to_bits());
+        let without = press(Some(true));
+        assert!((without - whole).abs() < 1e-6, "{without} against {whole}");
+    }
 }

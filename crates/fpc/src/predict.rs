@@ -85,7 +85,7 @@ impl<T: Real> AtTarget<T> {
         }
     }
 
-    /// The target a travel of `dp` (m) from activation, on `shape`.
+    /// The shape at a target `dp` (m) past the penetration at activation.
     pub(crate) fn of(shape: &PowerShape<T>, dp: T) -> Self {
         let w = shape.w(dp);
         Self {
