@@ -881,11 +881,10 @@ mod tests {
     #[test]
     fn a_shaped_state_saved_before_the_target_was_kept_restores_and_lands_where_it_would() {
         // The firmware's misfit press (a mortar 15 % stiffer than the model and straight, told of
-        // a p^1.5 stiffening), its state saved mid-regulation (tick 1000). Restored whole, it lands bit for
-        // bit where the uninterrupted press does. Restored without the target, as a state saved
-        // before it was kept, the prediction computes its last phase's end itself, the same Δp
-        // up to rounding: it lands within 10⁻⁶ N. (A NaN target read as known drops the
-        // brake's end from F_hat, and the press lands 0.04 N higher.)
+        // a p^1.5 stiffening), its state saved mid-regulation (tick 1000). Restored whole, it
+        // lands bit for bit where the uninterrupted press does. Restored without the target, as a
+        // state saved before it was kept, the prediction computes its last phase's end itself,
+        // the same Δp up to rounding: it lands within 10⁻⁶ N.
         use trowel_mortar::plant::{MortarPlant, Rate};
         let ad = strategy(|c| {
             c.stiffening = 1.5e6;

@@ -145,13 +145,10 @@ pub struct MortarEstimator<T> {
     w: T,
     #[cfg_attr(feature = "serde", serde(default))]
     g: T,
-    /// The power shape at the target, fixed at activation (unknown without a shape, and in a
+    /// The power shape at the target, fixed at activation (none without a shape, and in a
     /// state saved before it was kept: the prediction then computes it each tick).
-    #[cfg_attr(
-        feature = "serde",
-        serde(default, bound(deserialize = "T: serde::Deserialize<'de> + Real"))
-    )]
-    target: AtTarget<T>,
+    #[cfg_attr(feature = "serde", serde(default))]
+    target: Option<AtTarget<T>>,
     /// The reading's noise variance this press assumes, N² (see [`Self::start`]).
     noise_var: T,
     updates: u32,
@@ -177,7 +174,7 @@ impl<T: Real> MortarEstimator<T> {
             peak_g: T::zero(),
             w: T::one(),
             g: T::zero(),
-            target: AtTarget::unknown(),
+            target: None,
             noise_var: T::one(),
             updates: 0,
             rejected: 0,
@@ -195,10 +192,7 @@ impl<T: Real> MortarEstimator<T> {
             filter_z: [rest; R],
             last_reading: f_act,
             noise_var,
-            target: s
-                .shape
-                .as_ref()
-                .map_or(AtTarget::unknown(), |shape| AtTarget::of(shape, travel)),
+            target: s.shape.as_ref().map(|shape| AtTarget::of(shape, travel)),
             ..Self::idle()
         };
         e.reset_to_prior(s, f_act);
@@ -235,7 +229,8 @@ impl<T: Real> MortarEstimator<T> {
     /// relaxation rate.
     pub(crate) fn law<'a>(&'a self, s: &'a EstimatorSettings<T>) -> SolidLaw<'a, T> {
         let [_, a, b_e, b_m, q] = self.theta;
-        SolidLaw::new([a, b_e, b_m, q], s.relax_rate, s.shape.as_ref()).with_target(&self.target)
+        SolidLaw::new([a, b_e, b_m, q], s.relax_rate, s.shape.as_ref())
+            .with_target(self.target.as_ref())
     }
 
     /// The estimated force now, in parts: equilibrium and relaxing (N), and the Δp since

@@ -59,7 +59,7 @@ pub(crate) struct SolidLaw<'a, T> {
     pub relax_rate: T,
     /// The stiffening's power shape, if the loading test found one.
     pub shape: Option<&'a PowerShape<T>>,
-    /// The shape at the target, fixed at activation ([`AtTarget`]), if the state keeps one.
+    /// The shape at the target, fixed at activation ([`AtTarget`]), if the state has one.
     pub target: Option<&'a AtTarget<T>>,
 }
 
@@ -75,17 +75,8 @@ pub struct AtTarget<T> {
 }
 
 impl<T: Real> AtTarget<T> {
-    /// Not known (a press without a power shape, or a state saved before this was kept): the
-    /// prediction computes the phase's end as any other.
-    pub(crate) fn unknown() -> Self {
-        Self {
-            dp: T::nan(),
-            w: T::nan(),
-            g: T::nan(),
-        }
-    }
-
-    /// The shape at a target `dp` (m) past the penetration at activation.
+    /// The shape at `dp` (m) past the penetration at activation.
+    #[inline]
     pub(crate) fn of(shape: &PowerShape<T>, dp: T) -> Self {
         let w = shape.w(dp);
         Self {
@@ -93,18 +84,6 @@ impl<T: Real> AtTarget<T> {
             w,
             g: shape.g(dp, w),
         }
-    }
-
-    /// Whether it is known.
-    #[inline]
-    fn is_known(&self) -> bool {
-        !self.dp.is_nan()
-    }
-}
-
-impl<T: Real> Default for AtTarget<T> {
-    fn default() -> Self {
-        Self::unknown()
     }
 }
 
@@ -124,10 +103,7 @@ pub(crate) struct SolidForce<T> {
 impl<'a, T> SolidLaw<'a, T> {
     /// The law [a, b_e, b_m, q] with relaxation rate `relax_rate` (1/s, 0: none) and the
     /// stiffening's `shape`.
-    pub fn new([a, b_e, b_m, q]: [T; 4], relax_rate: T, shape: Option<&'a PowerShape<T>>) -> Self
-    where
-        T: Real,
-    {
+    pub fn new([a, b_e, b_m, q]: [T; 4], relax_rate: T, shape: Option<&'a PowerShape<T>>) -> Self {
         Self {
             a,
             b_e,
@@ -139,12 +115,9 @@ impl<'a, T> SolidLaw<'a, T> {
         }
     }
 
-    /// The law with the shape at the target fixed (`target`).
-    pub fn with_target(self, target: &'a AtTarget<T>) -> Self {
-        Self {
-            target: Some(target),
-            ..self
-        }
+    /// The law with the shape at the target fixed (`target`; none: each tick computes it).
+    pub fn with_target(self, target: Option<&'a AtTarget<T>>) -> Self {
+        Self { target, ..self }
     }
 }
 
@@ -167,10 +140,7 @@ impl<T: Real> Predict<T> for SolidLaw<'_, T> {
     fn advance_to_target(&self, phase: &Phase<T>, f: SolidForce<T>) -> SolidForce<T> {
         match self.shape {
             None => self.advance_plain(phase, f),
-            Some(shape) => {
-                let target = self.target.filter(|t| t.is_known());
-                self.advance_shaped(shape, phase, f, target)
-            }
+            Some(shape) => self.advance_shaped(shape, phase, f, self.target),
         }
     }
 }
@@ -237,13 +207,9 @@ impl<'a, T: Real> SolidLaw<'a, T> {
         target: Option<&AtTarget<T>>,
     ) -> SolidForce<T> {
         let d = phase.distance();
-        let (dp, w, g) = match target {
-            Some(t) => (t.dp, t.w, t.g),
-            None => {
-                let dp = f.dp + d;
-                let w = shape.w(dp);
-                (dp, w, shape.g(dp, w))
-            }
+        let AtTarget { dp, w, g } = match target {
+            Some(t) => *t,
+            None => AtTarget::of(shape, f.dp + d),
         };
         // The viscous part with a at the phase's mean weight: exact at constant speed.
         let maxwell = RelaxingLaw {
@@ -481,13 +447,13 @@ mod tests {
         // end from there and meets the same closed forms; a target fixed elsewhere is what
         // it reads (the equilibrium part then misses by far).
         let at_end = AtTarget::of(&shape, p2 - p_a);
-        let pinned = law.with_target(&at_end);
+        let pinned = law.with_target(Some(&at_end));
         let end_pinned = pinned.advance_to_target(&brake, pinned.advance(&cruise, start));
         assert!((end_pinned.eq - k * rise2).abs() < 1e-4 * k * rise2);
         let brake_pinned = end_pinned.relaxing - after_cruise.relaxing;
         assert!((brake_pinned - viscous).abs() < 1e-2 * viscous);
         let beyond = AtTarget::of(&shape, 2.0 * (p2 - p_a));
-        let elsewhere = law.with_target(&beyond);
+        let elsewhere = law.with_target(Some(&beyond));
         let end_elsewhere = elsewhere.advance_to_target(&brake, after_cruise);
         assert!((end_elsewhere.eq - k * rise2).abs() > 0.1 * k * rise2);
     }
