@@ -20,7 +20,7 @@
 //!   datasheet noise that is too low does not make it trust its readings too much.
 
 use crate::estimator::{EstimatorSettings, MortarEstimator, DELAY_TICKS_MAX};
-use crate::feedback::{activation_range, from_activation, place, regulate, Estimate};
+use crate::feedback::{activation_range, from_activation, geometry, place, regulate, Estimate};
 use crate::filter::Butterworth2;
 use crate::guard::Wish;
 use crate::noise::NoiseMeter;
@@ -534,17 +534,36 @@ impl<T: Real> PressStrategy<T> for Adaptive<T> {
             out.unreachable = s.press.unreachable;
             return out;
         }
-        let (parts, peak) = s
-            .estimator
-            .tick(&self.estimator, m.x - s.x_prev, m.dt, m.f_c);
+        // Ahead of the update, which it does not need: the power shape where Case 1's cruise
+        // ends, bit for bit as the prediction would compute it after the update, so that an
+        // out-of-order core overlaps its latency with the update's instead of following it. Not
+        // on the firmware: an in-order core gains nothing, and it would cost flash and ticks.
+        let dx = m.x - s.x_prev;
+        #[cfg(not(target_os = "none"))]
+        let cruise_end = if self.estimator.shape.is_some() {
+            geometry(&self.params, &s.press, m)
+                .case1_cruise(&s.press)
+                .and_then(|distance| s.estimator.cruise_end(&self.estimator, dx, distance))
+        } else {
+            None
+        };
+        #[cfg(target_os = "none")]
+        let cruise_end = None;
+        let (parts, peak) = s.estimator.tick(&self.estimator, dx, m.dt, m.f_c);
         s.x_prev = m.x;
+        // After the update: its few values held across it would cost the firmware spills.
+        let at = geometry(&self.params, &s.press, m);
         // The brick's own equilibrium and relaxing stiffnesses, so its own ρ (b_m is exactly 0
         // without relaxation: its prior and prior variance are 0), and its stiffening.
-        let law = s.estimator.law(&self.estimator);
+        let law = s
+            .estimator
+            .law(&self.estimator)
+            .with_cruise_end(cruise_end.as_ref());
         let wish = regulate(
             &self.params,
             &mut s.press,
             m,
+            &at,
             &Estimate {
                 force: parts,
                 peak: Some(peak),
@@ -577,6 +596,7 @@ impl<T: Real> PressStrategy<T> for Adaptive<T> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::predict::ShapeAt;
     use crate::PressConfig;
     use trowel_profile::Phase;
 
@@ -877,6 +897,39 @@ mod tests {
         assert_eq!(b_m, 0.0);
         assert!((b_e - ad.prior.b()).abs() < 0.05 * ad.prior.b(), "{b_e}");
     }
+    #[test]
+    fn the_cruise_end_fixed_before_a_tick_is_the_one_the_prediction_computes_after_it() {
+        // The shape at Case 1's cruise end, fixed before each tick, must be bit for bit the one
+        // the prediction computes after it (`advance_shaped` from the tick's Δp), on steps the
+        // tick takes and on an encoder jump it refuses (past max_step: Δp does not move).
+        let ad = power_law(1.5, 2.2e-4, 1.5e6, 3.25e3, |_| {});
+        let s = &ad.estimator;
+        let shape = s.shape.as_ref().unwrap();
+        let mut e = MortarEstimator::start(s, 0.6, s.noise_var, 2.0e-3);
+        let jump = 2.0 * s.max_step;
+        let cruise = 1.3e-3;
+        let mut refused = false;
+        for (k, dx) in [1e-6, 3.3e-6, jump, 2.7e-6, -0.4e-6, 1e-6]
+            .into_iter()
+            .enumerate()
+        {
+            let fixed = e.cruise_end(s, dx, cruise).unwrap();
+            let dp_before = e.parts(s).dp;
+            e.tick(s, dx, 1e-3, 0.6 + 0.1 * k as f64);
+            let dp = e.parts(s).dp;
+            refused |= dp == dp_before;
+            assert_eq!(fixed, ShapeAt::of(shape, dp + cruise), "tick {k}");
+        }
+        assert!(
+            refused,
+            "the jump was not refused: the test misses that branch"
+        );
+        // Without a shape there is nothing to fix.
+        let plain = strategy(|_| {});
+        let e = MortarEstimator::start(&plain.estimator, 0.6, plain.estimator.noise_var, 2e-3);
+        assert_eq!(e.cruise_end(&plain.estimator, 1e-6, cruise), None);
+    }
+
     #[cfg(feature = "serde")]
     #[test]
     fn a_shaped_state_saved_before_the_target_was_kept_restores_and_lands_where_it_would() {

@@ -37,7 +37,7 @@
 use crate::filter::Butterworth2;
 use crate::packed::{self, Packed, DIAGONAL};
 use crate::power::PowerShape;
-use crate::predict::{AtTarget, SolidForce, SolidLaw};
+use crate::predict::{ShapeAt, SolidForce, SolidLaw};
 use crate::Real;
 use trowel_mortar::identify::rls_prediction;
 
@@ -148,7 +148,7 @@ pub struct MortarEstimator<T> {
     /// The power shape at the target, fixed at activation (none without a shape, and in a
     /// state saved before it was kept: the prediction then computes it each tick).
     #[cfg_attr(feature = "serde", serde(default))]
-    target: Option<AtTarget<T>>,
+    target: Option<ShapeAt<T>>,
     /// The reading's noise variance this press assumes, N² (see [`Self::start`]).
     noise_var: T,
     updates: u32,
@@ -192,7 +192,7 @@ impl<T: Real> MortarEstimator<T> {
             filter_z: [rest; R],
             last_reading: f_act,
             noise_var,
-            target: s.shape.as_ref().map(|shape| AtTarget::of(shape, travel)),
+            target: s.shape.as_ref().map(|shape| ShapeAt::of(shape, travel)),
             ..Self::idle()
         };
         e.reset_to_prior(s, f_act);
@@ -231,6 +231,29 @@ impl<T: Real> MortarEstimator<T> {
         let [_, a, b_e, b_m, q] = self.theta;
         SolidLaw::new([a, b_e, b_m, q], s.relax_rate, s.shape.as_ref())
             .with_target(self.target.as_ref())
+    }
+
+    /// The power shape where Case 1's cruise ends, `distance` (m) past the Δp the next
+    /// [`Self::tick`] over `dx` (m) reaches: bit for bit the end the prediction computes after
+    /// the tick, which it needs no estimate for. None without a shape. Not on the firmware
+    /// (`adaptive.rs` says why).
+    #[cfg(not(target_os = "none"))]
+    #[inline]
+    pub(crate) fn cruise_end(
+        &self,
+        s: &EstimatorSettings<T>,
+        dx: T,
+        distance: T,
+    ) -> Option<ShapeAt<T>> {
+        // As the tick moves Δp: only by a step within the encoder's bound.
+        let dp = if dx.abs() <= s.max_step {
+            self.psi[2] + dx
+        } else {
+            self.psi[2]
+        };
+        s.shape
+            .as_ref()
+            .map(|shape| ShapeAt::of(shape, dp + distance))
     }
 
     /// The estimated force now, in parts: equilibrium and relaxing (N), and the Δp since
@@ -403,9 +426,10 @@ impl<T: Real> MortarEstimator<T> {
     }
 
     /// The power shape's weight and regressor at the new Δp, and the weight's mean over the
-    /// tick (the trapezoid's). Out of line, as [`shaped_g`] is: a batch without a shape keeps the
-    /// common tick's code and frame as they were.
-    #[inline(never)]
+    /// tick (the trapezoid's). Out of line on the firmware, as [`shaped_g`] is: a batch without
+    /// a shape keeps the common tick's code and frame as they were. Inline elsewhere, for the
+    /// reason [`PowerShape::w`] is.
+    #[cfg_attr(target_os = "none", inline(never))]
     fn advance_shape(&mut self, shape: &PowerShape<T>) -> T {
         let w = shape.w(self.psi[2]);
         let mean = T::lit(0.5) * (self.w + w);

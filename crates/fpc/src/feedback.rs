@@ -124,10 +124,12 @@ impl<T: Real, M: MortarModel<T>> PressStrategy<T> for Feedback<T, M> {
             out.unreachable = state.unreachable;
             return out;
         }
+        let at = geometry(&self.params, state, m);
         let wish = regulate(
             &self.params,
             state,
             m,
+            &at,
             &Estimate {
                 force: m.f_c,
                 peak: None,
@@ -154,23 +156,20 @@ pub(crate) struct Estimate<'a, T: Real, P: Predict<T>> {
     pub inv_k_f: T,
 }
 
-/// One tick of Table 1 after activation: F_hat (Eq. 18) over the case's remaining profile, and
-/// A_n from the tanh law of the case.
+/// One tick of Table 1 after activation, at the tick's [`geometry`] `at`: F_hat (Eq. 18) over
+/// the case's remaining profile, and A_n from the tanh law of the case.
 pub(crate) fn regulate<T: Real, P: Predict<T>>(
     params: &PressParams<T>,
     state: &mut PressState<T>,
     m: &Measurement<T>,
+    at: &Geometry<T>,
     e: &Estimate<'_, T, P>,
 ) -> Wish<T> {
     let cfg = params.config();
     let two = T::lit(2.0);
-    let delta_x = cfg.x_d - m.x;
-    // A zero speed would make the cruise time infinite; the smallest positive one keeps the
-    // phase lengths finite and the integrals exact in the limit.
-    let v = state.v.at_least(T::min_positive_value());
+    let Geometry { delta_x, v, x_b } = *at;
     let p_c = state.p_act + (m.x - state.x_act);
-    let (inv_a_r, inv_k_f) = (params.inv_a_r, e.inv_k_f);
-    let x_b = v * v * inv_a_r * T::lit(0.5);
+    let inv_k_f = e.inv_k_f;
     if !(delta_x > T::zero()) {
         Wish {
             stage: Stage::Regulating(Case::Case2),
@@ -181,19 +180,14 @@ pub(crate) fn regulate<T: Real, P: Predict<T>>(
         }
     } else if x_b <= delta_x && state.case1_latch {
         // Case 1 (Fig. 3a): cruise at v_c for Δx − x_b, then brake at A_r.
-        let cruise = Phase {
-            p0: p_c,
-            v0: v,
-            accel: T::zero(),
-            duration: (delta_x - x_b) / v,
-        };
+        let cruise = at.cruise(p_c);
         let brake = Phase {
             p0: p_c + delta_x - x_b,
             v0: v,
             accel: -cfg.a_r,
             duration: v / cfg.a_r,
         };
-        let after_cruise = e.predict.advance(&cruise, e.force);
+        let after_cruise = e.predict.advance_cruise(&cruise, e.force);
         let after_brake = e.predict.advance_to_target(&brake, after_cruise);
         // With relaxation the force can fall while the brick brakes slowly: the higher end.
         let f_hat = saturate(peak_aware(
@@ -242,6 +236,55 @@ pub(crate) fn regulate<T: Real, P: Predict<T>>(
             f_hat: Some(f_hat),
             x_b: Some(x_b),
         }
+    }
+}
+
+/// Where the brick is against Table 1's cases this tick: the distance to x_d (m), the speed
+/// (m/s, at least the smallest positive one) and the distance it brakes over at A_r, x_b (m).
+#[derive(Clone, Copy)]
+pub(crate) struct Geometry<T> {
+    pub delta_x: T,
+    pub v: T,
+    pub x_b: T,
+}
+
+/// The tick's [`Geometry`], from the state before it: known before any estimate of the tick.
+#[inline(always)]
+pub(crate) fn geometry<T: Real>(
+    params: &PressParams<T>,
+    state: &PressState<T>,
+    m: &Measurement<T>,
+) -> Geometry<T> {
+    // A zero speed would make the cruise time infinite; the smallest positive one keeps the
+    // phase lengths finite and the integrals exact in the limit.
+    let v = state.v.at_least(T::min_positive_value());
+    Geometry {
+        delta_x: params.config().x_d - m.x,
+        v,
+        x_b: v * v * params.inv_a_r * T::lit(0.5),
+    }
+}
+
+impl<T: Real> Geometry<T> {
+    /// Case 1's cruise (Fig. 3a) from the penetration `p_c`: at v_c for Δx − x_b.
+    #[inline(always)]
+    fn cruise(&self, p_c: T) -> Phase<T> {
+        Phase {
+            p0: p_c,
+            v0: self.v,
+            accel: T::zero(),
+            duration: (self.delta_x - self.x_b) / self.v,
+        }
+    }
+
+    /// The distance of Case 1's cruise, as [`regulate`] computes it, when the tick regulates in
+    /// Case 1 from `state`; `None` in Case 2 or on target. For a predictor that fixes the
+    /// cruise's end before the tick's estimate (not on the firmware).
+    #[cfg(not(target_os = "none"))]
+    #[inline(always)]
+    pub(crate) fn case1_cruise(&self, state: &PressState<T>) -> Option<T> {
+        (self.delta_x > T::zero() && self.x_b <= self.delta_x && state.case1_latch)
+            .then(|| self.cruise(T::zero()).distance())
     }
 }
 

@@ -96,9 +96,11 @@ impl<T: Real> PowerShape<T> {
     }
 
     /// The viscous weight w = (1 + Δp / p_a)ⁿ⁻¹ at `dp` (m). Below the origin, its tangent
-    /// 1 + (n − 1) z. Out of line: each of its four callers' inlined copy would cost the
-    /// firmware flash it does not have.
-    #[inline(never)]
+    /// 1 + (n − 1) z. Out of line on the firmware: each of its four callers' inlined copy would
+    /// cost flash it does not have. Inline elsewhere: no vector register survives a call in the
+    /// x86-64 C ABI, so each call spilled its caller's.
+    #[cfg_attr(target_os = "none", inline(never))]
+    #[cfg_attr(not(target_os = "none"), inline)]
     pub fn w(&self, dp: T) -> T {
         let z = dp * self.inv_origin;
         let x = T::one() + z;

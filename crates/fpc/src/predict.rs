@@ -24,6 +24,12 @@ pub(crate) trait Predict<T: Real> {
     fn advance_to_target(&self, phase: &Phase<T>, f0: Self::Force) -> Self::Force {
         self.advance(phase, f0)
     }
+    /// [`Self::advance`] over Case 1's cruise, which ends where the brake to x_d begins: a
+    /// predictor may use the end it fixed before the tick's estimate.
+    #[inline(always)]
+    fn advance_cruise(&self, phase: &Phase<T>, f0: Self::Force) -> Self::Force {
+        self.advance(phase, f0)
+    }
 }
 
 /// The paper's prediction: f0 plus the rate-form increment ∫ ∂g/∂p · v dt of `model`.
@@ -59,22 +65,26 @@ pub(crate) struct SolidLaw<'a, T> {
     pub relax_rate: T,
     /// The stiffening's power shape, if the loading test found one.
     pub shape: Option<&'a PowerShape<T>>,
-    /// The shape at the target, fixed at activation ([`AtTarget`]), if the state has one.
-    pub target: Option<&'a AtTarget<T>>,
+    /// The shape at the target, fixed at activation ([`ShapeAt`]), if the state has one.
+    pub target: Option<&'a ShapeAt<T>>,
+    /// The shape where Case 1's cruise ends, fixed before the tick's estimate, if it was.
+    pub cruise_end: Option<&'a ShapeAt<T>>,
 }
 
-/// The power shape where the press ends, x_d: the Δp from activation there (m), the viscous
-/// weight w and the regressor g (m²). Fixed once per press, so the last phase of each tick's
-/// prediction ends there without a weight of its own: one [`PowerShape::w`] fewer per tick.
+/// The power shape at a point where the prediction ends a phase, fixed ahead: the Δp from
+/// activation there (m), the viscous weight w and the regressor g (m²). At the target x_d it is
+/// fixed once per press, so the last phase of each tick's prediction ends there without a
+/// weight of its own. At Case 1's cruise end it is fixed before the tick's update, off the
+/// firmware, so that an out-of-order core overlaps its latency with the update's.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-pub struct AtTarget<T> {
+pub struct ShapeAt<T> {
     dp: T,
     w: T,
     g: T,
 }
 
-impl<T: Real> AtTarget<T> {
+impl<T: Real> ShapeAt<T> {
     /// The shape at `dp` (m) past the penetration at activation.
     #[inline]
     pub(crate) fn of(shape: &PowerShape<T>, dp: T) -> Self {
@@ -112,12 +122,18 @@ impl<'a, T> SolidLaw<'a, T> {
             relax_rate,
             shape,
             target: None,
+            cruise_end: None,
         }
     }
 
     /// The law with the shape at the target fixed (`target`; none: each tick computes it).
-    pub fn with_target(self, target: Option<&'a AtTarget<T>>) -> Self {
+    pub fn with_target(self, target: Option<&'a ShapeAt<T>>) -> Self {
         Self { target, ..self }
+    }
+
+    /// The law with the shape where Case 1's cruise ends fixed (`cruise_end`).
+    pub fn with_cruise_end(self, cruise_end: Option<&'a ShapeAt<T>>) -> Self {
+        Self { cruise_end, ..self }
     }
 }
 
@@ -141,6 +157,13 @@ impl<T: Real> Predict<T> for SolidLaw<'_, T> {
         match self.shape {
             None => self.advance_plain(phase, f),
             Some(shape) => self.advance_shaped(shape, phase, f, self.target),
+        }
+    }
+    #[inline(always)]
+    fn advance_cruise(&self, phase: &Phase<T>, f: SolidForce<T>) -> SolidForce<T> {
+        match self.shape {
+            None => self.advance_plain(phase, f),
+            Some(shape) => self.advance_shaped(shape, phase, f, self.cruise_end),
         }
     }
 }
@@ -196,20 +219,21 @@ impl<'a, T: Real> SolidLaw<'a, T> {
         }
     }
 
-    /// [`Predict::advance`] with the power shape, to the `target` when the phase ends there.
-    /// Out of line: a batch without one keeps the common tick's code and frame as they were.
+    /// [`Predict::advance`] with the power shape, to the shape at its `end` when that was fixed
+    /// ahead (the target, or Case 1's cruise end). Out of line: a batch without a shape keeps
+    /// the common tick's code and frame as they were.
     #[inline(never)]
     fn advance_shaped(
         &self,
         shape: &PowerShape<T>,
         phase: &Phase<T>,
         f: SolidForce<T>,
-        target: Option<&AtTarget<T>>,
+        end: Option<&ShapeAt<T>>,
     ) -> SolidForce<T> {
         let d = phase.distance();
-        let AtTarget { dp, w, g } = match target {
+        let ShapeAt { dp, w, g } = match end {
             Some(t) => *t,
-            None => AtTarget::of(shape, f.dp + d),
+            None => ShapeAt::of(shape, f.dp + d),
         };
         // The viscous part with a at the phase's mean weight: exact at constant speed.
         let maxwell = RelaxingLaw {
@@ -446,16 +470,33 @@ mod tests {
         // With the shape fixed at the target, where the brake ends, the last phase takes its
         // end from there and meets the same closed forms; a target fixed elsewhere is what
         // it reads (the equilibrium part then misses by far).
-        let at_end = AtTarget::of(&shape, p2 - p_a);
+        let at_end = ShapeAt::of(&shape, p2 - p_a);
         let pinned = law.with_target(Some(&at_end));
         let end_pinned = pinned.advance_to_target(&brake, pinned.advance(&cruise, start));
         assert!((end_pinned.eq - k * rise2).abs() < 1e-4 * k * rise2);
         let brake_pinned = end_pinned.relaxing - after_cruise.relaxing;
         assert!((brake_pinned - viscous).abs() < 1e-2 * viscous);
-        let beyond = AtTarget::of(&shape, 2.0 * (p2 - p_a));
+        let beyond = ShapeAt::of(&shape, 2.0 * (p2 - p_a));
         let elsewhere = law.with_target(Some(&beyond));
         let end_elsewhere = elsewhere.advance_to_target(&brake, after_cruise);
         assert!((end_elsewhere.eq - k * rise2).abs() > 0.1 * k * rise2);
+        // The cruise's end fixed ahead: the cruise takes its end from there and meets the
+        // cruise's closed forms, and the brake from it the brake's; a cruise end fixed
+        // elsewhere is what the cruise reads.
+        let cruise_end = ShapeAt::of(&shape, cruise.distance());
+        let both = pinned.with_cruise_end(Some(&cruise_end));
+        let cruise_fixed = both.advance_cruise(&cruise, start);
+        assert_eq!(cruise_fixed, pinned.advance(&cruise, start));
+        assert!((cruise_fixed.eq - k * rise).abs() < 1e-4 * k * rise);
+        assert!((cruise_fixed.relaxing - c * v * rise).abs() < 1e-4 * c * v * rise);
+        let end_fixed = both.advance_to_target(&brake, cruise_fixed);
+        assert!((end_fixed.eq - k * rise2).abs() < 1e-4 * k * rise2);
+        assert!((end_fixed.relaxing - cruise_fixed.relaxing - viscous).abs() < 1e-2 * viscous);
+        let early = ShapeAt::of(&shape, 0.5 * cruise.distance());
+        let short = pinned.with_cruise_end(Some(&early));
+        assert!((short.advance_cruise(&cruise, start).eq - k * rise).abs() > 0.1 * k * rise);
+        // Without a fixed end the cruise computes its own, as `advance` does.
+        assert_eq!(pinned.advance_cruise(&cruise, start), after_cruise);
     }
 
     #[test]
