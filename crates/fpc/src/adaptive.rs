@@ -563,7 +563,7 @@ impl<T: Real> PressStrategy<T> for Adaptive<T> {
             &self.params,
             &mut s.press,
             m,
-            &at,
+            at,
             &Estimate {
                 force: parts,
                 peak: Some(peak),

@@ -129,7 +129,7 @@ impl<T: Real, M: MortarModel<T>> PressStrategy<T> for Feedback<T, M> {
             &self.params,
             state,
             m,
-            &at,
+            at,
             &Estimate {
                 force: m.f_c,
                 peak: None,
@@ -162,12 +162,12 @@ pub(crate) fn regulate<T: Real, P: Predict<T>>(
     params: &PressParams<T>,
     state: &mut PressState<T>,
     m: &Measurement<T>,
-    at: &Geometry<T>,
+    at: Geometry<T>,
     e: &Estimate<'_, T, P>,
 ) -> Wish<T> {
     let cfg = params.config();
     let two = T::lit(2.0);
-    let Geometry { delta_x, v, x_b } = *at;
+    let Geometry { delta_x, v, x_b } = at;
     let p_c = state.p_act + (m.x - state.x_act);
     let inv_k_f = e.inv_k_f;
     if !(delta_x > T::zero()) {
