@@ -243,7 +243,7 @@ impl PressController {
         Ok(c)
     }
     fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyAny>, Reduced<'py>)> {
-        // The configuration and the running state (NaN-safe as Python objects, not JSON): the
+        // The configuration and the running state, as Python objects (pythonize): the
         // copy continues the same press.
         let py = slf.py();
         let c = slf.borrow();

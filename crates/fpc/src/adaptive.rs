@@ -136,6 +136,13 @@ pub struct Adaptive<T> {
 /// The adaptive strategy's state: the press and the estimator, small and `Copy`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    serde(bound(
+        serialize = "T: serde::Serialize + Real",
+        deserialize = "T: serde::Deserialize<'de> + Real"
+    ))
+)]
 pub struct AdaptiveState<T> {
     /// The press, as every strategy has it.
     pub press: PressState<T>,
@@ -143,19 +150,15 @@ pub struct AdaptiveState<T> {
     pub estimator: MortarEstimator<T>,
     /// The reading's noise measured during the approach.
     pub noise: NoiseMeter<T>,
+    /// The position read on the tick before, m (NaN before the first).
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_nan"))]
     x_prev: T,
     above_activation: T,
     above_abort: T,
     /// The commanded speed at activation, m/s: where [`PressStrategy::verdict`] starts its
     /// profiles from. NaN in a state saved before it was kept: the verdict is then the
     /// activation report.
-    #[cfg_attr(
-        feature = "serde",
-        serde(
-            default = "nan",
-            bound(deserialize = "T: serde::Deserialize<'de> + Real")
-        )
-    )]
+    #[cfg_attr(feature = "serde", serde(default = "nan", with = "crate::serde_nan"))]
     v_act: T,
 }
 
@@ -956,17 +959,16 @@ mod tests {
                 if tick == 1000 {
                     assert!(matches!(state.press.stage, Stage::Regulating(_)));
                     if let Some(strip) = restore {
-                        // JSON has no NaN: the hold position, NaN until a stop, goes as 0
-                        // and is put back.
+                        // The hold position, NaN until a stop, goes as null and comes back.
                         assert!(state.press.x_hold.is_nan());
                         let mut saved = serde_json::to_value(state).unwrap();
-                        saved["press"]["x_hold"] = 0.0.into();
+                        assert!(saved["press"]["x_hold"].is_null());
                         if strip {
                             let estimator = saved["estimator"].as_object_mut().unwrap();
                             assert!(estimator.remove("target").is_some());
                         }
                         state = serde_json::from_value(saved).unwrap();
-                        state.press.x_hold = f64::NAN;
+                        assert!(state.press.x_hold.is_nan());
                     }
                 }
                 let out = ad.step(&mut state, &Measurement { x, f_c: f, dt });

@@ -112,6 +112,13 @@ pub(crate) struct EstimatorSettings<T> {
 /// The running estimate.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    serde(bound(
+        serialize = "T: serde::Serialize + Real",
+        deserialize = "T: serde::Deserialize<'de> + Real"
+    ))
+)]
 pub struct MortarEstimator<T> {
     /// [c₀ (N), a (N·s/m²), b_e (N/m), b_m (N/m), q (N/m²)].
     theta: [T; N],
@@ -124,6 +131,8 @@ pub struct MortarEstimator<T> {
     filter_z: [[T; 2]; R],
     ring: [[T; R]; RING],
     head: u8,
+    /// The last reading taken as a sample, N (NaN before the first).
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_nan"))]
     last_reading: T,
     last_update_dp: T,
     age: T,
@@ -135,13 +144,7 @@ pub struct MortarEstimator<T> {
     peak_g: T,
     /// The power shape's viscous weight w and regressor g at the current Δp (1 and 0 without
     /// one, and unused).
-    #[cfg_attr(
-        feature = "serde",
-        serde(
-            default = "one",
-            bound(deserialize = "T: serde::Deserialize<'de> + Real")
-        )
-    )]
+    #[cfg_attr(feature = "serde", serde(default = "one"))]
     w: T,
     #[cfg_attr(feature = "serde", serde(default))]
     g: T,

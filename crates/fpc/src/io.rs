@@ -246,13 +246,22 @@ impl core::error::Error for Fault {}
 /// F_d lies outside what is reachable for the penetration left at activation (Eq. 7).
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    serde(bound(
+        serialize = "T: serde::Serialize + Real",
+        deserialize = "T: serde::Deserialize<'de> + Real"
+    ))
+)]
 pub struct Unreachable<T> {
     /// Desired peak force F_d, N.
     pub desired: T,
     /// Lowest reachable peak force from the activation state, N (NaN if the press could not
     /// even stop within the travel left).
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_nan"))]
     pub low: T,
     /// Highest reachable peak force from the activation state, N (NaN likewise).
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_nan"))]
     pub high: T,
 }
 
@@ -298,16 +307,26 @@ pub struct Output<T> {
 /// The small `Copy` state a strategy advances each tick.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    serde(bound(
+        serialize = "T: serde::Serialize + Real",
+        deserialize = "T: serde::Deserialize<'de> + Real"
+    ))
+)]
 pub struct PressState<T> {
     /// Current stage.
     pub stage: Stage,
     /// Last commanded velocity, m/s: the regulator's v_c (equal to the measured velocity under
     /// perfect tracking, and free of sensor noise); 0 before the first command.
     pub v: T,
-    /// Last position read that passed every check, m: where a safe stop starts from.
+    /// Last position read that passed every check, m: where a safe stop starts from (NaN
+    /// before the first).
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_nan"))]
     pub x_last: T,
     /// Last commanded reference x̃, m (NaN before the first command): what the next reading
     /// is checked against and the next reference may move from by one tick's motion only.
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_nan"))]
     pub x_ref: T,
     /// Time since the first tick, s.
     pub elapsed: T,
@@ -334,7 +353,8 @@ pub struct PressState<T> {
     /// The reachability report made at activation, kept for the report.
     pub unreachable: Option<Unreachable<T>>,
     /// The reference held once the press is done; in a safe stop, the stop's own reference,
-    /// integrated from the held position, m.
+    /// integrated from the held position, m (NaN before).
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_nan"))]
     pub x_hold: T,
 }
 

@@ -51,6 +51,8 @@ mod power;
 mod predict;
 #[cfg(feature = "serde")]
 mod record;
+#[cfg(feature = "serde")]
+mod serde_nan;
 
 pub use adaptive::{Adaptive, AdaptiveConfig, AdaptiveState};
 pub use any::{AnyState, AnyStrategy, Method, UnknownMethod};
