@@ -9,7 +9,7 @@
 use serde::{de::DeserializeOwned, Serialize};
 use trowel_fpc::{
     Adaptive, AdaptiveConfig, ConstantVelocity, Feedback, FeedforwardPlayback, Measurement,
-    PressConfig, PressParams, PressStrategy, Stage,
+    PressConfig, PressParams, PressStrategy, Stage, Unreachable,
 };
 use trowel_mortar::Identified;
 
@@ -104,4 +104,31 @@ fn every_strategy_s_running_state_round_trips_through_json() {
         ..AdaptiveConfig::for_period(1e-3)
     };
     holds("shaped", &Adaptive::new(params(), model, shaped).unwrap());
+}
+
+#[test]
+fn a_reach_with_no_range_goes_as_nulls_and_comes_back_nan() {
+    // A press that could not stop within the travel left has no reachable range: its ends are
+    // NaN. Written as nulls, read back as NaN; a range with ends is written as numbers.
+    let none = Unreachable {
+        desired: 8.0,
+        low: f64::NAN,
+        high: f64::NAN,
+    };
+    let text = serde_json::to_string(&none).unwrap();
+    assert_eq!(text, r#"{"desired":8.0,"low":null,"high":null}"#);
+    let back: Unreachable<f64> = serde_json::from_str(&text).unwrap();
+    assert_eq!(back.desired, 8.0);
+    assert!(back.low.is_nan() && back.high.is_nan());
+    let range = Unreachable {
+        desired: 8.0f32,
+        low: 3.25,
+        high: 7.5,
+    };
+    let text = serde_json::to_string(&range).unwrap();
+    assert_eq!(text, r#"{"desired":8.0,"low":3.25,"high":7.5}"#);
+    assert_eq!(
+        serde_json::from_str::<Unreachable<f32>>(&text).unwrap(),
+        range
+    );
 }
