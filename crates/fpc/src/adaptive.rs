@@ -900,6 +900,7 @@ mod tests {
         assert_eq!(b_m, 0.0);
         assert!((b_e - ad.prior.b()).abs() < 0.05 * ad.prior.b(), "{b_e}");
     }
+
     #[test]
     fn the_cruise_end_fixed_before_a_tick_is_the_one_the_prediction_computes_after_it() {
         // The shape at Case 1's cruise end, fixed before each tick, must be bit for bit the one

@@ -109,6 +109,14 @@ pub(crate) struct EstimatorSettings<T> {
     pub p0_be_q: T,
 }
 
+impl<T: Real> EstimatorSettings<T> {
+    /// Whether a tick integrates the motion `dx` (m): within [`Self::max_step`], not a glitch.
+    #[inline(always)]
+    fn takes(&self, dx: T) -> bool {
+        dx.abs() <= self.max_step
+    }
+}
+
 /// The running estimate.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -248,8 +256,7 @@ impl<T: Real> MortarEstimator<T> {
         dx: T,
         distance: T,
     ) -> Option<ShapeAt<T>> {
-        // As the tick moves Δp: only by a step within the encoder's bound.
-        let dp = if dx.abs() <= s.max_step {
+        let dp = if s.takes(dx) {
             self.psi[2] + dx
         } else {
             self.psi[2]
@@ -318,7 +325,7 @@ impl<T: Real> MortarEstimator<T> {
         f_c: T,
     ) -> (SolidForce<T>, T) {
         self.age = self.age + dt;
-        if dx.abs() <= s.max_step {
+        if s.takes(dx) {
             // Exact for a constant speed over the tick: Ψ ← Ψ e^{−δt/τ} + rate τ (1 − e^{−δt/τ}),
             // which is Ψ + rate δt without relaxation.
             let (keep, gain) = if s.relax_rate > T::zero() {

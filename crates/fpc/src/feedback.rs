@@ -178,7 +178,7 @@ pub(crate) fn regulate<T: Real, P: Predict<T>>(
             f_hat: Some(e.predict.total(&e.force)),
             x_b: Some(x_b),
         }
-    } else if x_b <= delta_x && state.case1_latch {
+    } else if at.case1(state) {
         // Case 1 (Fig. 3a): cruise at v_c for Δx − x_b, then brake at A_r.
         let cruise = at.cruise(p_c);
         let brake = Phase {
@@ -277,14 +277,20 @@ impl<T: Real> Geometry<T> {
         }
     }
 
+    /// Whether the tick regulates in Case 1 (Fig. 3a) from `state`: short of x_d, x_b within
+    /// Δx, and the latch still set.
+    #[inline(always)]
+    fn case1(&self, state: &PressState<T>) -> bool {
+        self.delta_x > T::zero() && self.x_b <= self.delta_x && state.case1_latch
+    }
+
     /// The distance of Case 1's cruise, as [`regulate`] computes it, when the tick regulates in
     /// Case 1 from `state`; `None` in Case 2 or on target. For a predictor that fixes the
     /// cruise's end before the tick's estimate (not on the firmware).
     #[cfg(not(target_os = "none"))]
     #[inline(always)]
     pub(crate) fn case1_cruise(&self, state: &PressState<T>) -> Option<T> {
-        (self.delta_x > T::zero() && self.x_b <= self.delta_x && state.case1_latch)
-            .then(|| self.cruise(T::zero()).distance())
+        self.case1(state).then(|| self.cruise(T::zero()).distance())
     }
 }
 

@@ -147,24 +147,15 @@ impl<T: Real> Predict<T> for SolidLaw<'_, T> {
     // spills in each of activation's six phases (55 instructions on the Cortex-M4F).
     #[inline(always)]
     fn advance(&self, phase: &Phase<T>, f: SolidForce<T>) -> SolidForce<T> {
-        match self.shape {
-            None => self.advance_plain(phase, f),
-            Some(shape) => self.advance_shaped(shape, phase, f, None),
-        }
+        self.advance_to(phase, f, None)
     }
     #[inline(always)]
     fn advance_to_target(&self, phase: &Phase<T>, f: SolidForce<T>) -> SolidForce<T> {
-        match self.shape {
-            None => self.advance_plain(phase, f),
-            Some(shape) => self.advance_shaped(shape, phase, f, self.target),
-        }
+        self.advance_to(phase, f, self.target)
     }
     #[inline(always)]
     fn advance_cruise(&self, phase: &Phase<T>, f: SolidForce<T>) -> SolidForce<T> {
-        match self.shape {
-            None => self.advance_plain(phase, f),
-            Some(shape) => self.advance_shaped(shape, phase, f, self.cruise_end),
-        }
+        self.advance_to(phase, f, self.cruise_end)
     }
 }
 
@@ -197,6 +188,21 @@ impl<'a, T: Real> SolidLaw<'a, T> {
             q: self.q * q_factor,
             shape: None,
             ..*self
+        }
+    }
+
+    /// [`Predict::advance`] to the shape at the phase's `end` when that was fixed ahead; `end`
+    /// is unused without a shape.
+    #[inline(always)]
+    fn advance_to(
+        &self,
+        phase: &Phase<T>,
+        f: SolidForce<T>,
+        end: Option<&ShapeAt<T>>,
+    ) -> SolidForce<T> {
+        match self.shape {
+            None => self.advance_plain(phase, f),
+            Some(shape) => self.advance_shaped(shape, phase, f, end),
         }
     }
 

@@ -246,29 +246,26 @@ mod tests {
                 assert_eq!((x as f32).half_octave(), by_floats(x as f32), "{x}");
             }
         }
-        for k in -60..60 {
-            let edge = core::f64::consts::SQRT_2 * 2f64.powi(k);
-            for x in [
-                f64::from_bits(edge.to_bits() - 1),
-                edge,
-                f64::from_bits(edge.to_bits() + 1),
-            ] {
+        // Below 2^k √2 the lower half of octave k, from it on the upper.
+        fn at_edge<T: Real>(k: i32, [below, edge, above]: [T; 3]) {
+            for x in [below, edge, above] {
                 assert_eq!(x.half_octave(), by_floats(x), "{x}");
             }
             assert_eq!(edge.half_octave(), (k, true));
-            assert_eq!(f64::from_bits(edge.to_bits() - 1).half_octave(), (k, false));
-            let edge32 = core::f32::consts::SQRT_2 * 2f32.powi(k);
-            for x in [
-                f32::from_bits(edge32.to_bits() - 1),
-                edge32,
-                f32::from_bits(edge32.to_bits() + 1),
-            ] {
-                assert_eq!(x.half_octave(), by_floats(x), "{x}");
-            }
-            assert_eq!(edge32.half_octave(), (k, true));
-            assert_eq!(
-                f32::from_bits(edge32.to_bits() - 1).half_octave(),
-                (k, false)
+            assert_eq!(below.half_octave(), (k, false));
+        }
+        for k in -60..60 {
+            let edge = core::f64::consts::SQRT_2 * 2f64.powi(k);
+            let bits = edge.to_bits();
+            at_edge(
+                k,
+                [f64::from_bits(bits - 1), edge, f64::from_bits(bits + 1)],
+            );
+            let edge = core::f32::consts::SQRT_2 * 2f32.powi(k);
+            let bits = edge.to_bits();
+            at_edge(
+                k,
+                [f32::from_bits(bits - 1), edge, f32::from_bits(bits + 1)],
             );
         }
     }
