@@ -98,7 +98,7 @@ cargo run --profile ci --locked -q -p trowel-fpc --example fig9 >/dev/null
 ./target/ci/trowel campaign --runs 2 --mcap target/smoke-campaign.mcap --plot target/smoke-campaign.png >/dev/null
 test -s target/smoke-campaign.mcap && test -s target/smoke-campaign.png
 
-step "python: the wheel in a virtual environment, then pytest, doctests and stubtest"
+step "python: the wheel in a virtual environment, then pytest, doctests, stubtest and the relaxation account"
 PY="${PYTHON:-python3}"
 VENV="$PWD/target/venv"
 [ -x "$VENV/bin/python" ] || "$PY" -m venv "$VENV"
@@ -119,5 +119,7 @@ CARGO_TARGET_DIR="$PWD/target" MATURIN_PEP517_ARGS="--profile ci --features sdp"
 (cd bindings/python && TROWEL_BIN="$PWD/../../target/ci/trowel" "$VENV/bin/python" -m pytest -q tests)
 "$VENV/bin/python" -m pytest -q --doctest-modules --pyargs trowel
 (cd target && "$VENV/bin/python" -m mypy.stubtest trowel._trowel)
+# README's account of why relaxation per brick misses at 8-9 N, recomputed in numpy alone.
+"$VENV/bin/python" scripts/relaxation-identifiability.py --check >/dev/null
 
 printf '\nall checks passed in %ss\n' "$SECONDS"
