@@ -165,6 +165,18 @@ fn adaptive_meets_the_bounds_with_relaxation_drawn_per_brick() {
 }
 
 #[test]
+fn with_one_relaxation_for_the_batch_adaptive_meets_the_bounds_at_8_and_9_n() {
+    // The README's account of why the per-brick axis misses at 8-9 N: it is the draws per
+    // brick, not the relaxing law. With τ and ρ the same for every brick (the hold test still
+    // measures them, on its own calibration brick), the same bricks hold 0.5 % and 0.05 N at
+    // 8 and 9 N too (on ten other seeds the widest 9 N cell spread 0.045 N).
+    let mut s = relaxing_per_brick(7);
+    s.mortar.relaxation_time_spread = 0.0;
+    s.mortar.relaxation_equilibrium_spread = 0.0;
+    holds_at(&s, "τ and ρ one per batch", 48, &[8.0, 9.0]);
+}
+
+#[test]
 fn a_brick_that_relaxes_faster_than_the_batch_does_not_run_away() {
     // Seed 73, brick 3, 8 N: τ 1.3 s and ρ 0.45 where the hold test's calibration brick
     // relaxed more slowly. The fit drove b_e to its lower bound, and a clamp that kept the rest
