@@ -4,13 +4,16 @@ and none of trowel's code, of why the adaptive strategy takes τ from the batch'
 
 A standard linear solid (the `relaxing` plant, `crates/mortar/src/plant.rs`) is pressed along a
 fixed 9 N-like velocity profile, read by the twin's load cell (100 Hz, 0.02 N noise, 0.08 N
-quantisation), and fitted to the estimator's regressors [1, Ψ₁, Δp, Ψ₂] with a Gaussian prior on
+quantisation; no filter or delay, as the twin's), and fitted to the estimator's regressors [1, Ψ₁, Δp, Ψ₂] with a Gaussian prior on
 c₀, a, b_e and b_m. For each τ on a grid the fit is linear and its marginal likelihood is exact,
 so the posterior over τ (uniform prior 1-3 s, the envelope's τ 2 s ± 50 %) follows, and with it
 the peak the data predict:
   - told: the brick's own τ assumed (the floor, no τ error);
   - batch: τ = 2 s assumed, as the estimator does with the hold test's τ;
-  - learned: the Bayesian average over τ, the best a τ-learning estimator could do here.
+  - learned: each τ's predicted peak weighted by τ's posterior, as an estimator that learns τ
+    with this prior would predict it.
+The prior's range is the envelope's, so a brick at τ 1.0 s sits on its edge, where the posterior
+is cut off; the 1.4 s brick is inside it.
 Simplified against the simulator, and said here: the press starts at activation with the Maxwell
 arm empty, along a fixed velocity (the controller's own reacts to its estimate), and the law is
 the paper's F = (a v + b) p in its rate form from there.
@@ -68,12 +71,12 @@ REGRESSORS = {tau: regressors(tau) for tau in TAUS}
 def fit(x, idx, y):
     """The Gaussian posterior mean of θ for regressors x at samples idx, and the log marginal
     likelihood of y."""
-    a = x[idx]
-    c = a @ PRIOR_COV @ a.T + SIGMA_N**2 * np.eye(len(idx))
-    r = y - a @ PRIOR_MEAN
-    chol = np.linalg.cholesky(c)
+    phi = x[idx]
+    cov = phi @ PRIOR_COV @ phi.T + SIGMA_N**2 * np.eye(len(idx))
+    r = y - phi @ PRIOR_MEAN
+    chol = np.linalg.cholesky(cov)
     z = np.linalg.solve(chol, r)
-    theta = PRIOR_MEAN + PRIOR_COV @ a.T @ np.linalg.solve(c, r)
+    theta = PRIOR_MEAN + PRIOR_COV @ phi.T @ np.linalg.solve(cov, r)
     return theta, -0.5 * z @ z - np.log(np.diag(chol)).sum()
 
 
@@ -115,22 +118,37 @@ def main():
     """Prints the table; with --check, fails unless it says what README.md says of it."""
     out = experiment()
     print(f"prior τ: uniform 1-3 s (std {TAUS.std():.2f} s); σ {SIGMA_N:.3f} N at 100 Hz")
-    print("brick τ, ρ | data | posterior τ | peak error: told | batch τ 2 s | learned")
+    print("brick τ, ρ | data | posterior τ: mean (spread) | peak error, mean ± std over 20 draws: "
+          "told | batch τ 2 s | learned")
     for tau, rho, _, _ in BRICKS:
         for share in SHARES:
             m, sd, told, batch, learned = out[(tau, share)]
             cells = " | ".join(f"{np.mean(e):+.3f} ± {np.std(e):.3f} N" for e in (told, batch, learned))
-            print(f"{tau:.1f} s, {rho:.2f} | {share:.0%} | {m:.2f} ± {sd:.2f} s | {cells}")
+            print(f"{tau:.1f} s, {rho:.2f} | {share:.0%} | {m:.2f} ({sd:.2f}) s | {cells}")
     if "--check" in sys.argv[1:]:
         prior = TAUS.std()
-        slow, fast = out[(2.0, 0.7)], out[(1.0, 0.7)]
+        slow, inner, edge = out[(2.0, 0.7)], out[(1.4, 0.7)], out[(1.0, 0.7)]
         claims = {
             "a τ 2 s press says almost nothing of τ (posterior spread > 0.8 of the prior's)":
                 slow[1] > 0.8 * prior,
-            "a τ 1 s press pins τ (posterior spread < 0.3 of the prior's)": fast[1] < 0.3 * prior,
-            "learning τ takes > 0.08 N off the τ 1 s brick's batch-τ peak error":
-                np.mean(fast[3]) - np.mean(fast[4]) > 0.08,
+            "a τ 1.4 s press narrows τ (posterior spread < 0.5 of the prior's)":
+                inner[1] < 0.5 * prior,
+            "learning τ takes > 0.05 N off the τ 1.4 s brick's batch-τ peak error":
+                np.mean(inner[3]) - np.mean(inner[4]) > 0.05,
         }
+        # The figures README.md quotes, as printed: it says them in words, so a change here
+        # must be carried there.
+        quoted = {
+            "prior spread 0.59 s": round(prior, 2) == 0.59,
+            "τ 2 s: posterior spread 0.52 s": round(slow[1], 2) == 0.52,
+            "τ 1.4 s: posterior spread 0.26 s": round(inner[1], 2) == 0.26,
+            "τ 1.4 s: peak error 0.126 / 0.050 / 0.058 N (batch / learned / told)":
+                [round(np.mean(inner[k]), 3) for k in (3, 4, 2)] == [0.126, 0.050, 0.058],
+            "τ 1.0 s: posterior spread 0.14 s, peak error 0.182 / 0.069 N":
+                [round(edge[1], 2), round(np.mean(edge[3]), 3), round(np.mean(edge[4]), 3)]
+                == [0.14, 0.182, 0.069],
+        }
+        claims.update({f"README quotes {k}": v for k, v in quoted.items()})
         failed = [c for c, ok in claims.items() if not ok]
         for c in failed:
             print(f"README claim no longer holds: {c}", file=sys.stderr)

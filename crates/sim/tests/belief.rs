@@ -165,11 +165,12 @@ fn adaptive_meets_the_bounds_with_relaxation_drawn_per_brick() {
 }
 
 #[test]
-fn with_one_relaxation_for_the_batch_adaptive_meets_the_bounds_at_8_and_9_n() {
+fn adaptive_meets_the_bounds_at_8_and_9_n_with_one_relaxation_for_the_batch() {
     // The README's account of why the per-brick axis misses at 8-9 N: it is the draws per
     // brick, not the relaxing law. With τ and ρ the same for every brick (the hold test still
-    // measures them, on its own calibration brick), the same bricks hold 0.5 % and 0.05 N at
-    // 8 and 9 N too (on ten other seeds the widest 9 N cell spread 0.045 N).
+    // measures them, on its own calibration brick), the first 48 bricks of seed 7 hold 0.5 %
+    // and 0.05 N at 8 and 9 N (43 and 41 in reach: 0.14 % / 0.025 N and 0.30 % / 0.039 N).
+    // With τ and ρ drawn per brick the same cells are 0.17 % / 0.052 N and 0.60 % / 0.108 N.
     let mut s = relaxing_per_brick(7);
     s.mortar.relaxation_time_spread = 0.0;
     s.mortar.relaxation_equilibrium_spread = 0.0;
