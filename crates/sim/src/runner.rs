@@ -162,7 +162,7 @@ pub fn stream_campaign_bricks_with(
         .saturating_mul(forces.len());
     let done = AtomicUsize::new(0);
     let stop = AtomicBool::new(false);
-    let stopped = || stop.load(Ordering::Relaxed) || deadline.is_some_and(|d| Instant::now() >= d);
+    let stopped = || stop.load(Ordering::Acquire) || deadline.is_some_and(|d| Instant::now() >= d);
     let wave = if keep_traces {
         WAVE_BRICKS_TRACED
     } else {
@@ -187,15 +187,19 @@ pub fn stream_campaign_bricks_with(
             .collect::<Result<Vec<_>, _>>()?;
         let nb = bricks.len();
         // One job per (brick, method): its oracle reach (a diagnostic), when asked for, is measured once, then
-        // every force is pressed. Workers take jobs in index order from a shared counter, so when a stop
-        // comes only the jobs in flight are unfinished and the done bricks form a prefix. A
-        // job cut short by a stop gives None and its brick is not counted.
+        // every force is pressed. Workers take jobs in index order from a shared counter. A stop
+        // cuts only the jobs past the highest one finished (`frontier`): a job below it still runs,
+        // so a worker preempted on an early job cannot throw away the later jobs the others
+        // finished, and the done bricks form a prefix. A cut job gives None and its brick is not
+        // counted.
         let n_jobs = methods.len() * nb;
         let next_job = AtomicUsize::new(0);
+        let frontier = AtomicUsize::new(0);
         let job = |j: usize| -> JobResult {
             let mi = j % methods.len();
             let (method, brick) = (methods[mi], &bricks[j / methods.len()]);
-            if stopped() {
+            let cut = || stopped() && j >= frontier.load(Ordering::Acquire);
+            if cut() {
                 return None;
             }
             let reach = match probe.as_ref().map(|p| p.reach(method, brick)) {
@@ -205,7 +209,7 @@ pub fn stream_campaign_bricks_with(
             };
             let mut out = Vec::with_capacity(forces.len());
             for (fi, &f_d) in forces.iter().enumerate() {
-                if stopped() {
+                if cut() {
                     return None;
                 }
                 let pressed = match &strategies[mi * forces.len() + fi] {
@@ -219,9 +223,13 @@ pub fn stream_campaign_bricks_with(
                     Ok(r) => r,
                     Err(e) => return Some(Err(e)),
                 };
+                if fi + 1 == forces.len() {
+                    // Before the progress call, so a stop it raises already sees this job done.
+                    frontier.fetch_max(j + 1, Ordering::Release);
+                }
                 let n = done.fetch_add(1, Ordering::Relaxed) + 1;
                 if progress(n, total).is_break() {
-                    stop.store(true, Ordering::Relaxed);
+                    stop.store(true, Ordering::Release);
                 }
                 out.push(CampaignPress {
                     brick: brick.index,

@@ -84,12 +84,74 @@ fn a_stop_from_progress_ends_partial_and_a_bad_limit_is_refused() {
         &mut |_| Ok(()),
     )
     .unwrap();
-    assert!(outcome.partial && outcome.bricks >= 48 && outcome.bricks < 10_000);
+    // One press per brick: the 50 presses done when the stop came include one of brick 49 or
+    // later, and every brick below the highest finished one is finished too.
+    assert!(
+        outcome.partial && outcome.bricks >= 50 && outcome.bricks < 10_000,
+        "{} bricks",
+        outcome.bricks
+    );
     let bad = RunOptions {
         max_seconds: Some(-1.0),
         ..RunOptions::default()
     };
     assert!(stream_campaign(&cfg, &spec, &bad, &trowel_sim::silent, &mut |_| Ok(())).is_err());
+}
+
+#[test]
+fn a_stop_keeps_the_bricks_finished_behind_a_stalled_worker() {
+    // One worker stalls inside its first brick until the other has raised the stop, as a
+    // preempted thread on a loaded machine does. The bricks the other finished are kept: the
+    // stalled brick is below them, so it is finished rather than cut.
+    use std::sync::atomic::{AtomicBool, Ordering};
+    use std::time::{Duration, Instant};
+    let cfg = scenario();
+    let spec = CampaignSpec {
+        methods: vec![Method::Constant],
+        forces_n: vec![7.5, 8.5],
+        runs: 10_000,
+    };
+    let raised = AtomicBool::new(false);
+    let stall_then_stop_at_50 = |done: usize, _: usize| {
+        if done == 1 {
+            let give_up = Instant::now() + Duration::from_secs(30);
+            while !raised.load(Ordering::Acquire) && Instant::now() < give_up {
+                std::thread::sleep(Duration::from_millis(1));
+            }
+        }
+        if done >= 50 {
+            raised.store(true, Ordering::Release);
+            ControlFlow::Break(())
+        } else {
+            ControlFlow::Continue(())
+        }
+    };
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .build()
+        .unwrap();
+    let outcome = pool
+        .install(|| {
+            stream_campaign(
+                &cfg,
+                &spec,
+                &RunOptions::default(),
+                &stall_then_stop_at_50,
+                &mut |_| Ok(()),
+            )
+        })
+        .unwrap();
+    assert!(
+        raised.load(Ordering::Acquire),
+        "the other worker never raised the stop"
+    );
+    // Press 1 is the stalled brick's first; the other worker's 49 fill 24 bricks and one
+    // press of a 25th, which the stop cuts. A stop that cut the stalled brick kept 0 or 1.
+    assert!(
+        outcome.partial && outcome.bricks >= 24 && outcome.bricks < 10_000,
+        "{} bricks",
+        outcome.bricks
+    );
 }
 
 #[test]
