@@ -18,7 +18,7 @@ Simplified against the simulator, and said here: the press starts at activation 
 arm empty, along a fixed velocity (the controller's own reacts to its estimate), and the law is
 the paper's F = (a v + b) p in its rate form from there.
 Usage: scripts/relaxation-identifiability.py [--check]   (about 2 s; prints one table; --check
-fails unless the table still says what README.md says of it, as scripts/test.sh runs it)
+fails unless the table still says what docs/ENVELOPE.md says of it, as scripts/test.sh runs it)
 """
 
 import sys
@@ -115,7 +115,7 @@ def experiment():
 
 
 def main():
-    """Prints the table; with --check, fails unless it says what README.md says of it."""
+    """Prints the table; with --check, fails unless it says what docs/ENVELOPE.md says of it."""
     out = experiment()
     print(f"prior τ: uniform 1-3 s (std {TAUS.std():.2f} s); σ {SIGMA_N:.3f} N at 100 Hz")
     print("brick τ, ρ | data | posterior τ: mean (spread) | peak error, mean ± std over 20 draws: "
@@ -136,7 +136,7 @@ def main():
             "learning τ takes > 0.05 N off the τ 1.4 s brick's batch-τ peak error":
                 np.mean(inner[3]) - np.mean(inner[4]) > 0.05,
         }
-        # The figures README.md quotes, as printed: it says them in words, so a change here
+        # The figures docs/ENVELOPE.md quotes, as printed: it says them in words, so a change here
         # must be carried there.
         quoted = {
             "prior spread 0.59 s": round(prior, 2) == 0.59,
@@ -148,10 +148,10 @@ def main():
                 [round(edge[1], 2), round(np.mean(edge[3]), 3), round(np.mean(edge[4]), 3)]
                 == [0.14, 0.182, 0.069],
         }
-        claims.update({f"README quotes {k}": v for k, v in quoted.items()})
+        claims.update({f"docs/ENVELOPE.md quotes {k}": v for k, v in quoted.items()})
         failed = [c for c, ok in claims.items() if not ok]
         for c in failed:
-            print(f"README claim no longer holds: {c}", file=sys.stderr)
+            print(f"docs/ENVELOPE.md claim no longer holds: {c}", file=sys.stderr)
         sys.exit(1 if failed else 0)
 
 

@@ -119,7 +119,7 @@ CARGO_TARGET_DIR="$PWD/target" MATURIN_PEP517_ARGS="--profile ci --features sdp"
 (cd bindings/python && TROWEL_BIN="$PWD/../../target/ci/trowel" "$VENV/bin/python" -m pytest -q tests)
 "$VENV/bin/python" -m pytest -q --doctest-modules --pyargs trowel
 (cd target && "$VENV/bin/python" -m mypy.stubtest trowel._trowel)
-# README's account of why relaxation per brick misses at 8-9 N, recomputed in numpy alone.
+# docs/ENVELOPE.md's account of why relaxation per brick misses at 8-9 N, recomputed in numpy alone.
 "$VENV/bin/python" scripts/relaxation-identifiability.py --check >/dev/null
 
 printf '\nall checks passed in %ss\n' "$SECONDS"

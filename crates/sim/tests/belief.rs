@@ -166,7 +166,7 @@ fn adaptive_meets_the_bounds_with_relaxation_drawn_per_brick() {
 
 #[test]
 fn adaptive_meets_the_bounds_at_8_and_9_n_with_one_relaxation_for_the_batch() {
-    // The README's account of why the per-brick axis misses at 8-9 N: it is the draws per
+    // docs/ENVELOPE.md's account of why the per-brick axis misses at 8-9 N: it is the draws per
     // brick, not the relaxing law. With τ and ρ the same for every brick (the hold test still
     // measures them, on its own calibration brick), the first 48 bricks of seed 7 hold 0.5 %
     // and 0.05 N at 8 and 9 N (43 and 41 in reach: 0.14 % / 0.025 N and 0.30 % / 0.039 N).
