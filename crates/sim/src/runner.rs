@@ -188,10 +188,11 @@ pub fn stream_campaign_bricks_with(
         let nb = bricks.len();
         // One job per (brick, method): its oracle reach (a diagnostic), when asked for, is measured once, then
         // every force is pressed. Workers take jobs in index order from a shared counter. A stop
-        // cuts only the jobs past the highest one finished (`frontier`): a job below it still runs,
-        // so a worker preempted on an early job cannot throw away the later jobs the others
-        // finished, and the done bricks form a prefix. A cut job gives None and its brick is not
-        // counted.
+        // cuts only the jobs past the highest one finished (`frontier`): a job below it still
+        // runs, so the done bricks form a prefix, and a stop from `progress` keeps every job
+        // finished before it, even behind a worker preempted on an earlier job. (Under a time
+        // limit, a job cut while a later one is still running loses that one.) A cut job gives
+        // None and its brick is not counted.
         let n_jobs = methods.len() * nb;
         let next_job = AtomicUsize::new(0);
         let frontier = AtomicUsize::new(0);
@@ -227,7 +228,8 @@ pub fn stream_campaign_bricks_with(
                     // Before the progress call, so a stop it raises already sees this job done.
                     frontier.fetch_max(j + 1, Ordering::Release);
                 }
-                let n = done.fetch_add(1, Ordering::Relaxed) + 1;
+                // AcqRel: the press that raises a stop has acquired every earlier job's frontier.
+                let n = done.fetch_add(1, Ordering::AcqRel) + 1;
                 if progress(n, total).is_break() {
                     stop.store(true, Ordering::Release);
                 }

@@ -111,11 +111,15 @@ fn a_stop_keeps_the_bricks_finished_behind_a_stalled_worker() {
         forces_n: vec![7.5, 8.5],
         runs: 10_000,
     };
-    let raised = AtomicBool::new(false);
+    let (raised, gave_up) = (AtomicBool::new(false), AtomicBool::new(false));
     let stall_then_stop_at_50 = |done: usize, _: usize| {
         if done == 1 {
             let give_up = Instant::now() + Duration::from_secs(30);
-            while !raised.load(Ordering::Acquire) && Instant::now() < give_up {
+            while !raised.load(Ordering::Acquire) {
+                if Instant::now() >= give_up {
+                    gave_up.store(true, Ordering::Release);
+                    break;
+                }
                 std::thread::sleep(Duration::from_millis(1));
             }
         }
@@ -141,14 +145,15 @@ fn a_stop_keeps_the_bricks_finished_behind_a_stalled_worker() {
             )
         })
         .unwrap();
+    // Without a second worker the stalled one would press all 50 itself, and test nothing.
     assert!(
-        raised.load(Ordering::Acquire),
-        "the other worker never raised the stop"
+        !gave_up.load(Ordering::Acquire),
+        "no other worker raised the stop in 30 s"
     );
     // Press 1 is the stalled brick's first; the other worker's 49 fill 24 bricks and one
     // press of a 25th, which the stop cuts. A stop that cut the stalled brick kept 0 or 1.
     assert!(
-        outcome.partial && outcome.bricks >= 24 && outcome.bricks < 10_000,
+        outcome.partial && outcome.bricks >= 25 && outcome.bricks < 10_000,
         "{} bricks",
         outcome.bricks
     );
