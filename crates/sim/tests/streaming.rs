@@ -61,6 +61,24 @@ fn a_time_limited_campaign_is_the_campaign_of_the_bricks_it_finished() {
     );
 }
 
+/// A stop after the 50th press.
+fn stop_at_50(done: usize) -> ControlFlow<()> {
+    if done >= 50 {
+        ControlFlow::Break(())
+    } else {
+        ControlFlow::Continue(())
+    }
+}
+
+/// `spec` streamed on `cfg` with no time limit and no sink, until `progress` stops it.
+fn until_stopped(
+    cfg: &trowel_sim::SimConfig,
+    spec: &CampaignSpec,
+    progress: &(dyn Fn(usize, usize) -> ControlFlow<()> + Sync),
+) -> trowel_sim::CampaignOutcome {
+    stream_campaign(cfg, spec, &RunOptions::default(), progress, &mut |_| Ok(())).unwrap()
+}
+
 #[test]
 fn a_stop_from_progress_ends_partial_and_a_bad_limit_is_refused() {
     let cfg = scenario();
@@ -69,21 +87,7 @@ fn a_stop_from_progress_ends_partial_and_a_bad_limit_is_refused() {
         forces_n: vec![8.0],
         runs: 10_000,
     };
-    let stop_at_50 = |done: usize, _: usize| {
-        if done >= 50 {
-            ControlFlow::Break(())
-        } else {
-            ControlFlow::Continue(())
-        }
-    };
-    let outcome = stream_campaign(
-        &cfg,
-        &spec,
-        &RunOptions::default(),
-        &stop_at_50,
-        &mut |_| Ok(()),
-    )
-    .unwrap();
+    let outcome = until_stopped(&cfg, &spec, &|done, _| stop_at_50(done));
     // One press per brick: the 50 presses done when the stop came include one of brick 49 or
     // later, and every brick below the highest finished one is finished too.
     assert!(
@@ -125,26 +129,14 @@ fn a_stop_keeps_the_bricks_finished_behind_a_stalled_worker() {
         }
         if done >= 50 {
             raised.store(true, Ordering::Release);
-            ControlFlow::Break(())
-        } else {
-            ControlFlow::Continue(())
         }
+        stop_at_50(done)
     };
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(2)
         .build()
         .unwrap();
-    let outcome = pool
-        .install(|| {
-            stream_campaign(
-                &cfg,
-                &spec,
-                &RunOptions::default(),
-                &stall_then_stop_at_50,
-                &mut |_| Ok(()),
-            )
-        })
-        .unwrap();
+    let outcome = pool.install(|| until_stopped(&cfg, &spec, &stall_then_stop_at_50));
     // Without a second worker the stalled one would press all 50 itself, and test nothing.
     assert!(
         !gave_up.load(Ordering::Acquire),
